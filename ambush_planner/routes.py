@@ -1,0 +1,132 @@
+"""From BLUE's probability flow to routes: flow decomposition and drawing a realized path.
+
+A *route* is BLUE's mixed strategy (a distribution over paths); a *path* is one realization.
+Decomposition removes the flow's cycles (they only add load), so the routes' edge marginals are
+the cycle-free part of the flow, and their probabilities sum to 1.
+"""
+from __future__ import annotations
+
+import secrets
+from dataclasses import dataclass
+
+import numpy as np
+
+#: Arc flows at or below this are treated as zero (HiGHS's solutions carry ~1e-12 noise).
+FLOW_TOLERANCE = 1e-10
+
+
+@dataclass(frozen=True, eq=False)
+class Route:
+    """One source-sink path of the distribution: its vertices, its arcs, its probability."""
+
+    vertices: np.ndarray
+    arcs: np.ndarray
+    probability: float
+
+
+@dataclass(frozen=True, eq=False)
+class RouteDistribution:
+    """BLUE's mixed strategy as weighted paths, most probable first; probabilities sum to 1."""
+
+    routes: tuple[Route, ...]
+
+    def __len__(self) -> int:
+        return len(self.routes)
+
+    def __iter__(self):
+        return iter(self.routes)
+
+    def __getitem__(self, index: int) -> Route:
+        return self.routes[index]
+
+    @property
+    def probabilities(self) -> np.ndarray:
+        return np.array([r.probability for r in self.routes])
+
+    def arc_marginals(self, num_arcs: int) -> np.ndarray:
+        """Probability that the realized path uses each arc (the cycle-free flow)."""
+        flow = np.zeros(num_arcs)
+        for route in self.routes:
+            np.add.at(flow, route.arcs, route.probability)
+        return flow
+
+    def sample_index(self, rng: np.random.Generator | None = None) -> int:
+        """Index of a route drawn with its probability.
+
+        ``rng=None`` draws from OS entropy (deployment); pass a seeded Generator in tests and replay.
+        """
+        if not self.routes:
+            raise ValueError('cannot sample from an empty route distribution')
+        if rng is None:
+            rng = np.random.default_rng(secrets.randbits(128))
+        cumulative = np.cumsum(self.probabilities)
+        index = int(np.searchsorted(cumulative / cumulative[-1], rng.random(), side='right'))
+        return min(index, len(self.routes) - 1)
+
+    def sample(self, rng: np.random.Generator | None = None) -> Route:
+        """A realized path drawn with its probability (see :meth:`sample_index`)."""
+        return self.routes[self.sample_index(rng)]
+
+
+def decompose_flow(num_vertices: int, tails: np.ndarray, heads: np.ndarray,
+                   source: int, sink: int, flow: np.ndarray,
+                   tolerance: float = FLOW_TOLERANCE) -> RouteDistribution:
+    """Decompose a unit source-sink flow into weighted simple paths, cancelling its cycles.
+
+    Walks from the source along the largest remaining flow; a cycle met on the way is cancelled,
+    a path reaching the sink is peeled off with its bottleneck. Flow residue that cannot reach the
+    sink (solver noise below ``tolerance`` scale) is dropped, and probabilities are renormalised.
+    """
+    f = np.where(np.asarray(flow, dtype=float) > tolerance, flow, 0.0).astype(float)
+    order = np.argsort(tails, kind='stable')
+    starts = np.searchsorted(tails[order], np.arange(num_vertices + 1))
+    out_arcs = [order[starts[v]:starts[v + 1]] for v in range(num_vertices)]
+
+    def best_out(v: int) -> int:
+        arcs = out_arcs[v]
+        if arcs.size == 0:
+            return -1
+        best = arcs[int(np.argmax(f[arcs]))]
+        return int(best) if f[best] > tolerance else -1
+
+    def subtract(arcs: list[int]) -> float:
+        amount = float(f[arcs].min())
+        f[arcs] -= amount
+        f[arcs] = np.where(f[arcs] > tolerance, f[arcs], 0.0)
+        return amount
+
+    found: dict[tuple[int, ...], float] = {}
+    while best_out(source) >= 0:
+        vertices, arcs, position = [source], [], {source: 0}
+        while vertices[-1] != sink:
+            arc = best_out(vertices[-1])
+            if arc < 0:                       # dead end: drop the residue that led here
+                if not arcs:
+                    break
+                f[arcs[-1]] = 0.0
+                del position[vertices.pop()]
+                arcs.pop()
+                continue
+            head = int(heads[arc])
+            if head in position:              # a cycle: cancel it and walk on from its start
+                start = position[head]
+                subtract(arcs[start:] + [arc])
+                for v in vertices[start + 1:]:
+                    del position[v]
+                del vertices[start + 1:], arcs[start:]
+                continue
+            position[head] = len(vertices)
+            vertices.append(head)
+            arcs.append(arc)
+        if vertices[-1] == sink and arcs:
+            key = tuple(arcs)
+            found[key] = found.get(key, 0.0) + subtract(arcs)
+
+    total = sum(found.values())
+    if total <= 0:
+        return RouteDistribution(())
+    routes = [Route(vertices=np.concatenate([[source], heads[list(key)]]).astype(np.int64),
+                    arcs=np.array(key, dtype=np.int64), probability=amount / total)
+              for key, amount in found.items()]
+    routes.sort(key=lambda r: (-r.probability, tuple(r.vertices)))
+    return RouteDistribution(tuple(routes))

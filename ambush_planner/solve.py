@@ -1,0 +1,36 @@
+"""One front end for every solver: ``solve(game, method=...)`` returns a :class:`GameResult`."""
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from .errors import InvalidGameError
+from .game import AmbushGame
+from .lp import solve_lp
+from .result import GameResult
+from .uniform import solve_uniform, uniform_reward
+
+
+def _auto(game: AmbushGame, time_limit: float | None) -> GameResult:
+    if uniform_reward(game) is not None:
+        try:
+            return solve_uniform(game)
+        except InvalidGameError:              # k > kappa: the LP decides
+            pass
+    return solve_lp(game, time_limit=time_limit)
+
+
+METHODS: dict[str, Callable[[AmbushGame, float | None], GameResult]] = {
+    'auto': _auto,
+    'lp': lambda game, time_limit: solve_lp(game, time_limit=time_limit),
+    'uniform': lambda game, time_limit: solve_uniform(game),
+}
+
+
+def solve(game: AmbushGame, method: str = 'auto', *, time_limit: float | None = None) -> GameResult:
+    """Solve ``game``. Methods: ``auto`` (uniform fast path where it applies, else the LP),
+    ``lp`` (the one-shot LP (5), the reference), ``uniform`` (Theorem II.3, exact)."""
+    try:
+        solver = METHODS[method]
+    except KeyError:
+        raise InvalidGameError(f'unknown method {method!r}; choose from {sorted(METHODS)}') from None
+    return solver(game, time_limit)

@@ -1,0 +1,15 @@
+# A solved ambush game: BLUE's randomized route (a distribution over paths)
+# and RED's optimal ambush strategy. What RED may learn; never a realization.
+std_msgs/Header header
+string plan_id                   # unique id of this plan; DispatchRoute names it
+float64 game_value               # optimal value: probability (expected reward) that BLUE is ambushed
+float64 guaranteed_value         # upper bound on what an ambush anywhere in the map achieves (>= game_value)
+float64 certificate_gap          # upper - lower bound of the duality certificate (<= 1e-7 when optimal)
+uint32 num_ambushes              # k, the number of ambush teams RED places
+float64 ambush_radius            # reach R of each ambush, metres
+WeightedRoute[] routes           # BLUE's mixed strategy
+AmbushSite[] ambush_strategy     # RED's mixed strategy (sites with probability > 0)
+uint32 num_vertices              # size of the sampled graph
+uint32 num_edges
+uint32 num_ambush_sites
+float64 solve_time               # seconds spent building and solving

@@ -1,0 +1,145 @@
+"""Run real nodes in their own processes and call them over DDS from the test process."""
+from __future__ import annotations
+
+import fcntl
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import IO
+
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+LOCK_DIR = Path(os.environ.get('TMPDIR', '/tmp'))
+#: Fast DDS maps domain d to UDP ports 7400 + 250 d + ...; ids up to 232 are valid.
+DOMAIN_IDS = range(1, 230)
+
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+class DomainLease:
+    """An exclusive ROS_DOMAIN_ID, held by a file lock until released."""
+
+    def __init__(self) -> None:
+        for candidate in random.sample(list(DOMAIN_IDS), len(DOMAIN_IDS)):
+            handle = open(LOCK_DIR / f'ambush_planner_test_domain_{candidate}.lock', 'w')
+            try:
+                fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                handle.close()
+                continue
+            self.domain_id = candidate
+            self._handle: IO[str] | None = handle
+            return
+        raise RuntimeError('no free ROS_DOMAIN_ID for the test')
+
+    def release(self) -> None:
+        if self._handle is not None:
+            self._handle.close()
+            self._handle = None
+
+
+def ros_env(domain_id: int, **extra: str) -> dict[str, str]:
+    env = dict(os.environ)
+    env.update(ROS_DOMAIN_ID=str(domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
+               PYTHONUNBUFFERED='1', RCUTILS_COLORIZED_OUTPUT='0')
+    env.update(extra)
+    return env
+
+
+class NodeProcess:
+    """A node started as ``python -m MODULE --ros-args ...`` in its own process."""
+
+    def __init__(self, domain_id: int, log_path: Path, module: str = 'ambush_planner.ros.node',
+                 parameters: dict[str, object] | None = None, args: list[str] | None = None,
+                 env: dict[str, str] | None = None) -> None:
+        cmd = [sys.executable, '-m', module] + list(args or [])
+        if parameters:
+            cmd.append('--ros-args')
+            for name, value in parameters.items():
+                cmd += ['-p', f'{name}:={_param(value)}']
+        self.log_path = log_path
+        self._log = open(log_path, 'w')
+        self.process = subprocess.Popen(cmd, env=ros_env(domain_id, **(env or {})),
+                                        stdout=self._log, stderr=subprocess.STDOUT)
+
+    @property
+    def pid(self) -> int:
+        return self.process.pid
+
+    def output(self) -> str:
+        self._log.flush()
+        return self.log_path.read_text()
+
+    def stop(self, sig: int = signal.SIGINT, timeout: float = 20.0) -> int:
+        """Send ``sig`` and wait; returns the exit code (kills after ``timeout``)."""
+        if self.process.poll() is None:
+            self.process.send_signal(sig)
+            try:
+                self.process.wait(timeout)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait()
+        self._log.close()
+        return self.process.returncode
+
+
+def _param(value: object) -> str:
+    if isinstance(value, bool):
+        return 'true' if value else 'false'
+    return str(value)
+
+
+class RosClient:
+    """A client node in the test process, on its own context and domain."""
+
+    def __init__(self, domain_id: int, name: str = 'test_client') -> None:
+        self.context = Context()
+        rclpy.init(context=self.context, domain_id=domain_id)
+        self.node = rclpy.create_node(f'{name}_{os.getpid()}', context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self._clients: dict[tuple[type, str], object] = {}
+
+    def client(self, srv_type: type, name: str):
+        key = (srv_type, name)
+        if key not in self._clients:
+            self._clients[key] = self.node.create_client(srv_type, name)
+        return self._clients[key]
+
+    def wait_for_service(self, srv_type: type, name: str, timeout: float = 30.0) -> None:
+        client = self.client(srv_type, name)
+        deadline = time.monotonic() + timeout
+        while not client.service_is_ready():
+            if time.monotonic() > deadline:
+                raise TimeoutError(f'service {name} did not appear within {timeout} s')
+            self.executor.spin_once(timeout_sec=0.1)
+
+    def call(self, srv_type: type, name: str, request, timeout: float = 60.0):
+        """Call a service and return its response (waits for the service first)."""
+        self.wait_for_service(srv_type, name, timeout)
+        future = self.client(srv_type, name).call_async(request)
+        self.executor.spin_until_future_complete(future, timeout_sec=timeout)
+        if not future.done():
+            raise TimeoutError(f'no answer from {name} within {timeout} s')
+        return future.result()
+
+    def spin_until(self, predicate, timeout: float = 30.0) -> bool:
+        deadline = time.monotonic() + timeout
+        while not predicate():
+            if time.monotonic() > deadline:
+                return False
+            self.executor.spin_once(timeout_sec=0.05)
+        return True
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
