@@ -39,3 +39,7 @@ class StartOccupiedError(AmbushPlannerError):
 
 class GoalOccupiedError(AmbushPlannerError):
     """The goal lies in an obstacle (after inflation by the vehicle radius)."""
+
+
+class InvalidSettingsError(AmbushPlannerError, ValueError):
+    """A planner setting is out of range (e.g. a non-positive ambush radius); the message says which."""

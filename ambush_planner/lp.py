@@ -1,7 +1,7 @@
 """The one-shot LP of the paper (equation (5)) and its k-ambush extension, solved by HiGHS.
 
 k = 1:  minimise z      s.t.  D p - 1 z <= 0,           A p = b, p >= 0.
-k >= 1: minimise k z + sum(u)  s.t.  D p - 1 z - u <= 0,  A p = b, p >= 0, u >= 0, z >= 0.
+k >= 1: minimise k z + sum(u)  s.t.  D p - 1 z - u <= 0,  A p = b, p >= 0, u >= 0, z free.
 
 At the optimum z is the k-th largest load and u the excess of the larger ones, so the objective
 is the sum of the k largest loads. RED's marginals are the duals of the ``D`` rows: they sum to
@@ -43,8 +43,11 @@ def solve_lp(game: AmbushGame, *, time_limit: float | None = None,
     options = dict(HIGHS_TOLERANCES)
     if time_limit is not None:
         options['time_limit'] = float(time_limit)
+    bounds = np.zeros((m + extra, 2))
+    bounds[:, 1] = np.inf
+    bounds[m, 0] = -np.inf                           # z free: RED's marginals sum to exactly k
     res = linprog(c, A_ub=a_ub, b_ub=np.zeros(s), A_eq=a_eq, b_eq=game.supply(),
-                  bounds=(0, None), method=method, options=options)
+                  bounds=bounds, method=method, options=options)
     if res.status == 2:
         raise NoPathError('no path from the source to the sink')
     if res.status == 1 and 'time' in res.message.lower():
