@@ -95,6 +95,8 @@ class NodeProcess:
 def _param(value: object) -> str:
     if isinstance(value, bool):
         return 'true' if value else 'false'
+    if isinstance(value, str):                  # a YAML single-quoted string, '' included
+        return "'" + value.replace("'", "''") + "'"
     return str(value)
 
 

@@ -1,0 +1,189 @@
+"""Message <-> core conversion, in one place, tested without DDS.
+
+Frames: every pose and point is in the map frame (``map_frame`` parameter, default ``map``),
+metres; orientations are yaw about +z as unit quaternions.
+"""
+from __future__ import annotations
+
+import array
+import math
+from collections.abc import Sequence
+
+import numpy as np
+from ambush_planner_msgs.msg import AmbushSite, PolygonMap, RouteDistribution, WeightedRoute
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import Point, Point32, Polygon, Pose, PoseStamped, Quaternion
+from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
+from nav_msgs.msg import Path
+from std_msgs.msg import ColorRGBA, Header
+from visualization_msgs.msg import Marker, MarkerArray
+
+from ..errors import InvalidMapError
+from ..occupancy import OccupancyGrid
+from ..polygon import PolygonEnvironment
+from ..sampled import SampledPlan
+
+
+def quaternion_from_yaw(yaw: float) -> Quaternion:
+    return Quaternion(x=0.0, y=0.0, z=math.sin(yaw / 2.0), w=math.cos(yaw / 2.0))
+
+
+def yaw_from_quaternion(q: Quaternion) -> float:
+    """Yaw (rad) of a quaternion, which must be a finite unit quaternion."""
+    values = (q.x, q.y, q.z, q.w)
+    if not all(math.isfinite(v) for v in values):
+        raise InvalidMapError(f'orientation quaternion is not finite: {values}')
+    norm = math.sqrt(sum(v * v for v in values))
+    if abs(norm - 1.0) > 1e-3:
+        raise InvalidMapError(f'orientation quaternion is not a unit quaternion (norm {norm:.6g})')
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def pose_xy(pose: PoseStamped) -> tuple[float, float]:
+    return float(pose.pose.position.x), float(pose.pose.position.y)
+
+
+# --- maps --------------------------------------------------------------------------------------
+def occupancy_grid_from_msg(msg: OccupancyGridMsg) -> OccupancyGrid:
+    """A core :class:`OccupancyGrid` from a ``nav_msgs/OccupancyGrid`` (raises InvalidMapError)."""
+    info = msg.info
+    origin = info.origin
+    yaw = yaw_from_quaternion(origin.orientation)
+    data = np.frombuffer(msg.data, dtype=np.int8)     # array('b'): no copy
+    return OccupancyGrid.from_flat(info.width, info.height, info.resolution,
+                                   (origin.position.x, origin.position.y, yaw), data,
+                                   frame_id=msg.header.frame_id)
+
+
+def occupancy_grid_msg(grid: OccupancyGrid, stamp: Time | None = None) -> OccupancyGridMsg:
+    msg = OccupancyGridMsg()
+    msg.header = Header(frame_id=grid.frame_id, stamp=stamp or Time())
+    msg.info.map_load_time = stamp or Time()
+    msg.info.resolution = float(grid.resolution)
+    msg.info.width = grid.width
+    msg.info.height = grid.height
+    msg.info.origin = Pose()
+    msg.info.origin.position.x, msg.info.origin.position.y = map(float, grid.origin[:2])
+    msg.info.origin.orientation = quaternion_from_yaw(grid.origin[2])
+    msg.data = array.array('b', grid.data.tobytes())
+    return msg
+
+
+def polygon_environment_from_msg(msg: PolygonMap) -> PolygonEnvironment:
+    """A core :class:`PolygonEnvironment` from an ``ambush_planner_msgs/PolygonMap``."""
+    def ring(polygon: Polygon) -> list[list[float]]:
+        return [[float(p.x), float(p.y)] for p in polygon.points]
+
+    def xy(p: Point) -> list[float]:
+        return [float(p.x), float(p.y)]
+
+    return PolygonEnvironment.from_dict({
+        'boundary': ring(msg.boundary), 'holes': [ring(h) for h in msg.holes],
+        'source': [xy(msg.source_a), xy(msg.source_b)], 'sink': [xy(msg.sink_a), xy(msg.sink_b)]})
+
+
+def polygon_map_msg(env: PolygonEnvironment, frame_id: str, stamp: Time | None = None) -> PolygonMap:
+    doc = env.to_dict()
+
+    def polygon(points: Sequence[Sequence[float]]) -> Polygon:
+        return Polygon(points=[Point32(x=float(x), y=float(y), z=0.0) for x, y in points])
+
+    def point(p: Sequence[float]) -> Point:
+        return Point(x=float(p[0]), y=float(p[1]), z=0.0)
+
+    return PolygonMap(header=Header(frame_id=frame_id, stamp=stamp or Time()),
+                      boundary=polygon(doc['boundary']), holes=[polygon(h) for h in doc['holes']],
+                      source_a=point(doc['source'][0]), source_b=point(doc['source'][1]),
+                      sink_a=point(doc['sink'][0]), sink_b=point(doc['sink'][1]))
+
+
+# --- routes ------------------------------------------------------------------------------------
+def path_msg(points: np.ndarray, frame_id: str, stamp: Time | None = None) -> Path:
+    """A ``nav_msgs/Path`` through ``points`` (N x 2, metres), each pose facing the next point."""
+    points = np.asarray(points, dtype=float)
+    header = Header(frame_id=frame_id, stamp=stamp or Time())
+    if len(points) > 1:
+        steps = np.diff(points, axis=0)
+        yaws = np.arctan2(steps[:, 1], steps[:, 0])
+        yaws = np.append(yaws, yaws[-1])
+    else:
+        yaws = np.zeros(len(points))
+    poses = []
+    for (x, y), yaw in zip(points, yaws):
+        pose = PoseStamped(header=header)
+        pose.pose.position.x, pose.pose.position.y = float(x), float(y)
+        pose.pose.orientation = quaternion_from_yaw(float(yaw))
+        poses.append(pose)
+    return Path(header=header, poses=poses)
+
+
+def path_points(path: Path) -> np.ndarray:
+    """The (N, 2) points of a ``nav_msgs/Path``."""
+    return np.array([[p.pose.position.x, p.pose.position.y] for p in path.poses], dtype=float) \
+        .reshape(-1, 2)
+
+
+def route_distribution_msg(plan: SampledPlan, plan_id: str, frame_id: str,
+                           stamp: Time | None = None) -> RouteDistribution:
+    """The published form of a plan: BLUE's weighted routes and RED's sites (no realization)."""
+    stamp = stamp or Time()
+    settings = plan.settings
+    return RouteDistribution(
+        header=Header(frame_id=frame_id, stamp=stamp), plan_id=plan_id,
+        game_value=float(plan.value), guaranteed_value=float(plan.guaranteed_value),
+        certificate_gap=float(plan.certificate.gap), num_ambushes=int(settings.num_ambushes),
+        ambush_radius=float(settings.ambush_radius),
+        routes=[WeightedRoute(probability=float(r.probability),
+                              path=path_msg(r.points, frame_id, stamp)) for r in plan.routes],
+        ambush_strategy=[AmbushSite(position=Point(x=s.x, y=s.y, z=0.0),
+                                    radius=float(settings.ambush_radius), reward=s.reward,
+                                    probability=s.probability) for s in plan.red],
+        num_vertices=int(plan.num_vertices), num_edges=int(plan.num_edges),
+        num_ambush_sites=int(plan.num_ambush_sites),
+        solve_time=float(plan.build_seconds + plan.solve_seconds))
+
+
+#: Marker colours (r, g, b): BLUE's routes, RED's sites, the guarded start/goal zones.
+BLUE, RED, GREEN = (0.1, 0.35, 1.0), (0.9, 0.1, 0.1), (0.1, 0.7, 0.2)
+
+
+def _color(rgb: tuple[float, float, float], alpha: float) -> ColorRGBA:
+    return ColorRGBA(r=rgb[0], g=rgb[1], b=rgb[2], a=float(alpha))
+
+
+def markers_msg(plan: SampledPlan, frame_id: str, stamp: Time | None = None) -> MarkerArray:
+    """RViz/Foxglove markers: routes (width proportional to probability), RED's sites as discs of
+    radius R (opacity proportional to probability), the safe zones at start and goal."""
+    stamp = stamp or Time()
+    header = Header(frame_id=frame_id, stamp=stamp)
+    radius = float(plan.settings.ambush_radius)
+    markers = [Marker(header=header, action=Marker.DELETEALL)]
+    for i, route in enumerate(plan.routes):
+        m = Marker(header=header, ns='routes', id=i, type=Marker.LINE_STRIP, action=Marker.ADD)
+        m.pose.orientation.w = 1.0
+        m.scale.x = max(0.02, float(route.probability) * radius)
+        m.color = _color(BLUE, 0.9)
+        m.points = [Point(x=float(x), y=float(y), z=0.05) for x, y in route.points]
+        markers.append(m)
+    top = max((s.probability for s in plan.red), default=1.0)
+    for i, site in enumerate(plan.red):
+        m = Marker(header=header, ns='ambush_sites', id=i, type=Marker.CYLINDER, action=Marker.ADD)
+        m.pose.position = Point(x=site.x, y=site.y, z=0.01)
+        m.pose.orientation.w = 1.0
+        m.scale.x = m.scale.y = 2 * radius
+        m.scale.z = 0.02
+        m.color = _color(RED, 0.05 + 0.6 * site.probability / top)
+        markers.append(m)
+    if plan.routes:
+        safe = float(plan.settings.safe_radius_m(at_pose=True))
+        ends = (plan.routes[0].points[0], plan.routes[0].points[-1])
+        for i, (x, y) in enumerate(ends):
+            m = Marker(header=header, ns='safe_zones', id=i, type=Marker.CYLINDER,
+                       action=Marker.ADD)
+            m.pose.position = Point(x=float(x), y=float(y), z=0.0)
+            m.pose.orientation.w = 1.0
+            m.scale.x = m.scale.y = max(2 * safe, 0.01)
+            m.scale.z = 0.01
+            m.color = _color(GREEN, 0.3)
+            markers.append(m)
+    return MarkerArray(markers=markers)

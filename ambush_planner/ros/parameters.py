@@ -1,0 +1,127 @@
+"""The node's parameters: declared with descriptors (ranges, read-only), validated on set.
+
+Lengths are metres. ``0`` for a spacing means "derived from the ambush radius R" (R / 3);
+``-1`` for ``safe_radius`` means R; ``-1`` for ``seed`` means OS entropy.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
+                                SetParametersResult)
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+from ..builders import GRAPH_TYPES
+from ..sampled.settings import CAPTURE_RULES, SampledGameSettings
+
+BIG = 1e9
+#: Upper bound on num_ambushes accepted from parameters and requests.
+MAX_AMBUSHES = 64
+
+
+@dataclass(frozen=True)
+class Spec:
+    default: Any
+    description: str
+    low: float | None = None
+    high: float | None = None
+    choices: tuple[str, ...] = ()
+    read_only: bool = False
+
+
+SPECS: dict[str, Spec] = {
+    'ambush_radius': Spec(5.0, 'RED reach R (m): BLUE is caught passing within R of an ambush',
+                          1e-6, BIG),
+    'num_ambushes': Spec(1, 'k: ambushes RED sets at distinct sites', 1, MAX_AMBUSHES),
+    'graph_type': Spec('grid', 'graph builder: grid (8-connected), prm (PRM*) or rrg (RRG)',
+                       choices=GRAPH_TYPES),
+    'graph_spacing': Spec(0.0, 'grid step (m); 0 = R / 3', 0.0, BIG),
+    'num_samples': Spec(1000, 'PRM*/RRG samples', 2, 10_000_000),
+    'ambush_spacing': Spec(0.0, 'ambush-site lattice step (m); 0 = R / 3', 0.0, BIG),
+    'capture': Spec('segment', 'capture rule: segment (faithful) or nodes (the paper\'s rule)',
+                    choices=CAPTURE_RULES),
+    'safe_radius': Spec(-1.0, 'no reward within this distance (m) of start and goal; -1 = R',
+                        -1.0, BIG),
+    'vehicle_radius': Spec(0.0, 'obstacles are inflated by this radius (m)', 0.0, BIG),
+    'occupied_threshold': Spec(65, 'occupancy value (0..100) from which a cell is an obstacle',
+                               1, 100),
+    'unknown_is_occupied': Spec(True, 'treat unknown (-1) cells as obstacles'),
+    'seed': Spec(-1, 'seed of graph sampling and route draws; -1 = OS entropy', -1, 2**31 - 1),
+    'replan_on_map_update': Spec(True, 'replan the active request when the map changes'),
+    'log_dir': Spec('~/.ros/ambush_planner/logs', 'directory of the MCAP run logs; empty = off',
+                    read_only=True),
+    'solver_time_limit': Spec(60.0, 'seconds a plan may take before TIMEOUT', 1e-3, BIG),
+    'map_frame': Spec('map', 'frame of maps, poses and paths', read_only=True),
+    'max_map_cells': Spec(16_000_000, 'maps with more cells are rejected', 1, 2**31 - 1),
+}
+
+
+def _descriptor(name: str, spec: Spec) -> ParameterDescriptor:
+    description = spec.description
+    if spec.choices:
+        description += f' (one of: {", ".join(spec.choices)})'
+    d = ParameterDescriptor(name=name, description=description, read_only=spec.read_only)
+    if spec.low is not None:
+        if isinstance(spec.default, int) and not isinstance(spec.default, bool):
+            d.integer_range = [IntegerRange(from_value=int(spec.low), to_value=int(spec.high), step=0)]
+        else:
+            d.floating_point_range = [FloatingPointRange(from_value=float(spec.low),
+                                                         to_value=float(spec.high), step=0.0)]
+    if spec.choices:
+        d.additional_constraints = f'one of: {", ".join(spec.choices)}'
+    return d
+
+
+class NodeParameters:
+    """Declares the parameters on ``node`` and checks every change before it is accepted."""
+
+    def __init__(self, node: Node) -> None:
+        self._node = node
+        for name, spec in SPECS.items():
+            node.declare_parameter(name, spec.default, _descriptor(name, spec))
+            problem = check(name, node.get_parameter(name).value)
+            if problem:
+                raise ValueError(f'parameter {name}: {problem}')
+        node.add_on_set_parameters_callback(self._on_set)
+
+    def __getitem__(self, name: str) -> Any:
+        return self._node.get_parameter(name).value
+
+    def _on_set(self, parameters: list[Parameter]) -> SetParametersResult:
+        for p in parameters:
+            problem = check(p.name, p.value)
+            if problem:
+                return SetParametersResult(successful=False, reason=f'{p.name}: {problem}')
+        return SetParametersResult(successful=True)
+
+    def snapshot(self) -> dict[str, Any]:
+        return {name: self[name] for name in SPECS}
+
+    def settings(self, *, ambush_radius: float, num_ambushes: int,
+                 seed: int | None) -> SampledGameSettings:
+        """The core settings for one plan (radius and k from the request, or the parameters)."""
+        return SampledGameSettings(
+            ambush_radius=ambush_radius, num_ambushes=num_ambushes,
+            graph_type=self['graph_type'], graph_spacing=self['graph_spacing'] or None,
+            num_samples=self['num_samples'], ambush_spacing=self['ambush_spacing'] or None,
+            capture=self['capture'],
+            safe_radius=None if self['safe_radius'] < 0 else self['safe_radius'],
+            vehicle_radius=self['vehicle_radius'], occupied_threshold=self['occupied_threshold'],
+            unknown_is_occupied=self['unknown_is_occupied'], seed=seed)
+
+
+def check(name: str, value: Any) -> str | None:
+    """Why ``value`` is not acceptable for parameter ``name``, or None (ranges and choices)."""
+    spec = SPECS.get(name)
+    if spec is None:
+        return None
+    if spec.choices and value not in spec.choices:
+        return f'{value!r} is not one of {", ".join(spec.choices)}'
+    if isinstance(value, float) and not math.isfinite(value):
+        return f'{value!r} is not finite'
+    if spec.low is not None and not (spec.low <= value <= spec.high):
+        return f'{value!r} is outside [{spec.low:g}, {spec.high:g}]'
+    return None

@@ -1,0 +1,50 @@
+"""Test maps for the node: three corridors between a depot (west) and a bank (east)."""
+from __future__ import annotations
+
+import numpy as np
+
+from ambush_planner.occupancy import OccupancyGrid
+
+RESOLUTION = 0.25          # m/cell
+WIDTH, HEIGHT = 16.0, 10.0  # m
+START, GOAL = (1.0, 5.0), (15.0, 5.0)
+RADIUS = 1.0               # ambush reach R (m)
+#: Buildings (x0, x1, y0, y1) in metres: they leave corridors at y in [0, 2.5], [4, 6], [7.5, 10].
+BUILDINGS = [(6.0, 10.0, 2.5, 4.0), (6.0, 10.0, 6.0, 7.5)]
+#: Closing the middle corridor.
+ROADBLOCK = (7.0, 9.0, 4.0, 6.0)
+
+
+def corridor_map(closed: bool = False, scale: int = 1) -> OccupancyGrid:
+    """The three-corridor map; ``closed`` blocks the middle corridor; ``scale`` refines cells."""
+    res = RESOLUTION / scale
+    data = np.zeros((int(round(HEIGHT / res)), int(round(WIDTH / res))), dtype=np.int8)
+    for x0, x1, y0, y1 in BUILDINGS + ([ROADBLOCK] if closed else []):
+        data[int(round(y0 / res)):int(round(y1 / res)), int(round(x0 / res)):int(round(x1 / res))] = 100
+    return OccupancyGrid(data=data, resolution=res, origin=(0.0, 0.0, 0.0), frame_id='map')
+
+
+def densify(points: np.ndarray, step: float) -> np.ndarray:
+    """Points every ``step`` metres along a polyline (for collision checks of whole segments)."""
+    out = [points[:1]]
+    for a, b in zip(points[:-1], points[1:]):
+        n = max(1, int(np.ceil(np.linalg.norm(b - a) / step)))
+        t = np.linspace(0, 1, n + 1)[1:, None]
+        out.append(a + t * (b - a))
+    return np.concatenate(out)
+
+
+def in_free_space(grid: OccupancyGrid, points: np.ndarray) -> bool:
+    """Whether the whole polyline stays in free cells of ``grid``."""
+    dense = densify(points, grid.resolution / 4)
+    free = grid.free_mask()
+    row, col = grid.world_to_cell(dense[:, 0], dense[:, 1])
+    inside = (row >= 0) & (row < grid.height) & (col >= 0) & (col < grid.width)
+    return bool(inside.all() and free[row, col].all())
+
+
+def crosses(points: np.ndarray, box: tuple[float, float, float, float]) -> bool:
+    x0, x1, y0, y1 = box
+    dense = densify(points, 0.02)
+    return bool(np.any((dense[:, 0] > x0) & (dense[:, 0] < x1) &
+                       (dense[:, 1] > y0) & (dense[:, 1] < y1)))

@@ -1,0 +1,255 @@
+"""The node over real DDS: node and client in separate processes."""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+from ambush_planner_msgs.msg import PolygonMap, RouteDistribution
+from ambush_planner_msgs.srv import DispatchRoute, PlanRoute
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
+from nav_msgs.msg import Path
+from nav_msgs.srv import GetPlan
+from rcl_interfaces.msg import Parameter as ParameterMsg
+from rcl_interfaces.msg import ParameterType, ParameterValue
+from rcl_interfaces.srv import SetParameters
+from scipy.stats import chisquare
+
+from ambush_planner.environments import paper_example
+from ambush_planner.ros.conversions import occupancy_grid_msg, path_points, polygon_map_msg
+
+from .harness import LATCHED
+from .maps import GOAL, RADIUS, ROADBLOCK, START, corridor_map, crosses, in_free_space
+
+NODE = '/ambush_planner'
+#: A coarse graph keeps these solves well under a second: three corridors, three routes.
+PARAMETERS = {'ambush_radius': RADIUS, 'graph_spacing': 0.5, 'ambush_spacing': 0.5,
+              'seed': 12345, 'log_dir': ''}
+
+
+def pose(xy, frame='map') -> PoseStamped:
+    p = PoseStamped()
+    p.header.frame_id = frame
+    p.pose.position.x, p.pose.position.y = map(float, xy)
+    p.pose.orientation.w = 1.0
+    return p
+
+
+def plan_request(start=START, goal=GOAL, frame='map', radius=0.0, k=0) -> PlanRoute.Request:
+    return PlanRoute.Request(start=pose(start, frame), goal=pose(goal, frame),
+                             ambush_radius=float(radius), num_ambushes=k)
+
+
+class MapPublisher:
+    def __init__(self, client, topic='map', msg_type=OccupancyGridMsg):
+        self.client = client
+        self.pub = client.node.create_publisher(msg_type, topic, LATCHED)
+
+    def publish(self, msg):
+        self.pub.publish(msg)
+
+
+def plan_when_map_arrives(client, request, timeout=20.0) -> PlanRoute.Response:
+    """Plan, retrying while the (latched) map has not reached the node yet."""
+    deadline = time.monotonic() + timeout
+    while True:
+        response = client.call(PlanRoute, f'{NODE}/plan_route', request)
+        if response.error_code != PlanRoute.Response.NO_MAP or time.monotonic() > deadline:
+            return response
+        time.sleep(0.1)
+
+
+@pytest.fixture
+def planner(start_node, client):
+    node = start_node(parameters=PARAMETERS)
+    maps = MapPublisher(client)
+    maps.publish(occupancy_grid_msg(corridor_map()))
+    return node, client, maps
+
+
+def test_plan_route_returns_a_certified_distribution(planner):
+    _, client, _ = planner
+    response = plan_when_map_arrives(client, plan_request())
+    assert response.error_code == PlanRoute.Response.NONE, response.error_msg
+    d = response.distribution
+    probabilities = np.array([r.probability for r in d.routes])
+    assert probabilities.sum() == pytest.approx(1.0, abs=1e-9)
+    assert 0 < d.game_value <= 1
+    assert d.game_value == pytest.approx(1 / 3, abs=1e-7)        # three corridors
+    assert d.certificate_gap <= 1e-7
+    assert d.guaranteed_value >= d.game_value
+    assert d.num_vertices > 0 and d.num_edges > 0 and d.num_ambush_sites > 0
+    assert d.ambush_radius == RADIUS and d.num_ambushes == 1
+    assert d.header.frame_id == 'map' and d.plan_id
+    assert sum(s.probability for s in d.ambush_strategy) == pytest.approx(1.0, abs=1e-6)
+    for route in d.routes:
+        points = path_points(route.path)
+        assert np.allclose(points[0], START) and np.allclose(points[-1], GOAL)
+
+
+def test_dispatches_follow_the_distribution_and_stay_in_free_space(planner):
+    _, client, _ = planner
+    d = plan_when_map_arrives(client, plan_request()).distribution
+    routes = [path_points(r.path) for r in d.routes]
+    grid = corridor_map()
+    counts = np.zeros(len(routes))
+    for _ in range(200):
+        response = client.call(DispatchRoute, f'{NODE}/dispatch', DispatchRoute.Request())
+        assert response.error_code == DispatchRoute.Response.NONE, response.error_msg
+        assert response.plan_id == d.plan_id
+        points = path_points(response.path)
+        assert response.path.header.frame_id == 'map'
+        assert np.allclose(points[0], START) and np.allclose(points[-1], GOAL)
+        assert in_free_space(grid, points)
+        index = next(i for i, r in enumerate(routes) if r.shape == points.shape
+                     and np.allclose(r, points))
+        assert response.probability == pytest.approx(d.routes[index].probability)
+        counts[index] += 1
+    expected = 200 * np.array([r.probability for r in d.routes])
+    assert chisquare(counts, expected).pvalue > 1e-3
+
+
+def test_dispatched_path_is_published_with_orientation_along_the_route(planner):
+    _, client, _ = planner
+    received = []
+    client.node.create_subscription(Path, f'{NODE}/dispatched_path', received.append, 10)
+    plan_when_map_arrives(client, plan_request())
+    response = client.call(DispatchRoute, f'{NODE}/dispatch', DispatchRoute.Request())
+    assert client.spin_until(lambda: received, timeout=10)
+    path = received[-1]
+    assert np.allclose(path_points(path), path_points(response.path))
+    p0, p1 = path.poses[0].pose, path.poses[1].pose
+    yaw = 2 * np.arctan2(p0.orientation.z, p0.orientation.w)
+    step = np.array([p1.position.x - p0.position.x, p1.position.y - p0.position.y])
+    assert np.allclose([np.cos(yaw), np.sin(yaw)], step / np.linalg.norm(step), atol=1e-6)
+
+
+def test_a_closed_corridor_triggers_a_new_plan_that_avoids_it(planner):
+    _, client, maps = planner
+    distributions: list[RouteDistribution] = []
+    client.node.create_subscription(RouteDistribution, f'{NODE}/route_distribution',
+                                    distributions.append, LATCHED)
+    first = plan_when_map_arrives(client, plan_request()).distribution
+    assert any(crosses(path_points(r.path), ROADBLOCK) for r in first.routes)
+    maps.publish(occupancy_grid_msg(corridor_map(closed=True)))
+    assert client.spin_until(lambda: any(d.plan_id != first.plan_id for d in distributions),
+                             timeout=30)
+    new = [d for d in distributions if d.plan_id != first.plan_id][-1]
+    assert new.game_value == pytest.approx(0.5, abs=1e-7)          # two corridors left
+    assert not any(crosses(path_points(r.path), ROADBLOCK) for r in new.routes)
+    grid = corridor_map(closed=True)
+    assert all(in_free_space(grid, path_points(r.path)) for r in new.routes)
+    dispatched = client.call(DispatchRoute, f'{NODE}/dispatch', DispatchRoute.Request())
+    assert dispatched.plan_id == new.plan_id                         # latest plan
+
+
+def test_a_late_subscriber_gets_the_latest_distribution(planner):
+    _, client, _ = planner
+    first = plan_when_map_arrives(client, plan_request()).distribution
+    late = []
+    client.node.create_subscription(RouteDistribution, f'{NODE}/route_distribution',
+                                    late.append, LATCHED)
+    assert client.spin_until(lambda: late, timeout=10)
+    assert late[-1].plan_id == first.plan_id
+
+
+def test_dispatch_by_plan_id_and_unknown_plan(planner):
+    _, client, _ = planner
+    d = plan_when_map_arrives(client, plan_request()).distribution
+    named = client.call(DispatchRoute, f'{NODE}/dispatch', DispatchRoute.Request(plan_id=d.plan_id))
+    assert named.error_code == DispatchRoute.Response.NONE and named.plan_id == d.plan_id
+    unknown = client.call(DispatchRoute, f'{NODE}/dispatch', DispatchRoute.Request(plan_id='nope'))
+    assert unknown.error_code == DispatchRoute.Response.UNKNOWN_PLAN
+    assert 'nope' in unknown.error_msg
+
+
+def test_get_plan_answers_nav2_style(planner):
+    _, client, _ = planner
+    plan_when_map_arrives(client, plan_request())
+    response = client.call(GetPlan, f'{NODE}/get_plan',
+                           GetPlan.Request(start=pose(START), goal=pose(GOAL), tolerance=0.0))
+    points = path_points(response.plan)
+    assert len(points) >= 2 and response.plan.header.frame_id == 'map'
+    assert np.allclose(points[0], START) and np.allclose(points[-1], GOAL)
+    assert in_free_space(corridor_map(), points)
+
+
+def test_requests_in_another_frame_are_rejected(planner):
+    _, client, _ = planner
+    plan_when_map_arrives(client, plan_request())
+    response = client.call(PlanRoute, f'{NODE}/plan_route', plan_request(frame='odom'))
+    assert response.error_code == PlanRoute.Response.TF_ERROR
+    assert "'odom'" in response.error_msg and "'map'" in response.error_msg
+
+
+def test_request_radius_and_ambushes_override_the_parameters(planner):
+    _, client, _ = planner
+    response = plan_when_map_arrives(client, plan_request(radius=1.0, k=2))
+    assert response.error_code == PlanRoute.Response.NONE, response.error_msg
+    d = response.distribution
+    assert d.num_ambushes == 2 and d.game_value == pytest.approx(2 / 3, abs=1e-7)
+    assert sum(s.probability for s in d.ambush_strategy) == pytest.approx(2.0, abs=1e-6)
+
+
+def test_parameters_are_validated_on_set(planner):
+    _, client, _ = planner
+
+    def set_param(name, value: ParameterValue):
+        request = SetParameters.Request(parameters=[ParameterMsg(name=name, value=value)])
+        return client.call(SetParameters, f'{NODE}/set_parameters', request).results[0]
+
+    bad = set_param('graph_type', ParameterValue(type=ParameterType.PARAMETER_STRING,
+                                                 string_value='voronoi'))
+    assert not bad.successful and 'voronoi' in bad.reason
+    negative = set_param('ambush_radius', ParameterValue(type=ParameterType.PARAMETER_DOUBLE,
+                                                         double_value=-1.0))
+    assert not negative.successful
+    read_only = set_param('map_frame', ParameterValue(type=ParameterType.PARAMETER_STRING,
+                                                      string_value='odom'))
+    assert not read_only.successful
+    good = set_param('graph_type', ParameterValue(type=ParameterType.PARAMETER_STRING,
+                                                  string_value='prm'))
+    assert good.successful
+
+
+def test_polygon_map_is_planned_on(start_node, client):
+    start_node(parameters=PARAMETERS)
+    env = paper_example()
+    MapPublisher(client, 'polygon_map', PolygonMap).publish(polygon_map_msg(env, 'map'))
+    (x0, y0, x1, y1) = env.bounds
+    src = np.asarray(env.source.interpolate(0.5, normalized=True).coords[0])
+    dst = np.asarray(env.sink.interpolate(0.5, normalized=True).coords[0])
+    centre = np.array([(x0 + x1) / 2, (y0 + y1) / 2])
+    start = src + 0.3 * (centre - src) / np.linalg.norm(centre - src)
+    goal = dst + 0.3 * (centre - dst) / np.linalg.norm(centre - dst)
+    response = plan_when_map_arrives(client, plan_request(start=start, goal=goal, radius=1.3))
+    assert response.error_code == PlanRoute.Response.NONE, response.error_msg
+    assert 0 < response.distribution.game_value <= 1
+
+
+def test_dispatch_is_answered_during_a_long_solve(start_node, client):
+    start_node(parameters=PARAMETERS)
+    MapPublisher(client).publish(occupancy_grid_msg(corridor_map(scale=2)))
+    coarse = plan_when_map_arrives(client, plan_request())          # a plan to dispatch from
+    assert coarse.error_code == PlanRoute.Response.NONE, coarse.error_msg
+    # A finer graph makes the next solve take seconds; we dispatch while it runs.
+    fine = SetParameters.Request(parameters=[ParameterMsg(
+        name='graph_spacing', value=ParameterValue(type=ParameterType.PARAMETER_DOUBLE,
+                                                   double_value=0.2))])
+    assert client.call(SetParameters, f'{NODE}/set_parameters', fine).results[0].successful
+    client.wait_for_service(DispatchRoute, f'{NODE}/dispatch')
+    slow = client.client(PlanRoute, f'{NODE}/plan_route').call_async(plan_request())
+    started = time.monotonic()
+    latencies = []
+    while not slow.done() and time.monotonic() - started < 300:
+        t0 = time.monotonic()
+        response = client.call(DispatchRoute, f'{NODE}/dispatch', DispatchRoute.Request())
+        latencies.append(time.monotonic() - t0)
+        assert response.error_code == DispatchRoute.Response.NONE
+        client.executor.spin_once(timeout_sec=0.05)
+    solve_seconds = time.monotonic() - started
+    assert slow.done() and slow.result().error_code == PlanRoute.Response.NONE
+    assert solve_seconds > 2.0, f'the solve took only {solve_seconds:.2f} s: not a long solve'
+    assert len(latencies) >= 5
+    assert max(latencies) < 0.5, f'slowest dispatch {max(latencies):.3f} s during the solve'
