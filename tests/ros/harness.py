@@ -1,57 +1,24 @@
 """Run real nodes in their own processes and call them over DDS from the test process."""
 from __future__ import annotations
 
-import fcntl
 import os
-import random
 import signal
 import subprocess
 import sys
 import time
 from pathlib import Path
-from typing import IO
 
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
-LOCK_DIR = Path(os.environ.get('TMPDIR', '/tmp'))
-#: Fast DDS maps domain d to UDP ports 7400 + 250 d + ...; ids up to 232 are valid.
-DOMAIN_IDS = range(1, 230)
+from ambush_planner.ros.domain import DomainLease, local_ros_env
+
+__all__ = ['DomainLease', 'LATCHED', 'NodeProcess', 'RosClient']
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
-
-
-class DomainLease:
-    """An exclusive ROS_DOMAIN_ID, held by a file lock until released."""
-
-    def __init__(self) -> None:
-        for candidate in random.sample(list(DOMAIN_IDS), len(DOMAIN_IDS)):
-            handle = open(LOCK_DIR / f'ambush_planner_test_domain_{candidate}.lock', 'w')
-            try:
-                fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
-            except BlockingIOError:
-                handle.close()
-                continue
-            self.domain_id = candidate
-            self._handle: IO[str] | None = handle
-            return
-        raise RuntimeError('no free ROS_DOMAIN_ID for the test')
-
-    def release(self) -> None:
-        if self._handle is not None:
-            self._handle.close()
-            self._handle = None
-
-
-def ros_env(domain_id: int, **extra: str) -> dict[str, str]:
-    env = dict(os.environ)
-    env.update(ROS_DOMAIN_ID=str(domain_id), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
-               PYTHONUNBUFFERED='1', RCUTILS_COLORIZED_OUTPUT='0')
-    env.update(extra)
-    return env
 
 
 class NodeProcess:
@@ -67,7 +34,7 @@ class NodeProcess:
                 cmd += ['-p', f'{name}:={_param(value)}']
         self.log_path = log_path
         self._log = open(log_path, 'w')
-        self.process = subprocess.Popen(cmd, env=ros_env(domain_id, **(env or {})),
+        self.process = subprocess.Popen(cmd, env=local_ros_env(domain_id, **(env or {})),
                                         stdout=self._log, stderr=subprocess.STDOUT)
 
     @property
