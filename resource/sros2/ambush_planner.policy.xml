@@ -1,0 +1,109 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  SROS2 access-control policy for a CIT-vehicle stack with ambush_planner (sros2 policy
+  format 0.2.0). Only the vehicle's enclave may call ~/dispatch (and ~/get_plan, which also
+  returns a realization) and read ~/dispatched_path:
+  the realized route stays between the planner and the vehicle. The route distribution
+  (what RED may learn anyway) is readable by the operator console.
+
+  Turn it into signed permissions for each enclave:
+    ros2 security create_keystore keystore
+    for e in /cit/ambush_planner /cit/vehicle /cit/operator /cit/map_server; do
+      ros2 security create_enclave keystore $e
+      ros2 security create_permission keystore $e resource/sros2/ambush_planner.policy.xml
+    done
+  and run with ROS_SECURITY_ENABLE=true ROS_SECURITY_STRATEGY=Enforce
+  ROS_SECURITY_KEYSTORE=keystore and "ros2 run ... -\-ros-args -\-enclave /cit/<name>".
+-->
+<policy version="0.2.0">
+  <enclaves>
+    <!-- The planner: receives maps, serves plans, replies to dispatches. -->
+    <enclave path="/cit/ambush_planner">
+      <profiles>
+        <profile ns="/" node="ambush_planner">
+          <topics subscribe="ALLOW">
+            <topic>map</topic>
+            <topic>polygon_map</topic>
+            <topic>reward_map</topic>
+            <topic>parameter_events</topic>
+          </topics>
+          <topics publish="ALLOW">
+            <topic>~/route_distribution</topic>
+            <topic>~/dispatched_path</topic>
+            <topic>~/markers</topic>
+            <topic>rosout</topic>
+            <topic>parameter_events</topic>
+          </topics>
+          <services reply="ALLOW">
+            <service>~/plan_route</service>
+            <service>~/dispatch</service>
+            <service>~/get_plan</service>
+            <service>~/describe_parameters</service>
+            <service>~/get_parameter_types</service>
+            <service>~/get_parameters</service>
+            <service>~/list_parameters</service>
+            <service>~/set_parameters</service>
+            <service>~/set_parameters_atomically</service>
+          </services>
+        </profile>
+      </profiles>
+    </enclave>
+    <!-- The vehicle: the only one that may draw and read the realized route. -->
+    <enclave path="/cit/vehicle">
+      <profiles>
+        <profile ns="/" node="cit_vehicle">
+          <services request="ALLOW">
+            <service>ambush_planner/plan_route</service>
+            <service>ambush_planner/dispatch</service>
+            <service>ambush_planner/get_plan</service>
+          </services>
+          <topics subscribe="ALLOW">
+            <topic>ambush_planner/dispatched_path</topic>
+            <topic>ambush_planner/route_distribution</topic>
+          </topics>
+          <topics publish="ALLOW">
+            <topic>rosout</topic>
+          </topics>
+        </profile>
+      </profiles>
+    </enclave>
+    <!-- The operator console: may plan and watch the distribution, never the realization. -->
+    <enclave path="/cit/operator">
+      <profiles>
+        <profile ns="/" node="cit_operator">
+          <services request="ALLOW">
+            <service>ambush_planner/plan_route</service>
+            <service>ambush_planner/get_parameters</service>
+            <service>ambush_planner/set_parameters</service>
+          </services>
+          <services request="DENY">
+            <service>ambush_planner/dispatch</service>
+            <service>ambush_planner/get_plan</service>
+          </services>
+          <topics subscribe="ALLOW">
+            <topic>ambush_planner/route_distribution</topic>
+            <topic>ambush_planner/markers</topic>
+          </topics>
+          <topics subscribe="DENY">
+            <topic>ambush_planner/dispatched_path</topic>
+          </topics>
+          <topics publish="ALLOW">
+            <topic>rosout</topic>
+          </topics>
+        </profile>
+      </profiles>
+    </enclave>
+    <!-- The map server: publishes the maps. -->
+    <enclave path="/cit/map_server">
+      <profiles>
+        <profile ns="/" node="map_server">
+          <topics publish="ALLOW">
+            <topic>map</topic>
+            <topic>reward_map</topic>
+            <topic>rosout</topic>
+          </topics>
+        </profile>
+      </profiles>
+    </enclave>
+  </enclaves>
+</policy>
