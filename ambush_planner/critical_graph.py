@@ -96,6 +96,17 @@ def edge_segment(graph: nx.Graph, u: Hashable, v: Hashable) -> LineString:
     return LineString(segment.coords[::-1])
 
 
+def closed_gaps(graph: nx.Graph) -> tuple[shapely.Point, ...]:
+    """Midpoints of the touching gaps (critical-graph edges no longer than TOUCH_TOLERANCE).
+
+    Such a gap is closed to BLUE; a path through it would pass within ``TOUCH_TOLERANCE / 2``
+    of its midpoint. (Where a hole touches a chain at several points, one gap per pair of
+    nodes suffices: passing over the hole needs all of them.)
+    """
+    return tuple(data['segment'].interpolate(0.5, normalized=True)
+                 for *_, data in graph.edges(data=True) if data['length'] <= TOUCH_TOLERANCE)
+
+
 @dataclass(frozen=True)
 class AmbushCut:
     """An ambush-minimal Top -> Bottom cut ``gamma*_R`` and its ambush cardinality.

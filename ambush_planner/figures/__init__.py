@@ -1,0 +1,1 @@
+"""Figures of the games (matplotlib, Agg backend; no pyplot state)."""
