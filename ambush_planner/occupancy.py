@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 from scipy import ndimage
 
+from .checks import finite_float
 from .errors import InvalidMapError
 
 #: Cells at or above this value count as occupied unless told otherwise (0..100).
@@ -57,13 +58,14 @@ class OccupancyGrid:
         data = np.ascontiguousarray(data, dtype=np.int8)
         data.setflags(write=False)
         object.__setattr__(self, 'data', data)
-        res = _finite(self.resolution, 'resolution')
+        res = finite_float(self.resolution, 'resolution', InvalidMapError)
         if res <= 0:
             raise InvalidMapError(f'resolution must be > 0 m/cell, got {self.resolution!r}')
         object.__setattr__(self, 'resolution', res)
         if len(self.origin) != 3:
             raise InvalidMapError(f'origin must be (x, y, yaw), got {self.origin!r}')
-        origin = tuple(_finite(v, f'origin[{i}]') for i, v in enumerate(self.origin))
+        origin = tuple(finite_float(v, f'origin[{i}]', InvalidMapError)
+                       for i, v in enumerate(self.origin))
         if abs(math.remainder(origin[2], 2 * math.pi)) > 1e-9:
             raise InvalidMapError(f'rotated maps are not supported (origin yaw = {origin[2]} rad); '
                                   'republish the map with yaw 0')
@@ -110,8 +112,8 @@ class OccupancyGrid:
         mode = str(meta.get('mode', 'trinary')).lower()
         if mode not in MAP_MODES:
             raise InvalidMapError(f'{path}: mode must be one of {MAP_MODES}, got {mode!r}')
-        occ = _finite(meta.get('occupied_thresh', 0.65), 'occupied_thresh')
-        free = _finite(meta.get('free_thresh', 0.25), 'free_thresh')
+        occ = finite_float(meta.get('occupied_thresh', 0.65), 'occupied_thresh', InvalidMapError)
+        free = finite_float(meta.get('free_thresh', 0.25), 'free_thresh', InvalidMapError)
         if not 0 <= free < occ <= 1:
             raise InvalidMapError(f'{path}: need 0 <= free_thresh < occupied_thresh <= 1, got '
                                   f'{free} and {occ}')
@@ -182,7 +184,7 @@ class OccupancyGrid:
         A cell is blocked when it is occupied or its centre lies within ``vehicle_radius`` of an
         occupied cell (cell-centre distance minus half a cell, as nav2's inflation measures it).
         """
-        radius = _finite(vehicle_radius, 'vehicle_radius')
+        radius = finite_float(vehicle_radius, 'vehicle_radius', InvalidMapError)
         if radius < 0:
             raise InvalidMapError(f'vehicle_radius must be >= 0 m, got {vehicle_radius!r}')
         occupied = self.occupied_mask(occupied_threshold, unknown_is_occupied)
@@ -233,12 +235,3 @@ def image_to_occupancy(image: Path, *, negate: bool, mode: str, occupied_thresh:
                 out[rgba[..., 3] < 255] = -1
     return np.flipud(out)
 
-
-def _finite(value: object, name: str) -> float:
-    try:
-        number = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        raise InvalidMapError(f'{name} must be a number, got {value!r}') from None
-    if not math.isfinite(number):
-        raise InvalidMapError(f'{name} must be finite, got {value!r}')
-    return number

@@ -1,0 +1,162 @@
+"""``ambush-planner sample MAP --radius R``: the sampled continuous game (Section IV) on a map.
+
+MAP is a polygon environment (JSON) or a map_server occupancy grid (YAML + image).
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+from pathlib import Path
+
+from ..errors import InvalidSettingsError
+from ..occupancy import OccupancyGrid
+from ..polygon import PolygonEnvironment
+from ..sampled import SampledGameSettings, SampledPlan, make_world, plan
+from ..sampled.settings import CAPTURE_RULES, SITE_SAMPLINGS
+from .output import print_json
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        'sample', help='solve the sampled continuous ambush game on a polygon or occupancy map',
+        description='Sample a graph over the map (8-grid, PRM* or RRG), put ambush sites with '
+                    'reach R all over it (obstacles included), solve the LP and report BLUE\'s '
+                    'routes, RED\'s sites and a guarantee that holds against ambushes anywhere. '
+                    'MAP: a polygon environment (.json) or a map_server map (.yaml).')
+    p.add_argument('map', metavar='MAP')
+    p.add_argument('--radius', '-R', type=float, required=True, metavar='R',
+                   help='ambush radius R (m): BLUE is caught within this distance of an ambush')
+    p.add_argument('--graph', default='grid', choices=['grid', 'prm', 'rrg'],
+                   help='graph builder (default grid)')
+    p.add_argument('--nodes', type=int, metavar='N',
+                   help='PRM*/RRG: samples; grid: about N vertices (spacing sqrt(free area / N))')
+    p.add_argument('--spacing', type=float, metavar='H', help='grid step (m; default R/3)')
+    p.add_argument('--ambush-spacing', type=float, metavar='H',
+                   help='ambush-site lattice step (m; default R/3)')
+    p.add_argument('--ambush-sampling', default='lattice', choices=SITE_SAMPLINGS)
+    p.add_argument('--capture', default='segment', choices=CAPTURE_RULES,
+                   help='segment: an edge passing within R is caught (default); nodes: the '
+                        "paper's rule, only vertices within R count")
+    p.add_argument('--robust', action='store_true',
+                   help='grow reach zones by the site spacing / sqrt(2), so that the value '
+                        'bounds an ambush anywhere (k = 1)')
+    p.add_argument('--ambushes', type=int, default=1, metavar='K', help='number of ambushes')
+    p.add_argument('--start', metavar='X,Y', help='start position (m); default the source segment')
+    p.add_argument('--goal', metavar='X,Y', help='goal position (m); default the sink segment')
+    p.add_argument('--safe-radius', type=float, metavar='M',
+                   help='no ambush reward within M of start and goal (default 2R; 0 at segments)')
+    p.add_argument('--vehicle-radius', type=float, default=0.0, metavar='M',
+                   help='inflate obstacles by M (default 0)')
+    p.add_argument('--occupied-threshold', type=int, default=65, metavar='T',
+                   help='grid cells >= T (0..100) are obstacles (default 65)')
+    p.add_argument('--unknown-free', action='store_true', help='treat unknown grid cells as free')
+    p.add_argument('--rewards', metavar='REWARDS.yaml',
+                   help='reward layer (map_server YAML, 0..100 scaled to alpha 0..1)')
+    p.add_argument('--seed', type=int, help='seed of the sampling (default OS entropy)')
+    p.add_argument('--time-limit', type=float, metavar='S', help='LP time limit (s)')
+    p.add_argument('--json', action='store_true', help='print one JSON object')
+    p.add_argument('--plot', metavar='OUT.png', help='write a figure like the paper\'s Fig. 8')
+    p.set_defaults(run=run)
+
+
+def read_map(path: str | Path) -> PolygonEnvironment | OccupancyGrid:
+    """A polygon environment (.json) or an occupancy grid (.yaml / .yml)."""
+    if Path(path).suffix.lower() in ('.yaml', '.yml'):
+        return OccupancyGrid.from_yaml(path)
+    return PolygonEnvironment.from_json(path)
+
+
+def parse_point(text: str | None, name: str) -> tuple[float, float] | None:
+    if text is None:
+        return None
+    try:
+        x, y = (float(v) for v in text.split(','))
+    except ValueError:
+        raise InvalidSettingsError(f'--{name} must be X,Y in metres, got {text!r}') from None
+    if not (math.isfinite(x) and math.isfinite(y)):
+        raise InvalidSettingsError(f'--{name} must be finite, got {text!r}')
+    return x, y
+
+
+def settings_from(args: argparse.Namespace, world: PolygonEnvironment | OccupancyGrid
+                  ) -> SampledGameSettings:
+    settings = SampledGameSettings(
+        ambush_radius=args.radius, num_ambushes=args.ambushes, graph_type=args.graph,
+        graph_spacing=args.spacing, ambush_spacing=args.ambush_spacing,
+        ambush_sampling=args.ambush_sampling, capture=args.capture, safe_radius=args.safe_radius,
+        vehicle_radius=args.vehicle_radius, occupied_threshold=args.occupied_threshold,
+        unknown_is_occupied=not args.unknown_free, robust=args.robust, seed=args.seed)
+    if args.nodes is None:
+        return settings
+    if args.nodes < 2:
+        raise InvalidSettingsError(f'--nodes must be >= 2, got {args.nodes}')
+    if args.graph != 'grid':
+        return dataclasses.replace(settings, num_samples=args.nodes)
+    if args.spacing is not None:
+        raise InvalidSettingsError('give --nodes or --spacing for a grid, not both')
+    area = make_world(world, settings).space.area
+    return dataclasses.replace(settings, graph_spacing=math.sqrt(area / args.nodes))
+
+
+def summary(result: SampledPlan) -> dict:
+    """The JSON document of a solved sampled game (see the README)."""
+    s = result.settings
+    return {
+        'value': result.value,
+        'guaranteed_value': result.guaranteed_value,
+        'guarantee_attained': result.guarantee.attained,
+        'num_vertices': result.num_vertices,
+        'num_edges': result.num_edges,
+        'num_ambush_sites': result.num_ambush_sites,
+        'build_seconds': result.build_seconds,
+        'solve_seconds': result.solve_seconds,
+        'frame_id': result.frame_id,
+        'settings': {'ambush_radius': s.ambush_radius, 'num_ambushes': s.num_ambushes,
+                     'graph_type': s.graph_type, 'graph_spacing': s.graph_spacing_m,
+                     'num_samples': s.num_samples, 'ambush_spacing': s.ambush_spacing_m,
+                     'capture': s.capture, 'robust': s.robust, 'seed': s.seed},
+        'routes': [{'probability': p, 'points': pts} for p, pts in result.routes],
+        'red': [{'x': r.x, 'y': r.y, 'probability': r.probability, 'reward': r.reward}
+                for r in result.red],
+        'certificate': {'upper': result.certificate.upper, 'lower': result.certificate.lower,
+                        'gap': result.certificate.gap},
+    }
+
+
+def run(args: argparse.Namespace) -> int:
+    world = read_map(args.map)
+    rewards = OccupancyGrid.from_yaml(args.rewards) if args.rewards else None
+    settings = settings_from(args, world)
+    result = plan(world, settings, start=parse_point(args.start, 'start'),
+                  goal=parse_point(args.goal, 'goal'), rewards=rewards,
+                  time_limit=args.time_limit)
+    if args.plot:
+        from ..figures.sampled import save_plans
+        save_plans([result], world, args.plot, columns=1, width=7.0)
+    if args.json:
+        print_json(summary(result))
+        return 0
+    s = result.settings
+    print(f'{s.graph_type} graph: {result.num_vertices} vertices, {result.num_edges} edges; '
+          f'{result.num_ambush_sites} ambush sites (R = {s.ambush_radius:g} m, '
+          f'{s.capture} rule{", robust" if s.robust else ""}, k = {s.num_ambushes})')
+    print(f'game value: {result.value:.6g}   guaranteed against ambushes anywhere: '
+          f'{result.guaranteed_value:.6g} (attained {result.guarantee.attained:.6g})')
+    print(f'certificate: upper {result.certificate.upper:.9g}, lower '
+          f'{result.certificate.lower:.9g}, gap {result.certificate.gap:.2e}')
+    print(f'time: build {result.build_seconds:.2f} s, solve {result.solve_seconds:.2f} s')
+    print(f'BLUE routes ({len(result.routes)}):')
+    for p, pts in result.routes[:10]:
+        print(f'  {p:.6f}  {len(pts)} points, ({pts[0, 0]:.2f}, {pts[0, 1]:.2f}) -> '
+              f'({pts[-1, 0]:.2f}, {pts[-1, 1]:.2f})')
+    if len(result.routes) > 10:
+        print(f'  ... {len(result.routes) - 10} more')
+    print(f'RED ambush sites ({len(result.red)}):')
+    for r in result.red[:10]:
+        print(f'  ({r.x:8.3f}, {r.y:8.3f})  {r.probability:.6f}')
+    if len(result.red) > 10:
+        print(f'  ... {len(result.red) - 10} more')
+    if args.plot:
+        print(f'figure: {args.plot}')
+    return 0

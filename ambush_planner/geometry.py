@@ -1,0 +1,101 @@
+"""Vectorised plane geometry shared by the sampled game: lattices, segment-point distances.
+
+Points are ``(n, 2)`` float arrays in metres (map frame); segments are pairs of such arrays
+``a[i] -> b[i]``.
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+Bounds = tuple[float, float, float, float]          # (min_x, min_y, max_x, max_y), metres
+
+
+def lattice(bounds: Bounds, spacing: float) -> np.ndarray:
+    """Square lattice of step ``spacing`` covering ``bounds``, centred in it (``(n, 2)``).
+
+    Every point of ``bounds`` lies within ``spacing / sqrt(2)`` of a lattice point.
+    """
+    x0, y0, x1, y1 = bounds
+    axes = []
+    for low, high in ((x0, x1), (y0, y1)):
+        count = max(int(np.ceil((high - low) / spacing - 1e-9)), 1)
+        start = 0.5 * (low + high) - 0.5 * (count - 1) * spacing
+        axes.append(start + spacing * np.arange(count))
+    xs, ys = np.meshgrid(axes[0], axes[1])
+    return np.column_stack([xs.ravel(), ys.ravel()])
+
+
+def lattice_shape(bounds: Bounds, spacing: float) -> tuple[int, int]:
+    """(rows, columns) of :func:`lattice` without building it (to bound sizes beforehand)."""
+    x0, y0, x1, y1 = bounds
+    return (max(int(np.ceil((y1 - y0) / spacing - 1e-9)), 1),
+            max(int(np.ceil((x1 - x0) / spacing - 1e-9)), 1))
+
+
+def point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance from each point ``p[i]`` to segment ``a[i] b[i]`` (broadcasting; zero-length ok)."""
+    ab = b - a
+    ap = p - a
+    denom = np.einsum('...i,...i->...', ab, ab)
+    t = np.divide(np.einsum('...i,...i->...', ap, ab), denom,
+                  out=np.zeros(np.broadcast_shapes(denom.shape, ap.shape[:-1])), where=denom > 0)
+    t = np.clip(t, 0.0, 1.0)
+    closest = a + t[..., None] * ab
+    return np.linalg.norm(p - closest, axis=-1)
+
+
+def split_segments(a: np.ndarray, b: np.ndarray, max_length: float
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Cut every segment into equal pieces no longer than ``max_length``.
+
+    Returns the pieces' starts, ends and the index of the segment each comes from.
+    """
+    length = np.linalg.norm(b - a, axis=1)
+    pieces = np.maximum(np.ceil(length / max_length - 1e-12), 1).astype(np.int64)
+    parent = np.repeat(np.arange(a.shape[0]), pieces)
+    first = np.cumsum(pieces) - pieces
+    k = np.arange(parent.size) - first[parent]
+    n = pieces[parent][:, None]
+    ab = (b - a)[parent]
+    return a[parent] + ab * (k[:, None] / n), a[parent] + ab * ((k[:, None] + 1) / n), parent
+
+
+def segments_near_points(a: np.ndarray, b: np.ndarray, points: np.ndarray, radius: float,
+                         tree: cKDTree | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """All pairs ``(segment i, point j)`` with ``distance(points[j], a[i] b[i]) <= radius``.
+
+    Without repeats, in no particular order. Long segments are split into pieces of length
+    ``<= radius`` first, so a KD-tree ball of radius ``1.5 * radius`` around each piece's
+    midpoint holds every candidate.
+    """
+    empty = np.zeros(0, dtype=np.int64)
+    if a.shape[0] == 0 or points.shape[0] == 0:
+        return empty, empty.copy()
+    tree = cKDTree(points) if tree is None else tree
+    pa, pb, parent = split_segments(a, b, radius)
+    mid = 0.5 * (pa + pb)
+    half = 0.5 * float(np.linalg.norm(pb - pa, axis=1).max())
+    candidates = cKDTree(mid).sparse_distance_matrix(tree, radius + half + 1e-12,
+                                                     output_type='ndarray')
+    i, j = candidates['i'].astype(np.int64), candidates['j'].astype(np.int64)
+    keep = point_segment_distance(points[j], pa[i], pb[i]) <= radius
+    seg, pt = parent[i[keep]], j[keep]
+    # Only segments cut into several pieces can meet a point twice.
+    split = (np.bincount(parent, minlength=a.shape[0]) > 1)[seg]
+    if not split.any():
+        return seg, pt
+    key = np.unique(seg[split] * np.int64(points.shape[0]) + pt[split])
+    return (np.concatenate([seg[~split], key // points.shape[0]]),
+            np.concatenate([pt[~split], key % points.shape[0]]))
+
+
+def points_within(points: np.ndarray, centres: np.ndarray, radius: float,
+                  tree: cKDTree | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """All pairs ``(point i, centre j)`` with ``|points[i] - centres[j]| <= radius``."""
+    empty = np.zeros(0, dtype=np.int64)
+    if points.shape[0] == 0 or centres.shape[0] == 0:
+        return empty, empty.copy()
+    tree = cKDTree(centres) if tree is None else tree
+    pairs = cKDTree(points).sparse_distance_matrix(tree, radius, output_type='ndarray')
+    return pairs['i'].astype(np.int64), pairs['j'].astype(np.int64)

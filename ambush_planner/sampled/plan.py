@@ -1,0 +1,218 @@
+"""``plan``: the sampled continuous ambush game (Section IV) on a map, end to end.
+
+Map -> free space -> graph (grid / PRM* / RRG) -> terminals -> ambush sites and rewards ->
+capture matrix (6) -> :class:`~ambush_planner.game.AmbushGame` -> the shared solvers ->
+routes as polylines in map metres -> the continuous guarantee. Pure: no ROS.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+from shapely.geometry import Point
+from shapely.ops import nearest_points
+
+from ..builders import RoadGraph, build_graph
+from ..errors import InvalidMapError, InvalidSettingsError
+from ..game import AmbushGame
+from ..occupancy import OccupancyGrid
+from ..result import Certificate, GameResult
+from ..solve import solve
+from .capture import capture_matrix
+from .guarantee import Guarantee, continuous_guarantee
+from .settings import SampledGameSettings
+from .sites import RewardField, ambush_sites
+from .terminals import GameGraph, attach_terminals
+from .world import Map, World, make_world
+
+#: Sites whose RED probability is at most this are left out of :attr:`SampledPlan.red`.
+RED_TOLERANCE = 1e-9
+
+
+class PlannedRoute(NamedTuple):
+    """One route of BLUE's distribution: its probability and its polyline (``(N, 2)``, metres,
+    map frame, start -> goal)."""
+
+    probability: float
+    points: np.ndarray
+
+
+class AmbushSite(NamedTuple):
+    """A site RED uses: position (m, map frame), probability of an ambush there, reward alpha."""
+
+    x: float
+    y: float
+    probability: float
+    reward: float
+
+
+@dataclass(frozen=True, eq=False)
+class SampledPlan:
+    """The solved sampled game.
+
+    ``value``: the LP optimum (RED's expected reward on the sampled sites). ``guaranteed_value``:
+    an upper bound on what RED gets against BLUE's routes with ambushes anywhere on the map
+    (see :mod:`~ambush_planner.sampled.guarantee`). ``routes``: BLUE's distribution, most
+    probable first, probabilities summing to 1 (the order of ``result.routes``). ``red``: RED's
+    sites with positive probability, most probable first. ``graph``: the road graph, start and
+    goal included; ``game_graph`` the LP's directed graph; ``game`` the LP data.
+    """
+
+    settings: SampledGameSettings
+    result: GameResult
+    game: AmbushGame
+    game_graph: GameGraph
+    routes: list[PlannedRoute]
+    red: list[AmbushSite]
+    guarantee: Guarantee
+    frame_id: str
+    build_seconds: float
+    guarantee_seconds: float
+
+    @property
+    def graph(self) -> RoadGraph:
+        return self.game_graph.graph
+
+    @property
+    def value(self) -> float:
+        return self.result.value
+
+    @property
+    def guaranteed_value(self) -> float:
+        return self.guarantee.value
+
+    @property
+    def certificate(self) -> Certificate:
+        return self.result.certificate
+
+    @property
+    def num_vertices(self) -> int:
+        return self.graph.num_vertices
+
+    @property
+    def num_edges(self) -> int:
+        return self.graph.num_edges
+
+    @property
+    def num_ambush_sites(self) -> int:
+        return self.game.num_sites
+
+    @property
+    def solve_seconds(self) -> float:
+        return self.result.solve_seconds
+
+    def sample(self, rng: np.random.Generator | None = None) -> PlannedRoute:
+        """One route drawn with its probability (``rng=None``: OS entropy, for deployment)."""
+        return self.routes[self.result.routes.sample_index(rng)]
+
+
+@dataclass(frozen=True, eq=False)
+class SampledGame:
+    """A built, unsolved sampled game: the LP data ``game``, its directed graph, the world
+    and the reward field (for the guarantee), and how long building took (s)."""
+
+    settings: SampledGameSettings
+    world: World
+    game_graph: GameGraph
+    game: AmbushGame
+    rewards: RewardField
+    build_seconds: float
+
+
+def build(world: Map, settings: SampledGameSettings, *,
+          start: tuple[float, float] | None = None, goal: tuple[float, float] | None = None,
+          rewards: OccupancyGrid | None = None) -> SampledGame:
+    """Everything of :func:`plan` up to the LP: graph, terminals, sites, capture matrix."""
+    started = time.perf_counter()
+    if not isinstance(settings, SampledGameSettings):
+        raise InvalidSettingsError('settings must be a SampledGameSettings')
+    if rewards is not None and not isinstance(rewards, OccupancyGrid):
+        raise InvalidMapError('the reward layer must be an OccupancyGrid')
+    w = make_world(world, settings)
+    if w.space.area <= 0:
+        raise InvalidMapError('the map has no free space (after inflating obstacles by the '
+                              f'vehicle radius {settings.vehicle_radius:g} m)')
+    if w.source is None and (start is None or goal is None):
+        raise InvalidSettingsError('an occupancy grid has no source or sink segment: give both '
+                                   'start and goal')
+    start_xy, goal_xy = w.locate(start, 'start'), w.locate(goal, 'goal')
+    rng = np.random.default_rng(settings.seed)
+    graph = build_graph(w.space, settings.graph_spec(), rng, root=_root(w, start_xy))
+    gg = attach_terminals(w, graph, start_xy, goal_xy)
+    field = _reward_field(w, settings, rewards, start_xy, goal_xy)
+    margin = settings.site_margin_m
+    sites = ambush_sites(w.region, settings.ambush_spacing_m, settings.ambush_sampling, rng,
+                         margin)
+    alpha = field.upper(sites, margin) if margin > 0 else field.at(sites)
+    capture = capture_matrix(gg, sites, alpha, settings.ambush_radius + margin, settings.capture)
+    # Sites that can catch nothing stay out of the LP; keep at least k (zero rows) for RED.
+    used = (alpha > 0) & (capture.getnnz(axis=1) > 0)
+    spare = np.flatnonzero(~used)[:max(settings.num_ambushes - int(used.sum()), 0)]
+    used[spare] = True
+    game = AmbushGame(num_vertices=gg.num_vertices, tails=gg.tails, heads=gg.heads,
+                      source=gg.source, sink=gg.sink, capture=capture[used],
+                      num_ambushes=settings.num_ambushes, vertex_xy=gg.vertex_xy(),
+                      site_xy=sites[used])
+    return SampledGame(settings=settings, world=w, game_graph=gg, game=game, rewards=field,
+                       build_seconds=time.perf_counter() - started)
+
+
+def plan(world: Map, settings: SampledGameSettings, *,
+         start: tuple[float, float] | None = None, goal: tuple[float, float] | None = None,
+         rewards: OccupancyGrid | None = None, method: str = 'auto',
+         time_limit: float | None = None) -> SampledPlan:
+    """Solve the sampled ambush game on ``world`` (a polygon environment or occupancy grid).
+
+    ``start``/``goal`` are map-frame positions (m); for a polygon environment ``None`` means
+    its source/sink segment. ``rewards`` is an optional reward layer (0..100 -> alpha 0..1).
+    ``method`` and ``time_limit`` (s) go to :func:`~ambush_planner.solve.solve`.
+
+    Raises StartOutsideMapError, GoalOutsideMapError, StartOccupiedError, GoalOccupiedError,
+    NoPathError (start and goal not connected), InvalidMapError, InvalidSettingsError and
+    SolverTimeout.
+    """
+    built = build(world, settings, start=start, goal=goal, rewards=rewards)
+    return finish_plan(built, solve(built.game, method, time_limit=time_limit))
+
+
+def finish_plan(built: SampledGame, result: GameResult) -> SampledPlan:
+    """A :class:`SampledPlan` from a built game and its solution: polylines, RED's sites and
+    the continuous guarantee."""
+    game, gg, settings = built.game, built.game_graph, built.settings
+    routes = [PlannedRoute(float(r.probability), gg.route_points(r.arcs)) for r in result.routes]
+    order = np.argsort(-result.red, kind='stable')
+    red = [AmbushSite(float(game.site_xy[j, 0]), float(game.site_xy[j, 1]), float(result.red[j]),
+                      float(game.site_rewards[j])) for j in order if result.red[j] > RED_TOLERANCE]
+    started = time.perf_counter()
+    guarantee = continuous_guarantee(routes, built.rewards, built.world.region,
+                                     settings.ambush_radius, settings.guarantee_spacing_m,
+                                     settings.num_ambushes)
+    return SampledPlan(settings=settings, result=result, game=game, game_graph=gg, routes=routes,
+                       red=red, guarantee=guarantee, frame_id=built.world.frame_id,
+                       build_seconds=built.build_seconds,
+                       guarantee_seconds=time.perf_counter() - started)
+
+
+def _root(world: World, start: np.ndarray | None) -> np.ndarray | None:
+    """Where RRG grows from: the start, else the free point nearest the source's middle."""
+    if start is not None or world.source is None:
+        return start
+    middle = world.source.interpolate(0.5, normalized=True)
+    inner = world.space.region.buffer(-1e-6 * max(world.source.length, 1e-9))  # type: ignore[attr-defined]
+    target = inner if not inner.is_empty else world.space.region  # type: ignore[attr-defined]
+    point = nearest_points(target, middle)[0]
+    return np.array([point.x, point.y])
+
+
+def _reward_field(world: World, settings: SampledGameSettings, layer: OccupancyGrid | None,
+                  start: np.ndarray | None, goal: np.ndarray | None) -> RewardField:
+    """Rewards with the safe zones: around the start/goal poses, or the source/sink segments."""
+    safe = []
+    for pose, segment in ((start, world.source), (goal, world.sink)):
+        if pose is not None:
+            safe.append((Point(pose), settings.safe_radius_m(at_pose=True)))
+        elif segment is not None:
+            safe.append((segment, settings.safe_radius_m(at_pose=False)))
+    return RewardField(layer=layer, safe=tuple(safe), region=world.region)

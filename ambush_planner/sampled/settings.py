@@ -1,0 +1,152 @@
+"""The settings of a sampled continuous ambush game (Section IV), validated on construction.
+
+Lengths are metres in the map frame. ``None`` means "derived from the ambush radius R" (see
+each field); the ``*_m`` properties give the resolved values.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..builders import GRAPH_TYPES, GraphSpec
+from ..checks import finite_float
+from ..errors import InvalidSettingsError
+from ..occupancy import DEFAULT_OCCUPIED_THRESHOLD
+
+CAPTURE_RULES = ('segment', 'nodes')
+SITE_SAMPLINGS = ('lattice', 'random')
+
+
+@dataclass(frozen=True)
+class SampledGameSettings:
+    """What :func:`~ambush_planner.sampled.plan` needs besides the map and the terminals.
+
+    - ``ambush_radius``: RED's reach R (m): BLUE is caught when it passes within R of an ambush.
+    - ``num_ambushes``: k, the number of ambushes RED sets (at distinct sites).
+    - ``graph_type``: ``'grid'`` (8-connected lattice), ``'prm'`` (PRM*, Algorithm 1) or
+      ``'rrg'`` (RRG, Algorithm 2).
+    - ``graph_spacing``: grid step (m); default R / 3.
+    - ``num_samples``: PRM*/RRG samples (RRG: iterations; vertices are the accepted ones + 1).
+    - ``rrg_step``: RRG's Steer step eta (m); default R.
+    - ``ambush_spacing``: ambush-site lattice step (m), or for random sites the mean spacing
+      (one site per ``ambush_spacing**2`` of map); default R / 3.
+    - ``ambush_sampling``: ``'lattice'`` or ``'random'`` (uniform) sites over the whole map,
+      obstacles included (RED may hide where BLUE cannot drive).
+    - ``capture``: ``'segment'`` (default: an arc enters site k's zone when its segment comes
+      within R of the site while its tail is outside; faithful to the continuous game) or
+      ``'nodes'`` (the paper's rule: the arc's head is within R, its tail is not).
+    - ``safe_radius``: no reward within this distance (m) of the start and the goal (or of
+      the source/sink segments); default 2R for start/goal poses (RED just outside a zone
+      narrower than R would catch every departure), 0 for segments.
+    - ``vehicle_radius``: obstacles are inflated by this much (m).
+    - ``occupied_threshold`` / ``unknown_is_occupied``: occupancy-grid cells with value >=
+      the threshold (0..100), and unknown ones if asked, are obstacles.
+    - ``robust``: plan against a game whose value bounds what an ambush *anywhere* gets (for
+      k = 1): every reach zone grows by the site lattice's covering radius
+      ``ambush_spacing / sqrt(2)``, sites cover the map's margin too, and a site's reward is
+      the largest within that radius. Slightly pessimistic; needs lattice sites.
+    - ``guarantee_spacing``: the smallest cell side delta (m) down to which the continuous
+      guarantee is refined (see :mod:`~ambush_planner.sampled.guarantee`); default R / 32.
+    - ``seed``: seeds PRM*/RRG and random sites (``None``: fresh OS entropy).
+    """
+
+    ambush_radius: float
+    num_ambushes: int = 1
+    graph_type: str = 'grid'
+    graph_spacing: float | None = None
+    num_samples: int = 1000
+    rrg_step: float | None = None
+    ambush_spacing: float | None = None
+    ambush_sampling: str = 'lattice'
+    capture: str = 'segment'
+    safe_radius: float | None = None
+    vehicle_radius: float = 0.0
+    occupied_threshold: int = DEFAULT_OCCUPIED_THRESHOLD
+    unknown_is_occupied: bool = True
+    robust: bool = False
+    guarantee_spacing: float | None = None
+    seed: int | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, 'ambush_radius', _length(self.ambush_radius, 'ambush_radius'))
+        if self.ambush_radius <= 0:
+            raise InvalidSettingsError(f'ambush_radius must be > 0 m, got {self.ambush_radius!r}')
+        _integer(self.num_ambushes, 'num_ambushes', 1)
+        _choice(self.graph_type, 'graph_type', GRAPH_TYPES)
+        _choice(self.ambush_sampling, 'ambush_sampling', SITE_SAMPLINGS)
+        _choice(self.capture, 'capture', CAPTURE_RULES)
+        _integer(self.num_samples, 'num_samples', 2)
+        _integer(self.occupied_threshold, 'occupied_threshold', 1, 100)
+        for name in ('graph_spacing', 'rrg_step', 'ambush_spacing', 'guarantee_spacing'):
+            value = getattr(self, name)
+            if value is not None:
+                value = _length(value, name)
+                if value <= 0:
+                    raise InvalidSettingsError(f'{name} must be > 0 m, got {value!r}')
+                object.__setattr__(self, name, value)
+        for name in ('safe_radius', 'vehicle_radius'):
+            value = getattr(self, name)
+            if value is not None:
+                value = _length(value, name)
+                if value < 0:
+                    raise InvalidSettingsError(f'{name} must be >= 0 m, got {value!r}')
+                object.__setattr__(self, name, value)
+        for name in ('unknown_is_occupied', 'robust'):
+            if not isinstance(getattr(self, name), bool):
+                raise InvalidSettingsError(f'{name} must be a bool, got {getattr(self, name)!r}')
+        if self.robust and self.ambush_sampling != 'lattice':
+            raise InvalidSettingsError('robust planning needs ambush_sampling = lattice (random '
+                                       'sites do not cover the map within a known radius)')
+        if self.seed is not None:
+            _integer(self.seed, 'seed', 0)
+
+    @property
+    def graph_spacing_m(self) -> float:
+        return self.graph_spacing if self.graph_spacing is not None else self.ambush_radius / 3
+
+    @property
+    def ambush_spacing_m(self) -> float:
+        return self.ambush_spacing if self.ambush_spacing is not None else self.ambush_radius / 3
+
+    @property
+    def rrg_step_m(self) -> float:
+        return self.rrg_step if self.rrg_step is not None else self.ambush_radius
+
+    @property
+    def guarantee_spacing_m(self) -> float:
+        return self.guarantee_spacing if self.guarantee_spacing is not None \
+            else self.ambush_radius / 32
+
+    @property
+    def site_margin_m(self) -> float:
+        """How much robust planning grows the reach zones (m): the lattice's covering radius."""
+        return self.ambush_spacing_m / math.sqrt(2) if self.robust else 0.0
+
+    def safe_radius_m(self, at_pose: bool) -> float:
+        """The safe radius around a start/goal pose (``at_pose``) or a source/sink segment."""
+        if self.safe_radius is not None:
+            return self.safe_radius
+        return 2.0 * self.ambush_radius if at_pose else 0.0
+
+    def graph_spec(self) -> GraphSpec:
+        """What the graph builders need of these settings."""
+        return GraphSpec(kind=self.graph_type, spacing=self.graph_spacing_m,
+                         num_samples=self.num_samples, step=self.rrg_step_m)
+
+
+def _length(value: object, name: str) -> float:
+    return finite_float(value, f'{name} (m)', InvalidSettingsError)
+
+
+def _integer(value: object, name: str, low: int, high: int | None = None) -> None:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low \
+            or (high is not None and value > high):
+        bound = f'in {low}..{high}' if high is not None else f'>= {low}'
+        raise InvalidSettingsError(f'{name} must be an integer {bound}, got {value!r}')
+
+
+def _choice(value: object, name: str, choices: tuple[str, ...]) -> None:
+    if value not in choices:
+        raise InvalidSettingsError(f'{name} must be one of {", ".join(choices)}; got {value!r}')

@@ -1,0 +1,220 @@
+"""The convergence study of Section IV.B (the paper's Figs. 9 and 10), as data.
+
+Part ``example``: the sampled value on :func:`~ambush_planner.environments.paper_example`
+versus the graph size, for the 8-grid (one run per spacing) and RRG (several seeds per size).
+Part ``random``: ``value * l_R`` (the ratio to the continuous value ``1/l_R``) on random
+polygonal environments, for both builders at every density. Every run is one CSV row; the
+study can resume from a partial CSV. Densities: grid spacings as fractions of R, RRG sample
+counts. A graph too sparse to join source and sink gives a row with NaN values (undefined, as
+in the paper's smallest grids). Pure: progress goes to a callback.
+"""
+from __future__ import annotations
+
+import csv
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..critical_graph import ambush_cut
+from ..environments import paper_example, random_environment
+from ..errors import NoPathError
+from ..polygon import PolygonEnvironment
+from .plan import plan
+from .settings import SampledGameSettings
+
+#: A run is "within 5 %" when ``|value * l_R - 1| <= WITHIN``; "not 2 % below" when ``>= 1 - BELOW``.
+WITHIN = 0.05
+BELOW = 0.02
+FIELDS = ('part', 'environment', 'builder', 'density', 'seed', 'radius', 'num_vertices', 'num_edges',
+          'num_sites', 'l_R', 'value', 'ratio', 'guaranteed_value', 'guaranteed_ratio',
+          'attained_value', 'build_seconds', 'solve_seconds')
+
+
+@dataclass(frozen=True)
+class StudyConfig:
+    """Sizes of the study. Grid densities are spacings ``R / f`` for ``f`` in ``grid_divisors``;
+    RRG densities are sample counts. ``radius``: R on the example (the paper's 1.3 m) and
+    ``random_radius`` on the random 10 x 6 m environments; ambush sites every
+    ``R / ambush_divisor``. ``robust``: plan robustly (see
+    :class:`~ambush_planner.sampled.SampledGameSettings`)."""
+
+    radius: float = 1.3
+    random_radius: float = 0.8
+    example_grid_divisors: tuple[float, ...] = (0.5, 0.75, 1, 1.5, 2, 3, 4, 5, 6)
+    example_rrg_samples: tuple[int, ...] = (100, 200, 400, 700, 1000, 1500)
+    example_seeds: int = 5
+    grid_divisors: tuple[float, ...] = (1, 2, 3, 4, 6, 8)
+    rrg_samples: tuple[int, ...] = (250, 500, 1000, 2000)
+    num_environments: int = 25
+    random_seeds: int = 1
+    ambush_divisor: float = 3.0          # ambush sites every R / ambush_divisor
+    robust: bool = False
+    seed: int = 2024
+
+    @classmethod
+    def quick(cls) -> StudyConfig:
+        """A preset of a few seconds (for tests and a first look)."""
+        return cls(example_grid_divisors=(0.5, 1), example_rrg_samples=(60,), example_seeds=2,
+                   grid_divisors=(1, 2), rrg_samples=(80,), num_environments=2)
+
+
+@dataclass(frozen=True)
+class Run:
+    """One plan of the study: which environment, builder, density and seed."""
+
+    part: str
+    environment: int
+    builder: str
+    density: float
+    seed: int
+
+    @property
+    def key(self) -> tuple:
+        return (self.part, self.environment, self.builder, float(self.density), self.seed)
+
+
+@dataclass
+class Study:
+    """Runs the study of ``config``; rows go to ``csv_path`` as they finish."""
+
+    config: StudyConfig
+    csv_path: Path
+    progress: Callable[[str], None] = lambda message: None
+    _environments: dict[int, PolygonEnvironment] = field(default_factory=dict)
+
+    def runs(self) -> Iterator[Run]:
+        c = self.config
+        for f in c.example_grid_divisors:
+            yield Run('example', -1, 'grid', f, 0)
+        for n in c.example_rrg_samples:
+            for s in range(c.example_seeds):
+                yield Run('example', -1, 'rrg', n, s)
+        for e in range(c.num_environments):
+            for f in c.grid_divisors:
+                yield Run('random', e, 'grid', f, 0)
+            for n in c.rrg_samples:
+                for s in range(c.random_seeds):
+                    yield Run('random', e, 'rrg', n, s)
+
+    def environment(self, index: int) -> PolygonEnvironment:
+        """The example (index -1) or random environment ``index`` (seeded by the config)."""
+        if index not in self._environments:
+            self._environments[index] = paper_example() if index < 0 else random_environment(
+                np.random.default_rng([self.config.seed, index]))
+        return self._environments[index]
+
+    def run(self, resume: bool = False) -> list[dict]:
+        """Run every missing run (all, unless ``resume`` keeps the rows already in the CSV)."""
+        rows = read_rows(self.csv_path) if resume and self.csv_path.exists() else []
+        done = {_key(r) for r in rows}
+        todo = [r for r in self.runs() if r.key not in done]
+        self.csv_path.parent.mkdir(parents=True, exist_ok=True)
+        with open(self.csv_path, 'w' if not rows else 'a', newline='') as out:
+            writer = csv.DictWriter(out, fieldnames=FIELDS)
+            if not rows:
+                writer.writeheader()
+            started = time.perf_counter()
+            for i, run in enumerate(todo, 1):
+                row = self.measure(run)
+                writer.writerow(row)
+                out.flush()
+                rows.append(row)
+                self.progress(f'[{i}/{len(todo)}] {run.part} env {run.environment} {run.builder} '
+                              f'{_density_label(run.builder, run.density)} seed {run.seed}: '
+                              f'|V| = {row["num_vertices"]}, value * l_R = {row["ratio"]:.3f} '
+                              f'({row["build_seconds"] + row["solve_seconds"]:.1f} s; '
+                              f'{time.perf_counter() - started:.0f} s so far)')
+        return rows
+
+    def measure(self, run: Run) -> dict:
+        env = self.environment(run.environment)
+        radius = self.config.radius if run.part == 'example' else self.config.random_radius
+        l_r = ambush_cut(env, radius).l_R
+        common = dict(ambush_radius=radius, robust=self.config.robust,
+                      ambush_spacing=radius / self.config.ambush_divisor)
+        if run.builder == 'grid':
+            settings = SampledGameSettings(graph_spacing=radius / run.density, **common)
+        else:
+            settings = SampledGameSettings(graph_type='rrg', num_samples=int(run.density),
+                                           seed=self.config.seed * 1000 + run.seed, **common)
+        base = {'part': run.part, 'environment': run.environment, 'builder': run.builder,
+                'density': run.density, 'seed': run.seed, 'radius': radius, 'l_R': l_r}
+        try:
+            result = plan(env, settings)
+        except NoPathError:                  # too sparse to join source and sink: undefined
+            nan = float('nan')
+            return base | {'num_vertices': 0, 'num_edges': 0, 'num_sites': 0, 'value': nan,
+                           'ratio': nan, 'guaranteed_value': nan, 'guaranteed_ratio': nan,
+                           'attained_value': nan, 'build_seconds': 0.0, 'solve_seconds': 0.0}
+        return base | {'num_vertices': result.num_vertices, 'num_edges': result.num_edges,
+                       'num_sites': result.num_ambush_sites, 'value': result.value,
+                       'ratio': result.value * l_r, 'guaranteed_value': result.guaranteed_value,
+                       'guaranteed_ratio': result.guaranteed_value * l_r,
+                       'attained_value': result.guarantee.attained,
+                       'build_seconds': result.build_seconds,
+                       'solve_seconds': result.solve_seconds}
+
+
+@dataclass(frozen=True)
+class LevelSummary:
+    """The random part at one builder and density, over environments (and seeds)."""
+
+    builder: str
+    density: float
+    mean_vertices: float
+    mean_ratio: float
+    within: float                 # fraction with |ratio - 1| <= WITHIN
+    not_below: float              # fraction with ratio >= 1 - BELOW
+    guaranteed_ok: float          # fraction of the defined runs with guaranteed_value >= 1/l_R
+    runs: int
+    undefined: int                # runs whose graph did not join source and sink
+
+
+def summarise(rows: list[dict]) -> list[LevelSummary]:
+    """Per builder and density, the random part's statistics (densities in increasing order)."""
+    out = []
+    random_rows = [r for r in rows if r['part'] == 'random']
+    for builder in ('grid', 'rrg'):
+        densities = sorted({float(r['density']) for r in random_rows if r['builder'] == builder})
+        for d in densities:
+            group = [r for r in random_rows if r['builder'] == builder and float(r['density']) == d]
+            ratio = np.array([float(r['ratio']) for r in group])
+            guaranteed = np.array([float(r['guaranteed_ratio']) for r in group])
+            defined = ~np.isnan(ratio)
+            out.append(LevelSummary(
+                builder=builder, density=d,
+                mean_vertices=float(np.mean([int(r['num_vertices']) for r in group])),
+                mean_ratio=float(np.mean(ratio[defined])) if defined.any() else float('nan'),
+                within=float(np.mean(np.abs(ratio - 1) <= WITHIN)),
+                not_below=float(np.mean(ratio >= 1 - BELOW)),
+                guaranteed_ok=float(np.mean(guaranteed[defined] >= 1 - 1e-9))
+                if defined.any() else float('nan'),
+                runs=len(group), undefined=int((~defined).sum())))
+    return out
+
+
+def converged_level(summary: list[LevelSummary], builder: str,
+                    fraction: float = 0.9) -> LevelSummary | None:
+    """The sparsest density from which on at least ``fraction`` of the runs are within 5 %."""
+    levels = [s for s in summary if s.builder == builder]
+    for i, level in enumerate(levels):
+        if all(s.within >= fraction for s in levels[i:]):
+            return level
+    return None
+
+
+def read_rows(path: Path) -> list[dict]:
+    with open(path, newline='') as f:
+        return list(csv.DictReader(f))
+
+
+def _key(row: dict) -> tuple:
+    return (row['part'], int(row['environment']), row['builder'], float(row['density']),
+            int(row['seed']))
+
+
+def _density_label(builder: str, density: float) -> str:
+    return f'h = R/{density:g}' if builder == 'grid' else f'n = {int(density)}'

@@ -1,0 +1,65 @@
+"""``ambush-planner sample``: JSON and text output, figures, both map kinds, exit code 2."""
+from __future__ import annotations
+
+import json
+from importlib.resources import files
+
+import pytest
+
+from ambush_planner.cli import main
+from ambush_planner.environments import corridor
+
+DEMO = str(files('ambush_planner') / 'data' / 'demo_city.yaml')
+CITY = ['--radius', '4', '--start', '3,20', '--goal', '57,20', '--seed', '0']
+
+
+def test_json_document_on_the_demo_city(capsys, tmp_path):
+    plot = tmp_path / 'city.png'
+    assert main(['sample', DEMO, *CITY, '--json', '--plot', str(plot)]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert {'value', 'guaranteed_value', 'num_vertices', 'num_edges', 'num_ambush_sites',
+            'solve_seconds', 'routes', 'red', 'certificate'} <= set(doc)
+    assert doc['guaranteed_value'] >= doc['value'] - 1e-9
+    assert sum(r['probability'] for r in doc['routes']) == pytest.approx(1.0)
+    assert all(r['points'][0] == [3.0, 20.0] and r['points'][-1] == [57.0, 20.0]
+               for r in doc['routes'])
+    assert sum(r['probability'] for r in doc['red']) == pytest.approx(1.0)
+    assert {'x', 'y', 'probability'} <= set(doc['red'][0])
+    assert doc['certificate']['gap'] <= 1e-7
+    assert plot.stat().st_size > 10_000 and plot.read_bytes()[:4] == b'\x89PNG'
+
+
+def test_text_summary_on_a_polygon_map_with_prm(capsys, tmp_path):
+    path = tmp_path / 'corridor.json'
+    corridor(8.0, 4.0).to_json(path)
+    assert main(['sample', str(path), '--radius', '0.8', '--graph', 'prm', '--nodes', '200',
+                 '--seed', '3', '--capture', 'nodes']) == 0
+    out = capsys.readouterr().out
+    assert 'prm graph: 201 vertices' in out and 'game value:' in out and 'guaranteed' in out
+    assert 'BLUE routes' in out and 'RED ambush sites' in out
+
+
+def test_nodes_sets_the_grid_spacing(capsys, tmp_path):
+    path = tmp_path / 'corridor.json'
+    corridor(8.0, 4.0).to_json(path)
+    assert main(['sample', str(path), '--radius', '1', '--nodes', '128', '--json']) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc['settings']['graph_spacing'] == pytest.approx(0.5)
+    assert doc['num_vertices'] == 16 * 8
+
+
+@pytest.mark.parametrize('extra, message', [
+    (['--radius', '0'], 'ambush_radius must be > 0'),
+    (['--radius', '4', '--start', '3;20', '--goal', '57,20'], '--start must be X,Y'),
+    (['--radius', '4', '--start', '30,30', '--goal', '57,20'], 'start (30.000, 30.000) lies in'),
+    (['--radius', '4', '--start', '3,20', '--goal', '99,20'], 'goal (99.000, 20.000) lies outside'),
+    (['--radius', '4'], 'give both start and goal'),
+])
+def test_bad_input_exits_2_with_a_message(capsys, extra, message):
+    assert main(['sample', DEMO, *extra]) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_missing_map_file(capsys, tmp_path):
+    assert main(['sample', str(tmp_path / 'none.yaml'), '--radius', '1']) == 2
+    assert 'cannot read' in capsys.readouterr().err

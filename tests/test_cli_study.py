@@ -1,0 +1,37 @@
+"""``ambush-planner study --quick``: rows, summary, figures, progress and resuming."""
+from __future__ import annotations
+
+import csv
+import json
+
+from ambush_planner.cli import main
+from ambush_planner.sampled.study import StudyConfig, Study
+
+
+def test_quick_study_writes_csv_summary_and_figures(tmp_path, capsys):
+    out = tmp_path / 'study'
+    assert main(['study', '--quick', '--out', str(out)]) == 0
+    captured = capsys.readouterr()
+    rows = list(csv.DictReader(open(out / 'study.csv')))
+    expected = len(list(Study(StudyConfig.quick(), out / 'x.csv').runs()))
+    assert len(rows) == expected == 10
+    assert captured.err.count('\n') >= expected and '[1/10]' in captured.err
+    summary = json.loads((out / 'summary.json').read_text())
+    assert {level['builder'] for level in summary['levels']} == {'grid', 'rrg'}
+    assert set(summary['converged']) == {'grid', 'rrg'}
+    # The continuous guarantee is never below 1/l_R where the graph joined source and sink.
+    assert all(float(r['guaranteed_ratio']) >= 1 - 1e-9 for r in rows
+               if r['guaranteed_ratio'] != 'nan')
+    for name in ('fig9_example.png', 'fig10_random.png'):
+        assert (out / name).read_bytes()[:4] == b'\x89PNG'
+    assert 'within 5 %' in captured.out
+    # Resuming a finished study runs nothing new.
+    assert main(['study', '--quick', '--out', str(out), '--resume']) == 0
+    assert '[1/' not in capsys.readouterr().err
+    assert len(list(csv.DictReader(open(out / 'study.csv')))) == expected
+
+
+def test_study_options_are_validated(tmp_path, capsys):
+    assert main(['study', '--quick', '--out', str(tmp_path), '--grid-divisors', '1,x']) == 2
+    assert '--grid-divisors' in capsys.readouterr().err
+    assert main(['study', '--quick', '--out', str(tmp_path), '--environments', '0']) == 2

@@ -1,0 +1,216 @@
+"""``plan`` end to end: polygon maps and occupancy grids, values against 1/l_R, routes in free
+space, settings validation and every documented error."""
+from __future__ import annotations
+
+import math
+from importlib.resources import files
+
+import numpy as np
+import pytest
+
+from ambush_planner.critical_graph import ambush_cut
+from ambush_planner.environments import corridor, random_environment
+from ambush_planner.errors import (GoalOccupiedError, GoalOutsideMapError, InvalidSettingsError,
+                                   NoPathError, SolverTimeout, StartOccupiedError,
+                                   StartOutsideMapError)
+from ambush_planner.occupancy import OccupancyGrid
+from ambush_planner.sampled import SampledGameSettings, plan
+
+DEMO = files('ambush_planner') / 'data' / 'demo_city.yaml'
+SMALL = {'grid': dict(graph_spacing=0.4), 'prm': dict(num_samples=250),
+         'rrg': dict(num_samples=400)}
+
+
+def open_grid(width=40, height=30, resolution=0.25) -> np.ndarray:
+    return np.zeros((height, width), dtype=np.int8)
+
+
+@pytest.mark.parametrize('graph_type', sorted(SMALL))
+@pytest.mark.parametrize('seed', [0, 1])
+def test_guaranteed_value_never_below_the_continuous_value(graph_type, seed):
+    env = random_environment(np.random.default_rng(seed), num_holes=3)
+    radius = 0.8
+    truth = 1 / ambush_cut(env, radius).l_R
+    result = plan(env, SampledGameSettings(ambush_radius=radius, graph_type=graph_type,
+                                           seed=seed, **SMALL[graph_type]))
+    assert result.guaranteed_value >= truth - 1e-9
+    assert result.guarantee.attained <= result.guaranteed_value
+    assert result.certificate.closes()
+    assert sum(p for p, _ in result.routes) == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize('seed', [0, 2])
+def test_robust_plans_value_bounds_every_continuous_ambush(seed):
+    env = random_environment(np.random.default_rng(seed), num_holes=3)
+    radius = 0.8
+    truth = 1 / ambush_cut(env, radius).l_R
+    plain = plan(env, SampledGameSettings(ambush_radius=radius, graph_spacing=0.4))
+    robust = plan(env, SampledGameSettings(ambush_radius=radius, graph_spacing=0.4, robust=True))
+    # An actual ambush point's reward never beats the robust LP value (for k = 1) ...
+    assert robust.guarantee.attained <= robust.value + 1e-9
+    assert robust.value >= truth - 1e-9
+    # ... and robust routes are no easier to ambush than plain ones.
+    assert robust.guarantee.attained <= plain.guarantee.attained + 1e-9
+    with pytest.raises(InvalidSettingsError, match='lattice'):
+        SampledGameSettings(ambush_radius=1.0, robust=True, ambush_sampling='random')
+
+
+def test_corridor_reaches_one_over_l_r_with_routes_2r_apart():
+    env = corridor(10.0, 6.0)
+    result = plan(env, SampledGameSettings(ambush_radius=0.8))
+    l_r = ambush_cut(env, 0.8).l_R
+    assert l_r == 4
+    assert result.value == pytest.approx(1 / l_r)
+    assert result.guaranteed_value == pytest.approx(1 / l_r, abs=1e-3)
+    # Routes run from the source segment (x = 0) to the sink segment (x = 10).
+    for _, points in result.routes:
+        assert points[0, 0] == pytest.approx(0.0) and points[-1, 0] == pytest.approx(10.0)
+    assert result.num_ambush_sites == result.game.num_sites > 0
+    assert result.red and all(0 < s.probability <= 1 for s in result.red)
+    assert sum(s.probability for s in result.red) == pytest.approx(1.0)
+
+
+def test_demo_city_routes_stay_in_inflated_free_space_and_join_start_to_goal():
+    grid = OccupancyGrid.from_yaml(DEMO)
+    settings = SampledGameSettings(ambush_radius=4.0, vehicle_radius=0.5, seed=0)
+    start, goal = (3.0, 20.0), (57.0, 20.0)
+    result = plan(grid, settings, start=start, goal=goal)
+    free = grid.free_mask(settings.occupied_threshold, settings.unknown_is_occupied, 0.5)
+    probabilities = [p for p, _ in result.routes]
+    assert probabilities == sorted(probabilities, reverse=True)
+    assert sum(probabilities) == pytest.approx(1.0)
+    for _, points in result.routes:
+        assert np.allclose(points[0], start) and np.allclose(points[-1], goal)
+        t = np.linspace(0, 1, 50)
+        dense = (points[:-1, None, :] + t[None, :, None] * (points[1:] - points[:-1])[:, None, :])
+        rows, cols = grid.world_to_cell(dense[..., 0].ravel(), dense[..., 1].ravel())
+        assert free[rows, cols].all()
+    # Three streets 14 m apart: three well-separated routes, value about 1/3.
+    assert result.value == pytest.approx(1 / 3, abs=0.05)
+    assert result.guaranteed_value >= result.value - 1e-9
+    assert result.frame_id == 'map'
+    # The safe zones: no site with a reward within 2R of the depot or the bank.
+    for centre in (start, goal):
+        assert np.hypot(*(result.game.site_xy - centre).T).min() > 2 * 4.0
+    assert result.sample(np.random.default_rng(0)) in result.routes
+
+
+def test_num_ambushes_and_reward_layer_scale_the_value():
+    env = corridor(8.0, 4.0)
+    base = plan(env, SampledGameSettings(ambush_radius=0.8, graph_spacing=0.4))
+    two = plan(env, SampledGameSettings(ambush_radius=0.8, graph_spacing=0.4, num_ambushes=2))
+    assert two.value >= base.value and two.guaranteed_value >= two.value - 1e-9
+    assert sum(s.probability for s in two.red) == pytest.approx(2.0)
+    half = OccupancyGrid(np.full((20, 40), 50, dtype=np.int8), 0.25, (-1.0, -0.5, 0.0))
+    scaled = plan(env, SampledGameSettings(ambush_radius=0.8, graph_spacing=0.4), rewards=half)
+    assert scaled.value == pytest.approx(base.value / 2)
+    assert all(s.reward == pytest.approx(0.5) for s in scaled.red)
+
+
+def test_grid_with_start_and_goal_and_node_rule():
+    data = open_grid()
+    data[5:25, 18:22] = 100                    # a wall in the middle, open above and below
+    grid = OccupancyGrid(data, 0.25, (0.0, 0.0, 0.0), frame_id='odom')
+    for rule in ('segment', 'nodes'):
+        result = plan(grid, SampledGameSettings(ambush_radius=1.0, capture=rule, safe_radius=1.5),
+                      start=(1.0, 3.75), goal=(9.0, 3.75))
+        assert result.frame_id == 'odom'
+        assert 0 < result.value <= 1 and result.certificate.closes()
+        assert result.num_vertices == result.graph.num_vertices > 0
+        assert result.num_edges == result.graph.num_edges
+
+
+@pytest.mark.parametrize('start, goal, error', [
+    ((-1.0, 3.0), (9.0, 3.0), StartOutsideMapError),
+    ((1.0, 3.0), (9.0, 30.0), GoalOutsideMapError),
+    ((5.0, 3.0), (9.0, 3.0), StartOccupiedError),
+    ((1.0, 3.0), (5.0, 6.0), GoalOccupiedError),
+    ((1.0, 3.0), (9.0, 3.0), NoPathError),
+])
+def test_errors_for_bad_start_and_goal(start, goal, error):
+    data = open_grid()
+    data[:, 18:22] = 100                       # a wall across the whole map
+    grid = OccupancyGrid(data, 0.25)
+    with pytest.raises(error):
+        plan(grid, SampledGameSettings(ambush_radius=0.6), start=start, goal=goal)
+
+
+def test_unknown_cells_block_unless_configured():
+    data = open_grid()
+    data[:, 18:22] = -1
+    grid = OccupancyGrid(data, 0.25)
+    with pytest.raises(NoPathError, match='different parts'):
+        plan(grid, SampledGameSettings(ambush_radius=0.6), start=(1, 3), goal=(9, 3))
+    result = plan(grid, SampledGameSettings(ambush_radius=1.0, unknown_is_occupied=False),
+                  start=(1, 3), goal=(9, 3))
+    assert result.value > 0
+
+
+def test_grid_needs_start_and_goal_and_time_limit_is_passed_on():
+    grid = OccupancyGrid(open_grid(), 0.25)
+    with pytest.raises(InvalidSettingsError, match='start and goal'):
+        plan(grid, SampledGameSettings(ambush_radius=0.6))
+    with pytest.raises(SolverTimeout):
+        plan(corridor(), SampledGameSettings(ambush_radius=1.0, graph_spacing=0.3),
+             time_limit=1e-4)
+
+
+@pytest.mark.parametrize('kwargs, match', [
+    (dict(ambush_radius=0.0), 'ambush_radius'),
+    (dict(ambush_radius=-1.0), 'ambush_radius'),
+    (dict(ambush_radius=math.nan), 'ambush_radius'),
+    (dict(ambush_radius=math.inf), 'ambush_radius'),
+    (dict(ambush_radius='a'), 'ambush_radius'),
+    (dict(ambush_radius=1.0, num_ambushes=0), 'num_ambushes'),
+    (dict(ambush_radius=1.0, graph_type='voronoi'), 'graph_type'),
+    (dict(ambush_radius=1.0, capture='edges'), 'capture'),
+    (dict(ambush_radius=1.0, ambush_sampling='halton'), 'ambush_sampling'),
+    (dict(ambush_radius=1.0, graph_spacing=0.0), 'graph_spacing'),
+    (dict(ambush_radius=1.0, safe_radius=-0.1), 'safe_radius'),
+    (dict(ambush_radius=1.0, vehicle_radius=math.nan), 'vehicle_radius'),
+    (dict(ambush_radius=1.0, occupied_threshold=101), 'occupied_threshold'),
+    (dict(ambush_radius=1.0, num_samples=1), 'num_samples'),
+    (dict(ambush_radius=1.0, seed=-1), 'seed'),
+    (dict(ambush_radius=1.0, unknown_is_occupied=1), 'unknown_is_occupied'),
+])
+def test_settings_are_validated(kwargs, match):
+    with pytest.raises(InvalidSettingsError, match=match):
+        SampledGameSettings(**kwargs)
+
+
+def test_settings_defaults_derive_from_the_radius():
+    s = SampledGameSettings(ambush_radius=3.0)
+    assert s.graph_spacing_m == 1.0 and s.ambush_spacing_m == 1.0 and s.rrg_step_m == 3.0
+    assert s.safe_radius_m(at_pose=True) == 6.0 and s.safe_radius_m(at_pose=False) == 0.0
+    assert SampledGameSettings(ambush_radius=3.0, safe_radius=1.0).safe_radius_m(True) == 1.0
+
+
+def test_random_sites_and_seeded_plans_are_reproducible():
+    env = corridor(6.0, 3.0)
+    settings = SampledGameSettings(ambush_radius=0.7, graph_type='prm', num_samples=150,
+                                   ambush_sampling='random', seed=4)
+    a, b = plan(env, settings), plan(env, settings)
+    assert a.value == b.value
+    assert np.array_equal(a.game.site_xy, b.game.site_xy)
+    assert [len(p) for _, p in a.routes] == [len(p) for _, p in b.routes]
+
+
+def test_no_rewarded_site_gives_value_zero_and_keeps_k_sites():
+    grid = OccupancyGrid(open_grid(20, 20), 0.25)
+    result = plan(grid, SampledGameSettings(ambush_radius=1.0, safe_radius=20.0, num_ambushes=2),
+                  start=(1, 1), goal=(4, 4))
+    assert result.value == 0.0 and result.guaranteed_value == 0.0
+    assert result.num_ambush_sites == 2 and all(s.reward == 0 for s in result.red)
+    assert np.allclose(result.routes[0].points[[0, -1]], [(1, 1), (4, 4)])
+
+
+def test_build_then_solve_elsewhere_equals_plan():
+    from ambush_planner.sampled import build, finish_plan
+    from ambush_planner.solve import solve
+    env = corridor(6.0, 3.0)
+    settings = SampledGameSettings(ambush_radius=0.7, graph_spacing=0.35)
+    built = build(env, settings)
+    assert built.game.num_arcs == built.game_graph.num_arcs and built.build_seconds >= 0
+    split = finish_plan(built, solve(built.game, 'lp'))
+    assert split.value == pytest.approx(plan(env, settings, method='lp').value)
+    assert split.guaranteed_value >= 1 / ambush_cut(env, 0.7).l_R - 1e-9
