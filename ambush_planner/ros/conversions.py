@@ -1,5 +1,9 @@
 """Message <-> core conversion, in one place, tested without DDS.
 
+Reading messages (map, polygon map, poses, paths) works on the fields alone, so the readers live
+in :mod:`ambush_planner.runlog.messages` and serve both rclpy messages and the decoded messages
+of a run log; this module re-exports them and adds the writers.
+
 Frames: every pose and point is in the map frame (``map_frame`` parameter, default ``map``),
 metres; orientations are yaw about +z as unit quaternions.
 """
@@ -18,43 +22,25 @@ from nav_msgs.msg import Path
 from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
-from ..errors import InvalidMapError
 from ..occupancy import OccupancyGrid
 from ..polygon import PolygonEnvironment
+from ..runlog.messages import occupancy_grid as occupancy_grid_from_msg
+from ..runlog.messages import path_points, pose_xy
+from ..runlog.messages import polygon_environment as polygon_environment_from_msg
+from ..runlog.messages import yaw as yaw_from_quaternion
 from ..sampled import SampledPlan
+
+__all__ = ['markers_msg', 'occupancy_grid_from_msg', 'occupancy_grid_msg', 'path_msg', 'path_points',
+           'polygon_environment_from_msg', 'polygon_map_msg', 'pose_xy', 'quaternion_from_yaw',
+           'route_distribution_msg', 'yaw_from_quaternion']
 
 
 def quaternion_from_yaw(yaw: float) -> Quaternion:
     return Quaternion(x=0.0, y=0.0, z=math.sin(yaw / 2.0), w=math.cos(yaw / 2.0))
 
 
-def yaw_from_quaternion(q: Quaternion) -> float:
-    """Yaw (rad) of a quaternion, which must be a finite unit quaternion."""
-    values = (q.x, q.y, q.z, q.w)
-    if not all(math.isfinite(v) for v in values):
-        raise InvalidMapError(f'orientation quaternion is not finite: {values}')
-    norm = math.sqrt(sum(v * v for v in values))
-    if abs(norm - 1.0) > 1e-3:
-        raise InvalidMapError(f'orientation quaternion is not a unit quaternion (norm {norm:.6g})')
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
-
-
-def pose_xy(pose: PoseStamped) -> tuple[float, float]:
-    return float(pose.pose.position.x), float(pose.pose.position.y)
-
 
 # --- maps --------------------------------------------------------------------------------------
-def occupancy_grid_from_msg(msg: OccupancyGridMsg) -> OccupancyGrid:
-    """A core :class:`OccupancyGrid` from a ``nav_msgs/OccupancyGrid`` (raises InvalidMapError)."""
-    info = msg.info
-    origin = info.origin
-    yaw = yaw_from_quaternion(origin.orientation)
-    data = np.frombuffer(msg.data, dtype=np.int8)     # array('b'): no copy
-    return OccupancyGrid.from_flat(info.width, info.height, info.resolution,
-                                   (origin.position.x, origin.position.y, yaw), data,
-                                   frame_id=msg.header.frame_id)
-
-
 def occupancy_grid_msg(grid: OccupancyGrid, stamp: Time | None = None) -> OccupancyGridMsg:
     msg = OccupancyGridMsg()
     msg.header = Header(frame_id=grid.frame_id, stamp=stamp or Time())
@@ -67,19 +53,6 @@ def occupancy_grid_msg(grid: OccupancyGrid, stamp: Time | None = None) -> Occupa
     msg.info.origin.orientation = quaternion_from_yaw(grid.origin[2])
     msg.data = array.array('b', grid.data.tobytes())
     return msg
-
-
-def polygon_environment_from_msg(msg: PolygonMap) -> PolygonEnvironment:
-    """A core :class:`PolygonEnvironment` from an ``ambush_planner_msgs/PolygonMap``."""
-    def ring(polygon: Polygon) -> list[list[float]]:
-        return [[float(p.x), float(p.y)] for p in polygon.points]
-
-    def xy(p: Point) -> list[float]:
-        return [float(p.x), float(p.y)]
-
-    return PolygonEnvironment.from_dict({
-        'boundary': ring(msg.boundary), 'holes': [ring(h) for h in msg.holes],
-        'source': [xy(msg.source_a), xy(msg.source_b)], 'sink': [xy(msg.sink_a), xy(msg.sink_b)]})
 
 
 def polygon_map_msg(env: PolygonEnvironment, frame_id: str, stamp: Time | None = None) -> PolygonMap:
@@ -115,12 +88,6 @@ def path_msg(points: np.ndarray, frame_id: str, stamp: Time | None = None) -> Pa
         pose.pose.orientation = quaternion_from_yaw(float(yaw))
         poses.append(pose)
     return Path(header=header, poses=poses)
-
-
-def path_points(path: Path) -> np.ndarray:
-    """The (N, 2) points of a ``nav_msgs/Path``."""
-    return np.array([[p.pose.position.x, p.pose.position.y] for p in path.poses], dtype=float) \
-        .reshape(-1, 2)
 
 
 def route_distribution_msg(plan: SampledPlan, plan_id: str, frame_id: str,

@@ -11,6 +11,11 @@ and ``~/markers``.
 Solves run on one worker thread; service callbacks are coroutines that wait for it without
 holding an executor thread, so dispatches, map updates and parameter changes are served while
 a solve runs. Equal requests share one solve; map-update bursts coalesce into one replan.
+
+Run log (parameter ``log_dir``; see :mod:`ambush_planner.runlog.layout`): every plan is logged
+before it is published, every realized route before it is published, every ``~/plan_route``
+call before it is answered; ``~/plan_route``, ``~/dispatch`` and ``~/get_plan`` answer only
+once their records are on disk. SIGINT and SIGTERM close the log cleanly.
 """
 from __future__ import annotations
 
@@ -34,28 +39,41 @@ from nav_msgs.srv import GetPlan
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
 from visualization_msgs.msg import MarkerArray
 
 from ..errors import (AmbushPlannerError, GoalOccupiedError, GoalOutsideMapError,
-                      InvalidMapError, InvalidSettingsError, NoPathError, SolverTimeout,
-                      StartOccupiedError, StartOutsideMapError)
+                      InvalidGameError, InvalidMapError, InvalidSettingsError, NoPathError,
+                      SolverTimeout, StartOccupiedError, StartOutsideMapError)
 from ..occupancy import OccupancyGrid
 from ..polygon import PolygonEnvironment
 from ..sampled import SampledPlan, plan
-from . import conversions
+from . import conversions, validation
 from .parameters import MAX_AMBUSHES, NodeParameters
+from .run_log import NullRunLog, RunLog
+from .solve_process import SolverProcess
 from .solve_worker import SolveWorker
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 RELIABLE = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+#: Services keep the last 1000 requests and responses: the default (10) drops requests and
+#: responses when many clients call at once; keeping all blocks the response writer instead.
+SERVICE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
+                         reliability=ReliabilityPolicy.RELIABLE)
 #: Plans kept for ``~/dispatch`` by id (the oldest are forgotten first).
 MAX_STORED_PLANS = 100
+#: Waiting service coroutines are re-polled at least this often (s).
+POLL_PERIOD = 0.05
 #: Map updates within this many seconds are coalesced into one replan.
 REPLAN_DELAY = 0.25
-#: Extra seconds a request waits beyond ``solver_time_limit`` (graph building, decomposition).
+#: Extra seconds a request waits beyond ``solver_time_limit`` (queueing, returning the result);
+#: the plan itself (graph, LP, routes) is stopped at ``solver_time_limit``.
 TIMEOUT_SLACK = 5.0
+
+NO_MAP_MESSAGE = ('no map received yet: publish a nav_msgs/OccupancyGrid on "map" or an '
+                  'ambush_planner_msgs/PolygonMap on "polygon_map"')
 
 E = PlanRoute.Response
 ERROR_CODES: list[tuple[type[Exception], int]] = [
@@ -63,6 +81,7 @@ ERROR_CODES: list[tuple[type[Exception], int]] = [
     (StartOccupiedError, E.START_OCCUPIED), (GoalOccupiedError, E.GOAL_OCCUPIED),
     (SolverTimeout, E.TIMEOUT), (NoPathError, E.NO_VALID_PATH),
     (InvalidSettingsError, E.INVALID_REQUEST), (InvalidMapError, E.INVALID_REQUEST),
+    (InvalidGameError, E.INVALID_REQUEST),
 ]
 
 
@@ -77,12 +96,14 @@ class RequestError(Exception):
 @dataclass(frozen=True, eq=False)
 class World:
     """A map the node plans on: ``version`` changes on every accepted update; ``seed`` seeds
-    the graph sampling of every plan on it (drawn from OS entropy unless the parameter is set)."""
+    the graph sampling of every plan on it (drawn from OS entropy unless the parameter is set);
+    ``received_ns``: when it arrived (node clock)."""
 
     map: OccupancyGrid | PolygonEnvironment
     version: int
     seed: int
     message: object
+    received_ns: int = 0
 
 
 @dataclass(frozen=True)
@@ -97,6 +118,8 @@ class PlanInputs:
     time_limit: float
     world: World = field(compare=False, repr=False)
     rewards: OccupancyGrid | None = field(compare=False, repr=False)
+    #: The reward map's message and when it arrived (ns), for the run log.
+    reward_message: tuple[object, int] | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True)
@@ -126,16 +149,24 @@ class AmbushPlannerNode(Node):
         self._lock = threading.RLock()
         self._world: World | None = None
         self._rewards: OccupancyGrid | None = None
+        self._reward_message: tuple[object, int] | None = None
         self._reward_version = 0
         self._versions = 0
         self._plans: OrderedDict[str, StoredPlan] = OrderedDict()
+        self._by_inputs: dict[PlanInputs, str] = {}
         self._latest: str | None = None
         self._active: tuple[tuple[float, float], tuple[float, float], float, int] | None = None
         self._plan_counter = 0
 
         group = ReentrantCallbackGroup()
         self._wake = self.create_guard_condition(lambda: None, callback_group=group)
+        self._solver = SolverProcess()
         self._worker = SolveWorker(on_done=self._wake.trigger)
+        log_dir = self.params['log_dir']
+        self._run_log = RunLog.open(
+            self, log_dir, dispatch_seed=seed if seed >= 0 else None,
+            parameters=self.params.snapshot(), on_written=self._wake.trigger,
+            on_error=self.get_logger().error) if log_dir else NullRunLog()
         self._distribution_pub = self.create_publisher(RouteDistribution, '~/route_distribution',
                                                        LATCHED)
         self._path_pub = self.create_publisher(Path, '~/dispatched_path', RELIABLE)
@@ -146,50 +177,50 @@ class AmbushPlannerNode(Node):
                                  callback_group=group)
         self.create_subscription(OccupancyGridMsg, 'reward_map', self._on_reward_map, LATCHED,
                                  callback_group=group)
-        self.create_service(PlanRoute, '~/plan_route', self._on_plan_route, callback_group=group)
-        self.create_service(DispatchRoute, '~/dispatch', self._on_dispatch, callback_group=group)
-        self.create_service(GetPlan, '~/get_plan', self._on_get_plan, callback_group=group)
+        self.create_service(PlanRoute, '~/plan_route', self._on_plan_route, qos_profile=SERVICE_QOS,
+                            callback_group=group)
+        self.create_service(DispatchRoute, '~/dispatch', self._on_dispatch, qos_profile=SERVICE_QOS,
+                            callback_group=group)
+        self.create_service(GetPlan, '~/get_plan', self._on_get_plan, qos_profile=SERVICE_QOS,
+                            callback_group=group)
         self._replan_timer = self.create_timer(REPLAN_DELAY, self._on_replan_timer,
                                                callback_group=group)
         self._replan_timer.cancel()
+        # Waiting coroutines are polled whenever the executor wakes. A wake-up that arrives while
+        # the coroutine is still running in another executor thread (between its check and its
+        # yield) polls nothing, so a steady tick bounds that race to one period.
+        self._tick = self.create_timer(POLL_PERIOD, lambda: None, callback_group=group)
         self.get_logger().info('ambush_planner ready: waiting for a map on "map" or "polygon_map"')
 
     # --- maps --------------------------------------------------------------------------------
     def _on_map(self, msg: OccupancyGridMsg) -> None:
-        self._accept_map('map', msg, lambda: self._grid_from(msg))
+        self._accept_map('map', msg, lambda: self._grid_from(msg, 'map'))
 
     def _on_polygon_map(self, msg: PolygonMap) -> None:
-        self._accept_map('polygon_map', msg, lambda: conversions.polygon_environment_from_msg(msg))
+        self._accept_map('polygon_map', msg, lambda: validation.polygon_environment_from_msg(
+            msg, map_frame=self.map_frame))
 
     def _on_reward_map(self, msg: OccupancyGridMsg) -> None:
+        received = self._now_ns()
         try:
-            rewards = self._grid_from(msg)
+            rewards = self._grid_from(msg, 'reward_map')
         except AmbushPlannerError as exc:
             self.get_logger().error(f'rejected reward_map: {exc}; keeping the previous one')
             return
         with self._lock:
             self._rewards = rewards
+            self._reward_message = (msg, received)
             self._reward_version += 1
         self.get_logger().info(f'reward map {rewards.width}x{rewards.height} accepted')
         self._schedule_replan()
 
-    def _grid_from(self, msg: OccupancyGridMsg) -> OccupancyGrid:
-        cells = int(msg.info.width) * int(msg.info.height)
-        if cells > self.params['max_map_cells']:
-            raise InvalidMapError(f'{msg.info.width} x {msg.info.height} = {cells} cells is more '
-                                  f'than max_map_cells = {self.params["max_map_cells"]}')
-        self._check_frame(msg.header.frame_id, 'map')
-        return conversions.occupancy_grid_from_msg(msg)
-
-    def _check_frame(self, frame_id: str, what: str) -> None:
-        if frame_id != self.map_frame:
-            raise InvalidMapError(f'{what} is in frame {frame_id!r}, not map_frame '
-                                  f'{self.map_frame!r} (no tf in this stack)')
+    def _grid_from(self, msg: OccupancyGridMsg, what: str) -> OccupancyGrid:
+        return validation.occupancy_grid_from_msg(msg, map_frame=self.map_frame,
+                                                  max_cells=self.params['max_map_cells'], what=what)
 
     def _accept_map(self, topic: str, msg, convert) -> None:
+        received = self._now_ns()
         try:
-            if topic == 'polygon_map':
-                self._check_frame(msg.header.frame_id, 'polygon_map')
             world_map = convert()
         except AmbushPlannerError as exc:
             self.get_logger().error(f'rejected {topic}: {exc}; keeping the last good map')
@@ -198,7 +229,8 @@ class AmbushPlannerNode(Node):
         with self._lock:
             self._versions += 1
             self._world = World(map=world_map, version=self._versions, message=msg,
-                                seed=seed if seed >= 0 else secrets.randbits(31))
+                                seed=seed if seed >= 0 else secrets.randbits(31),
+                                received_ns=received)
         self.get_logger().info(f'{topic} accepted (version {self._versions})')
         self._schedule_replan()
 
@@ -238,10 +270,9 @@ class AmbushPlannerNode(Node):
                 k: int) -> PlanInputs:
         with self._lock:
             world, rewards, rewards_version = self._world, self._rewards, self._reward_version
+            reward_message = self._reward_message
         if world is None:
-            raise RequestError(E.NO_MAP, 'no map received yet: publish a nav_msgs/OccupancyGrid '
-                                         'on "map" or an ambush_planner_msgs/PolygonMap on '
-                                         '"polygon_map"')
+            raise RequestError(E.NO_MAP, NO_MAP_MESSAGE)
         try:
             settings = self.params.settings(ambush_radius=radius, num_ambushes=k, seed=world.seed)
         except InvalidSettingsError as exc:
@@ -249,16 +280,22 @@ class AmbushPlannerNode(Node):
         return PlanInputs(world_version=world.version, reward_version=rewards_version,
                           start=start, goal=goal, settings=settings,
                           time_limit=float(self.params['solver_time_limit']),
-                          world=world, rewards=rewards)
+                          world=world, rewards=rewards, reward_message=reward_message)
 
-    @staticmethod
-    def _job(inputs: PlanInputs):
+    def _job(self, inputs: PlanInputs):
+        """The solve of ``inputs``, run in the solver process (it never holds our GIL)."""
         def run() -> SampledPlan:
-            return plan(inputs.world.map, inputs.settings, start=inputs.start, goal=inputs.goal,
-                        rewards=inputs.rewards, time_limit=inputs.time_limit)
+            return self._solver.call(plan, inputs.world.map, inputs.settings, start=inputs.start,
+                                     goal=inputs.goal, rewards=inputs.rewards,
+                                     time_limit=inputs.time_limit, timeout=inputs.time_limit)
         return run
 
     def _request_inputs(self, start_pose, goal_pose, radius: float, k: int) -> PlanInputs:
+        """Check a request (before any solve) and resolve its defaults; raises RequestError."""
+        with self._lock:
+            world = self._world
+        if world is None:
+            raise RequestError(E.NO_MAP, NO_MAP_MESSAGE)
         for name, pose in (('start', start_pose), ('goal', goal_pose)):
             frame = pose.header.frame_id
             if frame != self.map_frame:
@@ -275,13 +312,10 @@ class AmbushPlannerNode(Node):
         k = k or int(self.params['num_ambushes'])
         if k > MAX_AMBUSHES:
             raise RequestError(E.INVALID_REQUEST, f'num_ambushes = {k} is more than {MAX_AMBUSHES}')
-        with self._lock:
-            world = self._world
-        if world is not None:
-            x0, y0, x1, y1 = _bounds(world.map)
-            if radius > max(x1 - x0, y1 - y0):
-                raise RequestError(E.INVALID_REQUEST, f'ambush_radius {radius} m is larger than '
-                                                      f'the map ({x1 - x0:.3g} x {y1 - y0:.3g} m)')
+        x0, y0, x1, y1 = world.map.bounds
+        if radius > max(x1 - x0, y1 - y0):
+            raise RequestError(E.INVALID_REQUEST, f'ambush_radius {radius} m is larger than '
+                                                  f'the map ({x1 - x0:.3g} x {y1 - y0:.3g} m)')
         start, goal = conversions.pose_xy(start_pose), conversions.pose_xy(goal_pose)
         inputs = self._inputs(start, goal, radius, k)
         with self._lock:
@@ -289,18 +323,19 @@ class AmbushPlannerNode(Node):
         return inputs
 
     async def _solve(self, inputs: PlanInputs) -> StoredPlan:
-        """Submit (or join) the solve for ``inputs`` and wait for it without blocking a thread."""
+        """The stored plan for ``inputs`` if there is one (plans are deterministic given their
+        inputs), else submit (or join) its solve and wait without blocking a thread."""
+        with self._lock:
+            stored = self._plans.get(self._by_inputs.get(inputs, ''))
+        if stored is not None:
+            return stored
         thread_future = self._worker.submit(inputs, self._job(inputs))
         deadline = time.monotonic() + inputs.time_limit + TIMEOUT_SLACK
-        timer = self.create_timer(0.5, self._wake.trigger)    # re-check the deadline
-        try:
-            while not thread_future.done():
-                if time.monotonic() > deadline:
-                    raise RequestError(E.TIMEOUT, f'no plan within solver_time_limit = '
-                                                  f'{inputs.time_limit:g} s')
-                await _next_wakeup()
-        finally:
-            self.destroy_timer(timer)
+        while not thread_future.done():
+            if time.monotonic() > deadline:
+                raise RequestError(E.TIMEOUT, f'no plan within solver_time_limit = '
+                                              f'{inputs.time_limit:g} s')
+            await _next_wakeup()
         try:
             sampled = thread_future.result()
         except AmbushPlannerError as exc:
@@ -318,15 +353,25 @@ class AmbushPlannerNode(Node):
             stamp = self.get_clock().now().to_msg()
             message = conversions.route_distribution_msg(sampled, plan_id, self.map_frame, stamp)
             stored = StoredPlan(plan_id=plan_id, inputs=inputs, plan=sampled, message=message)
+            self._run_log.plan(stored, self.params.snapshot())    # queued before anyone sees it
             self._plans[plan_id] = stored
+            self._by_inputs[inputs] = plan_id
             while len(self._plans) > MAX_STORED_PLANS:
-                self._plans.popitem(last=False)
+                _, old = self._plans.popitem(last=False)
+                if self._by_inputs.get(old.inputs) == old.plan_id:
+                    del self._by_inputs[old.inputs]
             self._latest = plan_id
         self._distribution_pub.publish(message)
         self._markers_pub.publish(conversions.markers_msg(sampled, self.map_frame, stamp))
         return stored
 
     async def _on_plan_route(self, request: PlanRoute.Request, response: PlanRoute.Response):
+        received = self._now_ns()
+        await self._plan_route(request, response)
+        await self._until_logged(self._run_log.plan_route(request, response, received))
+        return response
+
+    async def _plan_route(self, request: PlanRoute.Request, response: PlanRoute.Response) -> None:
         try:
             inputs = self._request_inputs(request.start, request.goal, request.ambush_radius,
                                           int(request.num_ambushes))
@@ -334,23 +379,22 @@ class AmbushPlannerNode(Node):
         except RequestError as exc:
             response.error_code, response.error_msg = exc.code, str(exc)
             self.get_logger().warning(f'plan_route: {exc}')
-            return response
+            return
         except Exception as exc:  # noqa: BLE001 - never let a request crash the node
             self.get_logger().error(f'plan_route failed: {traceback.format_exc()}')
             response.error_code, response.error_msg = E.UNKNOWN, f'internal error: {exc}'
-            return response
+            return
         response.error_code = E.NONE
         response.distribution = stored.message
         self.get_logger().info(f'plan {stored.plan_id}: value {stored.plan.value:.6g}, '
                                f'{len(stored.plan.routes)} routes')
-        return response
 
     # --- dispatch ------------------------------------------------------------------------------
     def _draw(self, stored: StoredPlan) -> int:
         with self._lock:
             return stored.plan.result.routes.sample_index(self._draw_rng)
 
-    def _dispatch(self, plan_id: str) -> tuple[StoredPlan, int, Path]:
+    def _dispatch(self, plan_id: str, service: str = 'dispatch') -> tuple[StoredPlan, int, Path]:
         with self._lock:
             if not self._plans:
                 raise RequestError(DispatchRoute.Response.NO_PLAN,
@@ -360,18 +404,22 @@ class AmbushPlannerNode(Node):
         if stored is None:
             raise RequestError(DispatchRoute.Response.UNKNOWN_PLAN,
                                f'unknown plan_id {plan_id!r} (kept: the last {MAX_STORED_PLANS})')
-        index = self._draw(stored)
-        path = conversions.path_msg(stored.plan.routes[index].points, self.map_frame,
-                                    self.get_clock().now().to_msg())
+        with self._lock:                          # the run log numbers the draws in draw order
+            index = self._draw(stored)
+            path = conversions.path_msg(stored.plan.routes[index].points, self.map_frame,
+                                        self.get_clock().now().to_msg())
+            self._run_log.dispatched(stored, index, path, plan_id, service)
         self._path_pub.publish(path)
         return stored, index, path
 
-    def _on_dispatch(self, request: DispatchRoute.Request, response: DispatchRoute.Response):
+    async def _on_dispatch(self, request: DispatchRoute.Request,
+                           response: DispatchRoute.Response):
         try:
             stored, index, path = self._dispatch(request.plan_id)
         except RequestError as exc:
             response.error_code, response.error_msg = exc.code, str(exc)
             return response
+        await self._until_logged(self._run_log.flushed())
         response.error_code = DispatchRoute.Response.NONE
         response.path = path
         response.probability = float(stored.plan.routes[index].probability)
@@ -383,7 +431,8 @@ class AmbushPlannerNode(Node):
         try:
             inputs = self._request_inputs(request.start, request.goal, 0.0, 0)
             stored = await self._solve(inputs)
-            _, _, response.plan = self._dispatch(stored.plan_id)
+            _, _, response.plan = self._dispatch(stored.plan_id, 'get_plan')
+            await self._until_logged(self._run_log.flushed())
         except RequestError as exc:
             self.get_logger().warning(f'get_plan: {exc}')
             response.plan = Path()
@@ -393,13 +442,21 @@ class AmbushPlannerNode(Node):
             response.plan = Path()
         return response
 
+    # --- run log -----------------------------------------------------------------------------
+    def _now_ns(self) -> int:
+        return self.get_clock().now().nanoseconds
+
+    async def _until_logged(self, future: ThreadFuture) -> None:
+        """Wait, without holding an executor thread, until the run log has written a record
+        (every written file triggers ``_wake``); a failed write was reported by the log."""
+        while not future.done():
+            await _next_wakeup()
+
     def destroy_node(self) -> None:
-        self._worker.close(timeout=0.1)
+        self._solver.close()                # a running solve is abandoned, its request unanswered
+        self._worker.close(timeout=5.0)
+        self._run_log.close()
         super().destroy_node()
-
-
-def _bounds(world_map) -> tuple[float, float, float, float]:
-    return world_map.bounds
 
 
 async def _next_wakeup() -> None:
@@ -413,7 +470,9 @@ class _Yield:
 
 
 def main(args: list[str] | None = None) -> None:
-    rclpy.init(args=args)
+    # SIGINT and SIGTERM both shut the context down: spin() ends, and the finally block closes
+    # the run log (queued files written, then metadata.yaml).
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.ALL)
     node = AmbushPlannerNode()
     executor = MultiThreadedExecutor(num_threads=4)
     executor.add_node(node)

@@ -1,7 +1,7 @@
 """The node's parameters: declared with descriptors (ranges, read-only), validated on set.
 
 Lengths are metres. ``0`` for a spacing means "derived from the ambush radius R" (R / 3);
-``-1`` for ``safe_radius`` means R; ``-1`` for ``seed`` means OS entropy.
+``-1`` for ``safe_radius`` means 2 R; ``-1`` for ``seed`` means OS entropy.
 """
 from __future__ import annotations
 
@@ -43,8 +43,10 @@ SPECS: dict[str, Spec] = {
     'ambush_spacing': Spec(0.0, 'ambush-site lattice step (m); 0 = R / 3', 0.0, BIG),
     'capture': Spec('segment', 'capture rule: segment (faithful) or nodes (the paper\'s rule)',
                     choices=CAPTURE_RULES),
-    'safe_radius': Spec(-1.0, 'no reward within this distance (m) of start and goal; -1 = R',
+    'safe_radius': Spec(-1.0, 'no reward within this distance (m) of start and goal; -1 = 2 R',
                         -1.0, BIG),
+    'robust': Spec(True, 'grow reach zones by the site spacing / sqrt(2), so that the value '
+                         'bounds an ambush anywhere on the map (k = 1)'),
     'vehicle_radius': Spec(0.0, 'obstacles are inflated by this radius (m)', 0.0, BIG),
     'occupied_threshold': Spec(65, 'occupancy value (0..100) from which a cell is an obstacle',
                                1, 100),
@@ -110,7 +112,7 @@ class NodeParameters:
             capture=self['capture'],
             safe_radius=None if self['safe_radius'] < 0 else self['safe_radius'],
             vehicle_radius=self['vehicle_radius'], occupied_threshold=self['occupied_threshold'],
-            unknown_is_occupied=self['unknown_is_occupied'], seed=seed)
+            unknown_is_occupied=self['unknown_is_occupied'], robust=self['robust'], seed=seed)
 
 
 def check(name: str, value: Any) -> str | None:

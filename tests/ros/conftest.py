@@ -20,6 +20,8 @@ def start_node(domain_id, tmp_path):
 
     def start(**kwargs) -> NodeProcess:
         log = tmp_path / f'node_{len(started)}.log'
+        # Run logs go to the test's own directory unless a test says otherwise.
+        kwargs['parameters'] = {'log_dir': str(tmp_path / 'run_logs'), **kwargs.get('parameters', {})}
         node = NodeProcess(domain_id, log, **kwargs)
         started.append(node)
         return node

@@ -233,11 +233,14 @@ def test_dispatch_is_answered_during_a_long_solve(start_node, client):
     MapPublisher(client).publish(occupancy_grid_msg(corridor_map(scale=2)))
     coarse = plan_when_map_arrives(client, plan_request())          # a plan to dispatch from
     assert coarse.error_code == PlanRoute.Response.NONE, coarse.error_msg
-    # A finer graph makes the next solve take seconds; we dispatch while it runs.
-    fine = SetParameters.Request(parameters=[ParameterMsg(
-        name='graph_spacing', value=ParameterValue(type=ParameterType.PARAMETER_DOUBLE,
-                                                   double_value=0.2))])
-    assert client.call(SetParameters, f'{NODE}/set_parameters', fine).results[0].successful
+    # A much finer graph and site lattice (about 40 000 vertices) make the next plan take
+    # seconds; we dispatch while it runs.
+    fine = SetParameters.Request(parameters=[
+        ParameterMsg(name=name, value=ParameterValue(type=ParameterType.PARAMETER_DOUBLE,
+                                                     double_value=value))
+        for name, value in (('graph_spacing', 0.06), ('ambush_spacing', 0.25))])
+    assert all(r.successful for r in
+               client.call(SetParameters, f'{NODE}/set_parameters', fine).results)
     client.wait_for_service(DispatchRoute, f'{NODE}/dispatch')
     slow = client.client(PlanRoute, f'{NODE}/plan_route').call_async(plan_request())
     started = time.monotonic()

@@ -1,0 +1,335 @@
+"""Replay a run log in the pure core and check that it reproduces what the node published.
+
+For every logged plan: the map matches the digest the node recorded, and
+:func:`~ambush_planner.sampled.plan` on the logged map(s), settings, start and goal gives the
+same value and guaranteed value (relative 1e-9), the same routes in the same order
+(probabilities and points, 1e-9) and the same ambush sites. It runs with the solver the node
+used (a default that changed between versions does not change the replay) and without a time
+limit (a solve that finished in the node does not depend on it). For every ``~/plan_route``
+call: its response is the logged plan and its request agrees with the plan's inputs. For every
+dispatch: the path is the route of the plan it names, with that route's probability. When the
+node drew routes from a seeded generator (the ``seed`` parameter), the draws are redone in
+order and must pick the same routes.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..errors import AmbushPlannerError
+from ..sampled import SampledGameSettings, SampledPlan, plan
+from ..solve import METHODS
+from . import messages
+from .layout import POLYGON_MAP
+from .reader import DispatchEntry, ExchangeEntry, PlanEntry, RunLog
+from .session import software_versions
+
+#: Relative tolerance on values, absolute on probabilities and coordinates (m).
+TOLERANCE = 1e-9
+#: Values this close to 0 count as equal to 0 (a relative tolerance cannot compare with 0).
+ZERO = 1e-15
+
+
+@dataclass(frozen=True)
+class Check:
+    """One comparison: what was checked, whether it held, and the numbers."""
+
+    name: str
+    ok: bool
+    detail: str = ''
+
+
+@dataclass
+class Report:
+    """The checks of one logged item (a plan, a call, a dispatch) or of the whole log."""
+
+    kind: str
+    ident: str
+    file: str
+    checks: list[Check] = field(default_factory=list)
+    info: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        return all(c.ok for c in self.checks)
+
+    def check(self, name: str, ok: bool, detail: str = '') -> bool:
+        self.checks.append(Check(name, bool(ok), detail))
+        return bool(ok)
+
+    def as_dict(self) -> dict[str, Any]:
+        return {'kind': self.kind, 'id': self.ident, 'file': self.file, 'ok': self.ok,
+                **self.info, 'checks': [dataclasses.asdict(c) for c in self.checks]}
+
+
+@dataclass
+class ReplayReport:
+    """Everything :func:`replay` found; ``ok`` when there is no mismatch."""
+
+    source: str
+    #: ``offline`` (re-solved in the core) or ``live`` (played into a node).
+    mode: str = 'offline'
+    plans: list[Report] = field(default_factory=list)
+    calls: list[Report] = field(default_factory=list)
+    dispatches: list[Report] = field(default_factory=list)
+    draws: Report | None = None
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def reports(self) -> list[Report]:
+        return self.plans + self.calls + self.dispatches + ([self.draws] if self.draws else [])
+
+    @property
+    def ok(self) -> bool:
+        return all(r.ok for r in self.reports)
+
+    @property
+    def mismatches(self) -> int:
+        return sum(not c.ok for r in self.reports for c in r.checks)
+
+    def as_dict(self) -> dict[str, Any]:
+        return {'source': self.source, 'mode': self.mode, 'ok': self.ok,
+                'mismatches': self.mismatches,
+                'notes': self.notes, 'plans': [r.as_dict() for r in self.plans],
+                'plan_route_calls': [r.as_dict() for r in self.calls],
+                'dispatches': [r.as_dict() for r in self.dispatches],
+                'draw_sequence': self.draws.as_dict() if self.draws else None}
+
+
+def close(a: float, b: float) -> bool:
+    """Equal within ``TOLERANCE`` relative to the larger magnitude."""
+    return math.isclose(a, b, rel_tol=TOLERANCE, abs_tol=ZERO)
+
+
+def same_points(a: np.ndarray, b: np.ndarray) -> bool:
+    return a.shape == b.shape and bool(np.all(np.abs(a - b) <= TOLERANCE))
+
+
+# --- plans ---------------------------------------------------------------------------------
+def world_of(entry: PlanEntry) -> Any:
+    """The core map a plan was computed on."""
+    if entry.map.type == POLYGON_MAP:
+        return messages.polygon_environment(entry.map.value)
+    return messages.occupancy_grid(entry.map.value)
+
+
+def settings_of(entry: PlanEntry) -> SampledGameSettings:
+    known = {f.name for f in dataclasses.fields(SampledGameSettings)}
+    unknown = sorted(set(entry.info.settings) - known)
+    if unknown:
+        raise AmbushPlannerError(f'the log has settings {", ".join(unknown)} that this version of '
+                                 'ambush_planner does not know (logged by another version)')
+    return SampledGameSettings(**entry.info.settings)
+
+
+def solve_method(solver: str) -> str:
+    """The :func:`~ambush_planner.solve.solve` method that gives ``GameResult.method`` ``solver``
+    (``fast->lp:highs-ds``: ``fast``, which fell back by itself; unknown: ``auto``)."""
+    name = solver.split('->')[0].split(':')[0]
+    return name if name in METHODS else 'auto'
+
+
+def resolve(entry: PlanEntry, world: Any, rewards: Any) -> SampledPlan:
+    """Solve the plan again in the core from what the log says it was computed from."""
+    info = entry.info
+    return plan(world, settings_of(entry),
+                start=tuple(info.start) if info.start is not None else None,
+                goal=tuple(info.goal) if info.goal is not None else None,
+                rewards=rewards, method=solve_method(info.solver), time_limit=None)
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What a plan published, in comparable form: values, routes (probability, ``(N, 2)``
+    points), ambush sites (x, y, probability)."""
+
+    value: float
+    guaranteed_value: float
+    routes: list[tuple[float, np.ndarray]]
+    sites: list[tuple[float, float, float]]
+
+    @classmethod
+    def of_message(cls, d: Any) -> Outcome:
+        """From a ``RouteDistribution`` (decoded from a log, or an rclpy message)."""
+        return cls(d.game_value, d.guaranteed_value,
+                   [(w.probability, messages.path_points(w.path)) for w in d.routes],
+                   [(s.position.x, s.position.y, s.probability) for s in d.ambush_strategy])
+
+    @classmethod
+    def of_plan(cls, p: SampledPlan) -> Outcome:
+        return cls(p.value, p.guaranteed_value,
+                   [(r.probability, np.asarray(r.points, dtype=float)) for r in p.routes],
+                   [(s.x, s.y, s.probability) for s in p.red])
+
+
+def compare(report: Report, logged: Outcome, other: Outcome, label: str = 'replayed') -> None:
+    """Check ``other`` against the ``logged`` outcome (see the module docstring)."""
+    for name, a, b in (('value', logged.value, other.value),
+                       ('guaranteed value', logged.guaranteed_value, other.guaranteed_value)):
+        report.check(name, close(a, b), f'logged {a!r}, {label} {b!r}')
+    routes_ok = len(logged.routes) == len(other.routes) and all(
+        abs(pa - pb) <= TOLERANCE and same_points(a, b)
+        for (pa, a), (pb, b) in zip(logged.routes, other.routes))
+    report.check('routes', routes_ok, f'{len(logged.routes)} logged, {len(other.routes)} {label}'
+                 + ('' if routes_ok else ': the routes or their probabilities differ'))
+    sites_ok = len(logged.sites) == len(other.sites) and all(
+        max(abs(u - v) for u, v in zip(a, b)) <= TOLERANCE
+        for a, b in zip(logged.sites, other.sites))
+    report.check('ambush sites', sites_ok,
+                 f'{len(logged.sites)} logged, {len(other.sites)} {label}')
+
+
+def replay_plan(entry: PlanEntry) -> tuple[Report, SampledPlan | None]:
+    info = entry.info
+    report = Report('plan', info.plan_id, entry.file.path.name)
+    report.info.update(value=entry.distribution.value.game_value,
+                       routes=len(entry.distribution.value.routes), solver=info.solver,
+                       world_version=info.world_version, graph_seed=info.settings.get('seed'))
+    try:
+        world = world_of(entry)
+        rewards = messages.occupancy_grid(entry.rewards.value) if entry.rewards else None
+    except AmbushPlannerError as exc:
+        report.check('map', False, f'the logged map is not a valid map: {exc}')
+        return report, None
+    same = messages.map_digest(world) == info.map_sha256
+    report.check('map digest', same, 'the logged map is the one the node planned on' if same
+                 else 'the logged map differs from the one the node planned on')
+    if rewards is not None:
+        report.check('reward map digest', messages.map_digest(rewards) == info.reward_sha256)
+    try:
+        replayed = resolve(entry, world, rewards)
+    except AmbushPlannerError as exc:
+        report.check('re-solve', False, f'{type(exc).__name__}: {exc}')
+        return report, None
+    report.info['replayed_value'] = replayed.value
+    report.check('solver', replayed.result.method == info.solver,
+                 f'logged {info.solver}, replayed {replayed.result.method}')
+    compare(report, Outcome.of_message(entry.distribution.value), Outcome.of_plan(replayed))
+    return report, replayed
+
+
+# --- calls and dispatches ------------------------------------------------------------------
+def distribution_key(d: Any) -> tuple:
+    """What identifies a published distribution (plan id, numbers, routes, sites)."""
+    return (d.plan_id, d.game_value, d.guaranteed_value, d.certificate_gap,
+            tuple((w.probability, messages.path_points(w.path).tobytes()) for w in d.routes),
+            tuple((s.position.x, s.position.y, s.probability, s.reward)
+                  for s in d.ambush_strategy))
+
+
+def replay_call(entry: ExchangeEntry, plans: dict[str, PlanEntry]) -> Report:
+    response, request = entry.response, entry.request
+    report = Report('plan_route', str(entry.info.sequence), entry.file.path.name,
+                    info={'error_code': int(response.error_code),
+                          'plan_id': entry.info.plan_id})
+    if response.error_code != 0:
+        report.info['error_msg'] = response.error_msg
+        return report                                 # nothing was planned: nothing to redo
+    logged = plans.get(response.distribution.plan_id)
+    if not report.check('plan logged', logged is not None,
+                        f'plan {response.distribution.plan_id!r}'):
+        return report
+    report.check('response is the plan',
+                 distribution_key(response.distribution) == distribution_key(
+                     logged.distribution.value))
+    info, params = logged.info, logged.parameters
+    radius = request.ambush_radius or params.get('ambush_radius')
+    k = request.num_ambushes or params.get('num_ambushes')
+    report.check('request matches the plan inputs',
+                 list(messages.pose_xy(request.start)) == info.start
+                 and list(messages.pose_xy(request.goal)) == info.goal
+                 and radius == info.settings.get('ambush_radius')
+                 and k == info.settings.get('num_ambushes'),
+                 f'start {info.start}, goal {info.goal}, R {radius}, k {k}')
+    return report
+
+
+def replay_dispatch(entry: DispatchEntry, plans: dict[str, PlanEntry],
+                    replayed: dict[str, SampledPlan]) -> Report:
+    info = entry.info
+    report = Report('dispatch', str(info.draw), entry.file.path.name,
+                    info={'plan_id': info.plan_id, 'route_index': info.route_index,
+                          'probability': info.probability, 'service': info.service})
+    logged = plans.get(info.plan_id)
+    if not report.check('plan logged', logged is not None, f'plan {info.plan_id!r}'):
+        return report
+    routes = logged.distribution.value.routes
+    points = messages.path_points(entry.path.value)
+    in_support = 0 <= info.route_index < len(routes) and same_points(
+        points, messages.path_points(routes[info.route_index].path))
+    report.check('path in the plan\'s support', in_support,
+                 f'route {info.route_index} of {len(routes)}')
+    if in_support:
+        report.check('probability', abs(routes[info.route_index].probability
+                                        - info.probability) <= TOLERANCE)
+    again = replayed.get(info.plan_id)
+    if again is not None and in_support:
+        report.check('path in the replayed support', info.route_index < len(again.routes)
+                     and same_points(points, np.asarray(again.routes[info.route_index].points)))
+    return report
+
+
+def replay_draws(dispatches: Sequence[DispatchEntry], seed: int | None,
+                 replayed: dict[str, SampledPlan]) -> Report | None:
+    """Redo the node's seeded draws in order; None when they cannot be redone."""
+    if seed is None or not dispatches:
+        return None
+    ordered = sorted(dispatches, key=lambda d: d.info.draw)
+    if [d.info.draw for d in ordered] != list(range(1, len(ordered) + 1)) or any(
+            d.info.plan_id not in replayed for d in ordered):
+        return None
+    report = Report('draws', f'seed {seed}', '', info={'draws': len(ordered)})
+    rng = np.random.default_rng(seed)
+    picks = [replayed[d.info.plan_id].result.routes.sample_index(rng) for d in ordered]
+    wrong = [d.info.draw for d, i in zip(ordered, picks) if i != d.info.route_index]
+    report.check('draws reproduced from the seed', not wrong,
+                 f'{len(ordered)} draws' + (f'; differ at draws {wrong[:10]}' if wrong else ''))
+    return report
+
+
+def replay(log: RunLog, progress: Callable[[str], None] | None = None) -> ReplayReport:
+    """Check every plan, call and dispatch of ``log`` (see the module docstring)."""
+    report = ReplayReport(source=str(log.source))
+    plans = {p.info.plan_id: p for p in log.plans}
+    replayed: dict[str, SampledPlan] = {}
+    for entry in log.plans:
+        if progress:
+            progress(f'replaying plan {entry.info.plan_id}')
+        plan_report, again = replay_plan(entry)
+        report.plans.append(plan_report)
+        if again is not None:
+            replayed[entry.info.plan_id] = again
+    report.calls = [replay_call(e, plans) for e in log.exchanges]
+    report.dispatches = [replay_dispatch(d, plans, replayed) for d in log.dispatches]
+    report.draws = replay_draws(log.dispatches, log.dispatch_seed, replayed)
+    report.notes = notes(log)
+    if report.draws is None and log.dispatch_seed is not None and log.dispatches:
+        report.notes.append('the seeded draws were not redone: the log lacks some draws or '
+                            'the plans they were drawn from')
+    return report
+
+
+def notes(log: RunLog) -> list[str]:
+    """What the reader should know that is not a mismatch."""
+    out = []
+    if log.partial:
+        out.append(f'{len(log.partial)} file(s) were being written when the node stopped '
+                   f'(not read): {", ".join(p.name for p in log.partial)}')
+    if log.closed is False:
+        out.append('the session was not closed cleanly (no metadata.yaml): the node was killed '
+                   'or is still running; every .mcap file in it is complete')
+    now = software_versions()
+    logged = log.files[0].versions if log.files else {}
+    differ = sorted(k for k in now if k in logged and logged[k] != now[k])
+    if differ:
+        out.append('versions differ from the logging node: ' + ', '.join(
+            f'{k} {logged[k]} -> {now[k]}' for k in differ))
+    if log.dispatches and log.dispatch_seed is None:
+        out.append('routes were drawn from OS entropy (seed -1): the draws cannot be redone, '
+                   'only checked to be routes of their plans')
+    return out

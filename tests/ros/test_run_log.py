@@ -1,0 +1,168 @@
+"""The node's run log over real DDS: recorded, replayed, read by rosbags, killed three ways."""
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import yaml
+from ambush_planner_msgs.srv import DispatchRoute, PlanRoute
+from rosbags.highlevel import AnyReader
+from rosbags.typesys.msg import normalize_msgtype
+
+from ambush_planner.cli import main
+from ambush_planner.ros.conversions import occupancy_grid_msg
+from ambush_planner.ros.domain import DomainLease, local_ros_env
+from ambush_planner.runlog import read_log, reindex
+from ambush_planner.runlog.layout import (BAG_METADATA, OCCUPANCY_GRID, PATH, PLAN_ROUTE_EVENT,
+                                          POLYGON_MAP, ROUTE_DISTRIBUTION)
+
+from .harness import NodeProcess, RosClient
+from .maps import corridor_map
+from .scenario import LOGGED, run_scenario
+from .test_node import NODE, MapPublisher, plan_request, plan_when_map_arrives
+
+
+@pytest.fixture(scope='module')
+def recorded(tmp_path_factory):
+    """One run of the scenario, stopped with SIGINT: (session dir, what the client saw, node)."""
+    tmp = tmp_path_factory.mktemp('recorded')
+    with DomainLease() as lease:
+        node = NodeProcess(lease.domain_id, tmp / 'node.log',
+                           parameters={**LOGGED, 'log_dir': str(tmp / 'logs')})
+        client = RosClient(lease.domain_id)
+        try:
+            seen = run_scenario(client)
+        finally:
+            client.close()
+            node.stop(signal.SIGINT)
+    (session,) = (tmp / 'logs').iterdir()
+    return session, seen, node
+
+
+def logged_node(start_node, tmp_path):
+    return start_node(parameters={**LOGGED, 'log_dir': str(tmp_path / 'logs')})
+
+
+def session_of(tmp_path):
+    (session,) = (tmp_path / 'logs').iterdir()
+    return session
+
+
+def test_a_recorded_run_replays_with_zero_mismatches(recorded, capsys):
+    session, seen, _ = recorded
+    assert main(['replay', str(session), '--json']) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc['mismatches'] == 0
+    assert len(doc['plans']) == len(seen.plan_ids)
+    assert len(doc['dispatches']) == len(seen.dispatches)
+    assert doc['draw_sequence']['ok']
+
+
+def test_the_log_holds_every_plan_and_dispatch_the_client_saw(recorded):
+    session, seen, _ = recorded
+    log = read_log(session)
+    assert {p.info.plan_id for p in log.plans} == seen.plan_ids
+    assert [e.response.distribution.plan_id for e in log.exchanges
+            if e.response.error_code == PlanRoute.Response.NONE] == [
+        d.plan_id for d in seen.answered]
+    assert [d.info.plan_id for d in log.dispatches] == [plan_id for plan_id, _ in seen.dispatches]
+    for entry, (_, points) in zip(log.dispatches, seen.dispatches):
+        assert np.array_equal([[p.pose.position.x, p.pose.position.y]
+                               for p in entry.path.value.poses], points)
+
+
+def test_sigint_leaves_a_complete_log(recorded):
+    session, _, node = recorded
+    assert node.process.returncode == 0, node.output()
+    meta = yaml.safe_load((session / BAG_METADATA).read_text())['rosbag2_bagfile_information']
+    assert meta['custom_data']['ambush_planner.closed'] == 'clean'
+    assert meta['relative_file_paths'] == sorted(p.name for p in session.glob('*.mcap'))
+    assert not list(session.glob('*.part'))
+
+
+def test_rosbags_reads_every_message_back_with_its_type(recorded):
+    session, seen, _ = recorded
+    meta = yaml.safe_load((session / BAG_METADATA).read_text())['rosbag2_bagfile_information']
+    counts = {t['topic_metadata']['name']: t['message_count']
+              for t in meta['topics_with_message_count']}
+    expected = {'/map': OCCUPANCY_GRID, '/polygon_map': POLYGON_MAP,
+                '/reward_map': OCCUPANCY_GRID, '/ambush_planner/route_distribution':
+                ROUTE_DISTRIBUTION, '/ambush_planner/dispatched_path': PATH,
+                '/ambush_planner/plan_route/_service_event': PLAN_ROUTE_EVENT}
+    read: dict[str, int] = {}
+    with AnyReader([session]) as reader:
+        assert {c.topic: c.msgtype for c in reader.connections} == expected
+        for connection, _, raw in reader.messages():
+            # rosbags names service types pkg/srv/msg/Name (its own convention)
+            name = connection.msgtype if '/srv/' not in connection.msgtype \
+                else normalize_msgtype(connection.msgtype)
+            msg = reader.deserialize(raw, name)
+            assert msg.__msgtype__ == name
+            read[connection.topic] = read.get(connection.topic, 0) + 1
+            if connection.topic == '/ambush_planner/dispatched_path':
+                assert msg.header.frame_id == 'map' and len(msg.poses) >= 2
+    assert read == counts
+    assert counts['/ambush_planner/dispatched_path'] == len(seen.dispatches)
+    assert counts['/ambush_planner/route_distribution'] == len(seen.plan_ids)
+
+
+def test_sigterm_leaves_a_complete_log(start_node, client, tmp_path):
+    node = logged_node(start_node, tmp_path)
+    MapPublisher(client).publish(occupancy_grid_msg(corridor_map()))
+    assert plan_when_map_arrives(client, plan_request()).error_code == PlanRoute.Response.NONE
+    client.call(DispatchRoute, f'{NODE}/dispatch', DispatchRoute.Request())
+    assert node.stop(signal.SIGTERM) == 0, node.output()
+    session = session_of(tmp_path)
+    meta = yaml.safe_load((session / BAG_METADATA).read_text())['rosbag2_bagfile_information']
+    assert meta['custom_data']['ambush_planner.closed'] == 'clean'
+    log = read_log(session)
+    assert len(log.plans) == 1 and len(log.dispatches) == 1 and log.closed
+    assert main(['replay', str(session)]) == 0
+
+
+def test_sigkill_keeps_every_answered_plan_and_dispatch(start_node, client, tmp_path):
+    node = logged_node(start_node, tmp_path)
+    MapPublisher(client).publish(occupancy_grid_msg(corridor_map()))
+    plans = [plan_when_map_arrives(client, plan_request()).distribution.plan_id,
+             plan_when_map_arrives(client, plan_request(k=2)).distribution.plan_id]
+    dispatched = [client.call(DispatchRoute, f'{NODE}/dispatch', DispatchRoute.Request()).plan_id
+                  for _ in range(3)]
+    node.process.kill()                               # at once: no chance to flush anything
+    node.process.wait()
+    session = session_of(tmp_path)
+    assert not (session / BAG_METADATA).exists()
+    log = read_log(session)                           # every .mcap file is complete
+    assert log.closed is False
+    assert [p.info.plan_id for p in log.plans] == plans
+    assert [d.info.plan_id for d in log.dispatches] == dispatched
+    assert [e.info.plan_id for e in log.exchanges if e.info.plan_id] == plans
+    assert main(['replay', str(session)]) == 0
+    reindex(session)
+    with AnyReader([session]) as reader:
+        assert sum(1 for _ in reader.messages()) == sum(len(f.messages) for f in log.files)
+
+
+def test_publish_plays_the_log_into_a_live_node(recorded, start_node, domain_id):
+    session, _, _ = recorded
+    start_node(parameters={**LOGGED, 'log_dir': ''})
+    done = subprocess.run([sys.executable, '-m', 'ambush_planner.cli', 'replay', str(session),
+                           '--publish', '--json'], env=local_ros_env(domain_id),
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stdout + done.stderr
+    doc = json.loads(done.stdout)
+    assert doc['mode'] == 'live' and doc['ok']
+    calls = doc['plan_route_calls']
+    assert len(calls) == len(read_log(session).exchanges) and all(c['ok'] for c in calls)
+    compared = [c for c in calls if any(check['name'] == 'routes' for check in c['checks'])]
+    assert len(compared) == 3                             # the three plans plan_route answered
+
+
+def test_an_unusable_log_dir_stops_the_node_with_a_clear_message(start_node, tmp_path):
+    (tmp_path / 'not_a_dir').write_text('')
+    node = start_node(parameters={**LOGGED, 'log_dir': str(tmp_path / 'not_a_dir' / 'logs')})
+    assert node.process.wait(timeout=60) != 0
+    assert 'cannot create the log directory' in node.output() and 'log_dir' in node.output()

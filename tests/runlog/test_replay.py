@@ -1,0 +1,92 @@
+"""Replay in the core: the shipped log reproduces; changed logs are caught, check by check."""
+from __future__ import annotations
+
+import pytest
+from rclpy.serialization import deserialize_message, serialize_message
+from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
+from nav_msgs.msg import Path
+
+from ambush_planner.ros.conversions import occupancy_grid_msg
+from ambush_planner.runlog import read_log
+from ambush_planner.runlog.replay import Outcome, Report, compare, replay
+
+from ..ros.maps import corridor_map
+from .helpers import SHIPPED, copy_session, rewrite
+
+
+@pytest.fixture(scope='module')
+def shipped_report():
+    return replay(read_log(SHIPPED))
+
+
+def failed(report) -> set[tuple[str, str, str]]:
+    return {(r.kind, r.ident, c.name) for r in report.reports for c in r.checks if not c.ok}
+
+
+def test_the_shipped_log_reproduces(shipped_report):
+    report = shipped_report
+    assert report.ok and report.mismatches == 0, failed(report)
+    assert len(report.plans) == 6 and len(report.dispatches) == 5
+    assert report.draws is not None and report.draws.ok      # seeded: draws redone
+    names = {c.name for r in report.plans for c in r.checks}
+    assert {'map digest', 'value', 'guaranteed value', 'routes', 'ambush sites'} <= names
+
+
+def first_plan_file(session):
+    return next(session.glob('*_plan_0001-*.mcap'))
+
+
+def test_a_changed_map_fails_its_digest_and_its_replay(tmp_path):
+    session = copy_session(tmp_path / 'log')
+    closed = serialize_message(occupancy_grid_msg(corridor_map(closed=True)))
+    rewrite(first_plan_file(session), lambda topic, data: closed if topic == '/map' else data)
+    report = replay(read_log(session))
+    plan_id = report.plans[0].ident
+    assert {('plan', plan_id, 'map digest'), ('plan', plan_id, 'value')} <= failed(report)
+    assert report.plans[0].info['replayed_value'] == pytest.approx(0.5)   # two corridors left
+
+
+def test_a_changed_map_cell_that_does_not_change_the_plan_still_fails_the_digest(tmp_path):
+    session = copy_session(tmp_path / 'log')
+
+    def one_cell(topic: str, data: bytes) -> bytes:
+        if topic != '/map':
+            return data
+        msg = deserialize_message(data, OccupancyGridMsg)
+        msg.data[0] = 0 if msg.data[0] else 1
+        return serialize_message(msg)
+
+    rewrite(first_plan_file(session), one_cell)
+    report = replay(read_log(session))
+    assert failed(report) == {('plan', report.plans[0].ident, 'map digest')}
+
+
+def test_a_dispatched_path_outside_the_support_is_caught(tmp_path):
+    session = copy_session(tmp_path / 'log')
+    path_file = next(session.glob('*_dispatch_000001.mcap'))
+
+    def moved(topic: str, data: bytes) -> bytes:
+        msg = deserialize_message(data, Path)
+        msg.poses[1].pose.position.y += 1.0
+        return serialize_message(msg)
+
+    rewrite(path_file, moved)
+    assert ('dispatch', '1', "path in the plan's support") in failed(replay(read_log(session)))
+
+
+def test_a_dispatch_without_its_plan_is_a_mismatch(tmp_path):
+    session = copy_session(tmp_path / 'log')
+    first_plan_file(session).unlink()
+    report = replay(read_log(session))
+    assert ('dispatch', '1', 'plan logged') in failed(report)
+    assert any('draws were not redone' in n for n in report.notes)
+
+
+def test_compare_sees_a_changed_probability(shipped_report):
+    log = read_log(SHIPPED)
+    logged = Outcome.of_message(log.plans[0].distribution.value)
+    other = Outcome(logged.value, logged.guaranteed_value,
+                    [(p + 1e-6, pts) for p, pts in logged.routes], logged.sites)
+    report = Report('plan', 'x', '')
+    compare(report, logged, other)
+    assert [c.name for c in report.checks if not c.ok] == ['routes']

@@ -1,0 +1,47 @@
+"""``ambush-planner log-info``: a readable summary of a run log."""
+from __future__ import annotations
+
+import json
+
+import yaml
+
+from .runlog.helpers import SHIPPED, copy_session, run_cli
+
+
+
+def test_the_summary_counts_plans_values_and_dispatches(capsys):
+    code, out, _ = run_cli(capsys, 'log-info', str(SHIPPED), '--json')
+    doc = json.loads(out)
+    assert code == 0 and doc['closed_cleanly'] is True and doc['node'] == '/ambush_planner'
+    assert len(doc['plans']) == 6 and doc['dispatches'] == 5
+    assert doc['dispatches_by_service'] == {'dispatch': 4, 'get_plan': 1}
+    assert sum(p['dispatches'] for p in doc['plans']) == 5
+    assert all(0 < p['value'] <= 1 for p in doc['plans'])
+    assert doc['dispatch_seed'] == 12345 and doc['parameters']['graph_spacing'] == 0.5
+    assert doc['time_span']['seconds'] > 0
+    assert {p['map'].split(':')[0].split(' ')[0] for p in doc['plans']} == {'/map', '/polygon_map'}
+
+
+def test_the_text_summary_is_readable(capsys):
+    code, out, _ = run_cli(capsys, 'log-info', str(SHIPPED))
+    assert code == 0
+    assert 'closed cleanly' in out and 'plans: 6' in out and 'dispatches: 5' in out
+    assert 'route draws: seeded (12345)' in out
+
+
+def test_reindex_makes_a_killed_session_a_bag_again(capsys, tmp_path):
+    session = copy_session(tmp_path / 'log')
+    (session / 'metadata.yaml').unlink()
+    code, out, _ = run_cli(capsys, 'log-info', str(session))
+    assert code == 0 and 'not closed cleanly' in out
+    code, out, _ = run_cli(capsys, 'log-info', str(session), '--reindex')
+    assert code == 0 and out.startswith(f'wrote {session / "metadata.yaml"}')
+    meta = yaml.safe_load((session / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    assert meta['custom_data']['ambush_planner.closed'] == 'reindexed'
+    assert len(meta['relative_file_paths']) == len(list(session.glob('*.mcap')))
+
+
+def test_a_directory_of_sessions_names_them(capsys, tmp_path):
+    copy_session(tmp_path / 'logs' / 'session_a')
+    code, _, err = run_cli(capsys, 'log-info', str(tmp_path / 'logs'))
+    assert code == 2 and 'give one of them' in err and 'session_a' in err
