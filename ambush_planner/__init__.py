@@ -6,6 +6,7 @@ The pure core (no ROS imports): games, solvers, certificates, routes. The ROS 2 
 from .certificate import certify
 from .errors import (AmbushPlannerError, InvalidGameError, NoPathError, SolverError,
                      SolverTimeout)
+from .fast import FastOptions, WarmStart, solve_fast
 from .game import AmbushGame
 from .lp import solve_lp
 from .network import network_game, read_node_link, vertex_game
@@ -15,8 +16,8 @@ from .solve import solve
 from .uniform import min_vertex_cut, solve_uniform
 
 __all__ = [
-    'AmbushGame', 'AmbushPlannerError', 'CERTIFICATE_TOLERANCE', 'Certificate', 'GameResult',
-    'InvalidGameError', 'NoPathError', 'Route', 'RouteDistribution', 'SolverError',
-    'SolverTimeout', 'certify', 'decompose_flow', 'min_vertex_cut', 'network_game',
-    'read_node_link', 'solve', 'solve_lp', 'solve_uniform', 'vertex_game',
+    'CERTIFICATE_TOLERANCE', 'AmbushGame', 'AmbushPlannerError', 'Certificate', 'FastOptions',
+    'GameResult', 'InvalidGameError', 'NoPathError', 'Route', 'RouteDistribution', 'SolverError',
+    'SolverTimeout', 'WarmStart', 'certify', 'decompose_flow', 'min_vertex_cut', 'network_game',
+    'read_node_link', 'solve', 'solve_fast', 'solve_lp', 'solve_uniform', 'vertex_game',
 ]

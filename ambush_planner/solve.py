@@ -4,6 +4,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from .errors import InvalidGameError
+from .fast import solve_fast
 from .game import AmbushGame
 from .lp import solve_lp
 from .result import GameResult
@@ -14,20 +15,22 @@ def _auto(game: AmbushGame, time_limit: float | None) -> GameResult:
     if uniform_reward(game) is not None:
         try:
             return solve_uniform(game)
-        except InvalidGameError:              # k > kappa: the LP decides
+        except InvalidGameError:              # k > kappa: the exact LP optimum decides
             pass
-    return solve_lp(game, time_limit=time_limit)
+    return solve_fast(game, time_limit=time_limit)
 
 
 METHODS: dict[str, Callable[[AmbushGame, float | None], GameResult]] = {
     'auto': _auto,
+    'fast': lambda game, time_limit: solve_fast(game, time_limit=time_limit),
     'lp': lambda game, time_limit: solve_lp(game, time_limit=time_limit),
     'uniform': lambda game, time_limit: solve_uniform(game),
 }
 
 
 def solve(game: AmbushGame, method: str = 'auto', *, time_limit: float | None = None) -> GameResult:
-    """Solve ``game``. Methods: ``auto`` (uniform fast path where it applies, else the LP),
+    """Solve ``game``. Methods: ``auto`` (uniform fast path where it applies, else ``fast``),
+    ``fast`` (the LP's optimum by a restricted master and global oracles, certified),
     ``lp`` (the one-shot LP (5), the reference), ``uniform`` (Theorem II.3, exact)."""
     try:
         solver = METHODS[method]

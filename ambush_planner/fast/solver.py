@@ -1,0 +1,189 @@
+"""``solve_fast``: the reference LP's optimum by a restricted master and two global oracles.
+
+1. *Seed.* A few rounds of multiplicative weights (:mod:`.seed`) — or a warm start mapped from
+   a previous plan (:mod:`.warm_start`) — give the master its first arcs and site rows.
+2. *Master.* The LP of ``lp.py`` restricted to those arcs and rows (:mod:`.master`), re-solved
+   by HiGHS's simplex from its previous basis.
+3. *Oracles* on the whole game (:mod:`.oracles`): RED's best reply to the master's flow adds the
+   overloaded sites; BLUE's best reply (Dijkstra under ``D^T q``) to the master's duals adds
+   the arcs of a cheaper path. When neither finds anything the two bounds meet: the master's
+   optimum is the full LP's.
+
+The answer goes through :func:`~ambush_planner.solution.finish`, which certifies it
+independently. If the master stalls numerically, needs more than ``max_rounds`` rounds (games
+whose optimal RED strategy spreads over hundreds of sites) or the final certificate does not
+close, the one-shot LP is solved instead (``stats['fallback']`` says why) — never an
+uncertified answer.
+"""
+from __future__ import annotations
+
+import dataclasses
+import logging
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InvalidGameError, SolverError, SolverTimeout
+from ..game import AmbushGame
+from ..lp import solve_lp
+from ..result import CERTIFICATE_TOLERANCE, GameResult
+from ..solution import finish
+from .master import RestrictedMaster
+from .oracles import ShortestPaths, overloaded_sites, top_k_sum
+from .seed import multiplicative_weights
+from .warm_start import WarmStart
+
+METHOD = 'fast'
+_LOG = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class FastOptions:
+    """Tuning of :func:`solve_fast`; the defaults are what the benchmarks chose.
+
+    - ``seed_rounds``: multiplicative-weights rounds of a cold start.
+    - ``seed_sites``: site rows a cold start begins with (the most loaded by the seed's flow).
+    - ``sites_per_round``: most overloaded sites added per round.
+    - ``max_rounds``: master/oracle rounds before giving up on generation and solving the
+      one-shot LP (games whose optimal RED strategy spreads over hundreds of sites converge
+      slowly; see ``docs/sections/fast_solver.md``).
+    - ``gap``: the loop stops when the oracles' bounds are within ``gap * max(1, |value|)``.
+    - ``highs_tolerance``: HiGHS's primal/dual feasibility tolerance in the master.
+    - ``fallback``: solve the one-shot LP when generation does not finish (else raise
+      :class:`~ambush_planner.errors.SolverError`).
+    """
+
+    seed_rounds: int = 10
+    seed_sites: int = 50
+    sites_per_round: int = 50
+    max_rounds: int = 60
+    gap: float = 1e-9
+    highs_tolerance: float = 1e-10
+    fallback: bool = True
+
+    def __post_init__(self) -> None:
+        for name in ('seed_rounds', 'seed_sites', 'sites_per_round', 'max_rounds'):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+                raise InvalidGameError(f'FastOptions.{name} must be an integer >= 1, got {value!r}')
+        for name in ('gap', 'highs_tolerance'):
+            value = getattr(self, name)
+            if not 0 < value < CERTIFICATE_TOLERANCE:
+                raise InvalidGameError(f'FastOptions.{name} must lie in (0, {CERTIFICATE_TOLERANCE}), '
+                                       f'got {value!r}')
+
+
+class _Fallback(Exception):
+    """The exact loop cannot finish on its own: solve the one-shot LP instead."""
+
+
+def solve_fast(game: AmbushGame, *, time_limit: float | None = None,
+               warm_start: WarmStart | None = None,
+               options: FastOptions | None = None) -> GameResult:
+    """Solve ``game`` exactly (the one-shot LP's optimum) by constraint and arc generation.
+
+    ``warm_start``: hints for *this* game, usually ``WarmStart.from_previous(game, old_game,
+    old_result)`` after a map change; they only choose where the search starts. Raises
+    :class:`~ambush_planner.errors.SolverTimeout` past ``time_limit`` seconds and
+    :class:`~ambush_planner.errors.NoPathError` when the sink is unreachable.
+    """
+    started = time.perf_counter()
+    opts = options or FastOptions()
+    if warm_start is not None:
+        warm_start.check_fits(game)
+    deadline = None if time_limit is None else started + float(time_limit)
+    try:
+        flow, red, value, stats = _generate(game, opts, warm_start, deadline)
+        result = finish(game, value, flow, red, method=METHOD, started=started, stats=stats)
+        if not result.certificate.closes():
+            raise _Fallback('the certificate of the restricted master did not close '
+                            f'(gap {result.certificate.gap:.3g})')
+        return result
+    except _Fallback as reason:
+        if not opts.fallback:
+            raise SolverError(f'the fast solver could not finish: {reason}') from None
+        result = solve_lp(game, time_limit=_remaining(deadline))
+        return dataclasses.replace(result, method=f'{METHOD}->{result.method}',
+                                   stats=dict(result.stats, fallback=str(reason)),
+                                   solve_seconds=time.perf_counter() - started)
+
+
+def _generate(game: AmbushGame, opts: FastOptions, warm_start: WarmStart | None,
+              deadline: float | None) -> tuple[np.ndarray, np.ndarray, float, dict]:
+    """The seed and the master/oracle loop; returns BLUE's flow, RED's duals, the value, stats."""
+    k = game.num_ambushes
+    paths = ShortestPaths(game)
+    master = RestrictedMaster(game, tolerance=opts.highs_tolerance)
+    stats: dict = {'start': 'cold' if warm_start is None else 'warm'}
+    clock = time.perf_counter()
+    if warm_start is None:
+        seed = multiplicative_weights(game, paths, master.by_arc, rounds=opts.seed_rounds,
+                                      num_sites=opts.seed_sites)
+        master.add_arcs(seed.arcs)
+        master.add_sites(seed.sites)
+    else:
+        first = paths.best_reply(master.by_arc.T @ warm_start.red)
+        master.add_arcs(np.concatenate([warm_start.arcs, first.arcs]))
+        master.add_sites(warm_start.sites)
+    if master.num_sites < k:                  # z is free: the master needs k rows to be bounded
+        master.add_sites(np.flatnonzero(~master.site_mask)[:k - master.num_sites])
+    stats['seed_seconds'] = time.perf_counter() - clock
+    totals = {'iterations': 0, 'simplex_iterations': 0, 'master_seconds': 0.0,
+              'oracle_seconds': 0.0}
+    best_lower, best_red = -np.inf, np.zeros(game.num_sites)
+    best_upper, best_flow = np.inf, np.zeros(game.num_arcs)
+    reset = False
+    while True:
+        remaining = _remaining(deadline)
+        if remaining is not None and remaining <= 0:
+            raise SolverTimeout('the fast solver did not close the gap within the time limit '
+                                f'({totals["iterations"]} rounds, bounds [{best_lower:.9g}, '
+                                f'{best_upper:.9g}])')
+        solution = master.solve(remaining)
+        totals['iterations'] += 1
+        totals['simplex_iterations'] += solution.simplex_iterations
+        totals['master_seconds'] += solution.seconds
+        clock = time.perf_counter()
+        tolerance = opts.gap * max(1.0, abs(solution.objective))
+        # RED's best reply to the master's flow: an upper bound, and the violated rows.
+        loads = game.capture @ solution.flow
+        upper = top_k_sum(loads, k)
+        if upper < best_upper:
+            best_upper, best_flow = upper, solution.flow
+        overloaded = overloaded_sites(loads, solution.z + tolerance / (2 * k), master.site_mask,
+                                      opts.sites_per_round)
+        # BLUE's best reply to the master's duals: a lower bound, and a path to add.
+        reply = paths.best_reply(master.by_arc.T @ solution.red)
+        if reply.cost > best_lower:
+            best_lower, best_red = reply.cost, solution.red
+        totals['oracle_seconds'] += time.perf_counter() - clock
+        _LOG.debug('round %d: master %.9g (%d arcs, %d sites, %d simplex its, %.3f s), '
+                   'bounds [%.9g, %.9g], %d overloaded sites', totals['iterations'],
+                   solution.objective, master.num_arcs, master.num_sites,
+                   solution.simplex_iterations, solution.seconds, best_lower, best_upper,
+                   overloaded.size)
+        if best_upper - best_lower <= tolerance:
+            break
+        if totals['iterations'] >= opts.max_rounds:
+            raise _Fallback(f'no convergence in {opts.max_rounds} rounds (bounds '
+                            f'[{best_lower:.9g}, {best_upper:.9g}], {master.num_sites} site rows)')
+        added = master.add_sites(overloaded)
+        if reply.cost < solution.objective - tolerance / 2:
+            added += master.add_arcs(reply.arcs)
+        if added == 0:                          # numerical stall: one fresh solve, then give up
+            if reset:
+                raise _Fallback('the restricted master stalled with a gap of '
+                                f'{best_upper - best_lower:.3g}')
+            master.reset_basis()
+            reset = True
+    stats.update(totals, master_arcs=master.num_arcs, master_sites=master.num_sites,
+                 lower=best_lower, upper=best_upper)
+    return best_flow, best_red, 0.5 * (best_lower + best_upper), stats
+
+
+def _remaining(deadline: float | None) -> float | None:
+    """Seconds left before ``deadline`` (None: no deadline)."""
+    if deadline is None:
+        return None
+    return max(0.0, deadline - time.perf_counter())

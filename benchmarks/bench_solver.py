@@ -1,0 +1,231 @@
+"""Benchmark of issue 8: the fast exact solver against the one-shot LP, side by side.
+
+The instances are the issue's: an 8-connected grid over a 10 x 10 m map with three rectangular
+holes, ambush sites on a lattice, R = 1.3 m, the paper's node capture rule, built through the
+product path (``ambush_planner.sampled.plan.build``, the same code ``plan()`` runs). Every
+solve runs in a child process of its own, so its peak memory (``VmHWM``) is its own.
+
+    .venv/bin/python benchmarks/bench_solver.py                 # small, medium, large, replan
+    .venv/bin/python benchmarks/bench_solver.py --instances huge --reference-limit 600
+    .venv/bin/python benchmarks/bench_solver.py --instances large --rewards random --k 3
+
+Columns: sizes, both solvers' wall times and their ratio, both values, their relative
+difference, the fast solver's certificate gap and both peak memories (MiB).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import pickle
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ambush_planner.errors import SolverError, SolverTimeout
+from ambush_planner.fast import FastOptions, WarmStart, solve_fast
+from ambush_planner.game import AmbushGame
+from ambush_planner.lp import solve_lp
+from ambush_planner.occupancy import OccupancyGrid
+from ambush_planner.sampled import SampledGameSettings
+from ambush_planner.sampled.plan import build
+
+SIDE = 10.0                       # m
+RESOLUTION = 0.025                # m per occupancy cell
+HOLES = ((2.5, 4.5, 1.5, 5.5), (6.0, 8.0, 5.5, 7.5), (5.0, 7.0, 1.0, 3.0))
+#: "A corridor closed": a wall from the second hole to the top of the map.
+CLOSED_CORRIDOR = (6.5, 7.5, 7.5, 10.0)
+START, GOAL = (0.5, 5.0), (9.5, 5.0)
+RADIUS = 1.3
+
+
+@dataclass(frozen=True)
+class Instance:
+    """Grid cells and site lattice points per side of the map."""
+
+    name: str
+    cells: int
+    sites: int
+
+
+INSTANCES = {i.name: i for i in (Instance('small', 30, 30), Instance('medium', 60, 40),
+                                 Instance('large', 100, 50), Instance('huge', 244, 100))}
+
+
+def occupancy(holes=HOLES) -> OccupancyGrid:
+    """The 10 x 10 m map as an occupancy grid: 100 inside the holes, 0 elsewhere."""
+    n = round(SIDE / RESOLUTION)
+    centres = (np.arange(n) + 0.5) * RESOLUTION
+    x, y = np.meshgrid(centres, centres)
+    data = np.zeros((n, n), dtype=np.int8)
+    for x0, x1, y0, y1 in holes:
+        data[(x >= x0) & (x <= x1) & (y >= y0) & (y <= y1)] = 100
+    return OccupancyGrid(data=data, resolution=RESOLUTION)
+
+
+def reward_layer(seed: int) -> OccupancyGrid:
+    """A seeded random reward layer: alpha in [0.5, 1] per 0.5 m block."""
+    blocks = np.random.default_rng(seed).integers(50, 101, size=(20, 20)).astype(np.int8)
+    return OccupancyGrid(data=blocks, resolution=0.5)
+
+
+def build_game(instance: Instance, *, k: int, rewards: str, holes=HOLES) -> AmbushGame:
+    settings = SampledGameSettings(ambush_radius=RADIUS, num_ambushes=k, graph_type='grid',
+                                   graph_spacing=SIDE / instance.cells,
+                                   ambush_spacing=SIDE / instance.sites, capture='nodes')
+    layer = reward_layer(instance.cells) if rewards == 'random' else None
+    return build(occupancy(holes), settings, start=START, goal=GOAL, rewards=layer).game
+
+
+# --- child processes: one solve each, JSON on stdout ----------------------------------------
+def child(method: str, path: str, time_limit: float | None, old: str | None) -> None:
+    with open(path, 'rb') as f:
+        game = pickle.load(f)
+    out: dict = {}
+    started = time.perf_counter()
+    try:
+        if method == 'lp':
+            result = solve_lp(game, time_limit=time_limit)
+        elif method == 'fast':
+            # With a time limit: no LP fallback and no round cap, so the row shows what
+            # generation alone reaches in that time.
+            options = FastOptions() if time_limit is None else FastOptions(
+                fallback=False, max_rounds=10**9)
+            result = solve_fast(game, time_limit=time_limit, options=options)
+        else:                                       # 'warm': cold and warm solves of `game`
+            with open(old, 'rb') as f:
+                previous = pickle.load(f)
+            previous_result = solve_fast(previous)
+            cold = solve_fast(game)
+            mapped = time.perf_counter()
+            hints = WarmStart.from_previous(game, previous, previous_result)
+            out['map_seconds'] = time.perf_counter() - mapped
+            result = solve_fast(game, warm_start=hints)
+            out['seconds'] = out['map_seconds'] + result.solve_seconds
+            out.update(cold_seconds=cold.solve_seconds, cold_value=cold.value,
+                       cold_stats=_plain(cold.stats))
+        out.setdefault('seconds', time.perf_counter() - started)
+        out.update(value=result.value, gap=result.certificate.gap, method=result.method,
+                   stats=_plain(result.stats))
+    except (SolverTimeout, SolverError) as exc:
+        out.update(seconds=time.perf_counter() - started, timeout=str(exc))
+    out['peak_mib'] = peak_mib()
+    print(json.dumps(out))
+
+
+def peak_mib() -> float:
+    """Peak resident memory of this process (MiB): ``VmHWM``, which, unlike ``ru_maxrss``,
+    does not inherit the parent's peak across fork + exec (Linux)."""
+    try:
+        for line in Path('/proc/self/status').read_text().splitlines():
+            if line.startswith('VmHWM:'):
+                return int(line.split()[1]) / 1024
+    except OSError:
+        pass
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+def _plain(stats: dict) -> dict:
+    return {k: (float(v) if isinstance(v, (float, np.floating)) else v) for k, v in stats.items()}
+
+
+def run_child(method: str, path: Path, time_limit: float | None,
+              old: Path | None = None) -> dict:
+    cmd = [sys.executable, __file__, '--child', method, str(path)]
+    if time_limit is not None:
+        cmd += ['--time-limit', str(time_limit)]
+    if old is not None:
+        cmd += ['--old', str(old)]
+    done = subprocess.run(cmd, capture_output=True, text=True, check=False)
+    if done.returncode != 0:
+        raise RuntimeError(f'{method} child failed:\n{done.stderr}')
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+# --- the table ------------------------------------------------------------------------------
+def describe(game: AmbushGame) -> str:
+    return (f'{game.num_vertices:>7,} {game.num_arcs:>8,} {game.num_sites:>6,} '
+            f'{game.capture.nnz:>10,}')
+
+
+def fmt_time(row: dict) -> str:
+    return f"{'>' if 'timeout' in row else ''}{row['seconds']:.2f}"
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    parser.add_argument('--instances', default='small,medium,large',
+                        help=f'comma-separated from {",".join(INSTANCES)}')
+    parser.add_argument('--k', type=int, default=1, help='number of ambushes')
+    parser.add_argument('--rewards', choices=('uniform', 'random'), default='uniform')
+    parser.add_argument('--reference-limit', type=float, default=None,
+                        help='time limit (s) of the one-shot LP (e.g. 600 on huge)')
+    parser.add_argument('--fast-limit', type=float, default=None,
+                        help='time limit (s) of the fast solver; with it, no LP fallback')
+    parser.add_argument('--skip-reference', action='store_true', help='fast solver only')
+    parser.add_argument('--replan', default='large',
+                        help='instance for the corridor-closed replanning case ("" to skip)')
+    parser.add_argument('--child', help=argparse.SUPPRESS)
+    parser.add_argument('--old', help=argparse.SUPPRESS)
+    parser.add_argument('path', nargs='?', help=argparse.SUPPRESS)
+    parser.add_argument('--time-limit', type=float, default=None, help=argparse.SUPPRESS)
+    args = parser.parse_args(argv)
+    if args.child:
+        child(args.child, args.path, args.time_limit, args.old)
+        return 0
+    print(f'rewards={args.rewards} k={args.k}  (times in s, memory = peak RSS of the '
+          'solving process in MiB)')
+    print(f'{"instance":<8} {"vertices":>7} {"arcs":>8} {"sites":>6} {"nnz(D)":>10} | '
+          f'{"LP s":>8} {"fast s":>7} {"ratio":>6} | {"LP value":>14} {"fast value":>14} '
+          f'{"rel diff":>8} {"gap":>8} | {"LP MiB":>6} {"fast MiB":>8} rounds')
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in [n for n in args.instances.split(',') if n]:
+            game = build_game(INSTANCES[name], k=args.k, rewards=args.rewards)
+            path = Path(tmp) / f'{name}.pkl'
+            path.write_bytes(pickle.dumps(game))
+            fast = run_child('fast', path, args.fast_limit)
+            ref = {'seconds': float('nan'), 'value': float('nan'), 'peak_mib': float('nan')}
+            if not args.skip_reference:
+                ref = run_child('lp', path, args.reference_limit)
+            ratio = ref['seconds'] / fast['seconds']
+            diff = abs(fast.get('value', np.nan) - ref.get('value', np.nan)) / max(
+                abs(ref.get('value', np.nan)), 1e-12)
+            rounds = fast.get('stats', {}).get('iterations', '-')
+            note = fast.get('method', '') if fast.get('method') != 'fast' else ''
+            for row, who in ((ref, 'LP'), (fast, 'fast')):
+                if 'timeout' in row:
+                    note += f"  [{who}: {row['timeout']}]"
+            print(f'{name:<8} {describe(game)} | {fmt_time(ref):>8} {fmt_time(fast):>7} '
+                  f'{ratio:>6.1f} | {ref.get("value", np.nan):>14.10f} '
+                  f'{fast.get("value", np.nan):>14.10f} {diff:>8.1e} '
+                  f'{fast.get("gap", np.nan):>8.1e} | {ref["peak_mib"]:>6.0f} '
+                  f'{fast["peak_mib"]:>8.0f} {rounds} {note}', flush=True)
+        if args.replan:
+            instance = INSTANCES[args.replan]
+            old = Path(tmp) / 'before.pkl'
+            new = Path(tmp) / 'after.pkl'
+            old.write_bytes(pickle.dumps(build_game(instance, k=args.k, rewards=args.rewards)))
+            after = build_game(instance, k=args.k, rewards=args.rewards,
+                               holes=HOLES + (CLOSED_CORRIDOR,))
+            new.write_bytes(pickle.dumps(after))
+            warm = run_child('warm', new, None, old)
+            ref = run_child('lp', new, args.reference_limit)
+            print(f'\nreplanning on {args.replan} after closing the corridor {CLOSED_CORRIDOR}: '
+                  f'{describe(after)}')
+            print(f"  cold fast solve {warm['cold_seconds']:.3f} s "
+                  f"({warm['cold_stats']['iterations']} rounds), warm {warm['seconds']:.3f} s "
+                  f"(mapping {warm['map_seconds']:.3f} s, {warm['stats']['iterations']} rounds): "
+                  f"{100 * warm['seconds'] / warm['cold_seconds']:.0f}% of cold; "
+                  f"LP {ref['seconds']:.2f} s")
+            print(f"  values: warm {warm['value']:.10f}, cold {warm['cold_value']:.10f}, "
+                  f"LP {ref['value']:.10f}; warm gap {warm['gap']:.1e}")
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
