@@ -92,7 +92,8 @@ def test_demo_city_routes_stay_in_inflated_free_space_and_join_start_to_goal():
     # The safe zones: no site with a reward within 2R of the depot or the bank.
     for centre in (start, goal):
         assert np.hypot(*(result.game.site_xy - centre).T).min() > 2 * 4.0
-    assert result.sample(np.random.default_rng(0)) in result.routes
+    drawn = result.sample(np.random.default_rng(0))
+    assert any(drawn is route for route in result.routes)
 
 
 def test_num_ambushes_and_reward_layer_scale_the_value():

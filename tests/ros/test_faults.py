@@ -145,11 +145,12 @@ def test_fifty_clients_in_parallel_are_all_answered(planner, domain_id, record_p
     peak = peak_rss_mib(node.pid)
     summary = (f'50 clients, 15 s: {calls} calls, {answered} answered, codes {codes}, '
                f'slowest {max(r["max_latency"] for r in reports):.2f} s, node peak RSS {peak:.0f} MiB, '
+               f'warm-up retries {sum(r["warmup_retries"] for r in reports)}, '
                f'lost: {[x for r in reports for x in r["lost"]]}')
     print(summary)
     record_property('load', summary)
-    assert calls > 0 and answered == calls
-    assert set(codes) <= {'plan:0', 'dispatch:0'}
+    assert calls > 0 and answered == calls, summary
+    assert set(codes) <= {'plan:0', 'dispatch:0'}, summary
     assert peak < 1024
     assert node.process.poll() is None
 

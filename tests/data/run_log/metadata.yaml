@@ -2,10 +2,10 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 1619453467
+    nanoseconds: 2536513485
   starting_time:
-    nanoseconds_since_epoch: 1797271103585112459
-  message_count: 26
+    nanoseconds_since_epoch: 1797278762783787894
+  message_count: 27
   topics_with_message_count:
   - topic_metadata:
       name: /map
@@ -116,7 +116,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_8d348150c12913a31ee0ec170fbf25089e4745d17035792a1ba94d6f0bc0cfc7
-    message_count: 3
+    message_count: 4
   - topic_metadata:
       name: /polygon_map
       type: ambush_planner_msgs/msg/PolygonMap
@@ -143,114 +143,114 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-26a1fc79.mcap
+  - 000001_plan_0001-32e477dd.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-bedccf93.mcap
-  - 000006_plan_0003-872ba160.mcap
-  - 000007_plan_route_000002.mcap
-  - 000008_dispatch_000003.mcap
-  - 000009_plan_0004-3ace9927.mcap
+  - 000005_plan_0002-24bb7c6b.mcap
+  - 000006_plan_route_000002.mcap
+  - 000007_dispatch_000003.mcap
+  - 000008_plan_0003-61974f61.mcap
+  - 000009_plan_0004-c67f7f1d.mcap
   - 000010_dispatch_000004.mcap
-  - 000011_plan_0005-b4c80942.mcap
-  - 000012_plan_0006-05741475.mcap
+  - 000011_plan_0005-ee15d45f.mcap
+  - 000012_plan_0006-2442606f.mcap
   - 000013_plan_route_000003.mcap
   - 000014_dispatch_000005.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797271103320750264
+      nanoseconds_since_epoch: 1797278762617524940
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-26a1fc79.mcap
+  - path: 000001_plan_0001-32e477dd.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797271103585112459
+      nanoseconds_since_epoch: 1797278762783787894
     duration:
-      nanoseconds: 249588446
+      nanoseconds: 1250850169
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797271103586593398
+      nanoseconds_since_epoch: 1797278762784873685
     duration:
-      nanoseconds: 287422732
+      nanoseconds: 1268046638
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797271103972856213
+      nanoseconds_since_epoch: 1797278764078305837
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797271104002899708
+      nanoseconds_since_epoch: 1797278764095241694
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-bedccf93.mcap
+  - path: 000005_plan_0002-24bb7c6b.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797271103585112459
+      nanoseconds_since_epoch: 1797278762783787894
     duration:
-      nanoseconds: 453491781
+      nanoseconds: 1425466523
     message_count: 2
-  - path: 000006_plan_0003-872ba160.mcap
+  - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797271103585112459
+      nanoseconds_since_epoch: 1797278764108344336
     duration:
-      nanoseconds: 563760767
+      nanoseconds: 113404981
     message_count: 2
-  - path: 000007_plan_route_000002.mcap
+  - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797271104028272157
-    duration:
-      nanoseconds: 130305778
-    message_count: 2
-  - path: 000008_dispatch_000003.mcap
-    starting_time:
-      nanoseconds_since_epoch: 1797271104191426328
+      nanoseconds_since_epoch: 1797278764251239389
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000009_plan_0004-3ace9927.mcap
+  - path: 000008_plan_0003-61974f61.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797271103585112459
+      nanoseconds_since_epoch: 1797278762783787894
     duration:
-      nanoseconds: 785420832
+      nanoseconds: 1836107907
+    message_count: 3
+  - path: 000009_plan_0004-c67f7f1d.mcap
+    starting_time:
+      nanoseconds_since_epoch: 1797278762783787894
+    duration:
+      nanoseconds: 1948720611
     message_count: 3
   - path: 000010_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797271104379386490
+      nanoseconds_since_epoch: 1797278764745957112
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000011_plan_0005-b4c80942.mcap
+  - path: 000011_plan_0005-ee15d45f.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797271104199428898
+      nanoseconds_since_epoch: 1797278764265496637
     duration:
-      nanoseconds: 778233225
+      nanoseconds: 886764955
     message_count: 3
-  - path: 000012_plan_0006-05741475.mcap
+  - path: 000012_plan_0006-2442606f.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797271104199428898
+      nanoseconds_since_epoch: 1797278764265496637
     duration:
-      nanoseconds: 969298050
+      nanoseconds: 1020755348
     message_count: 3
   - path: 000013_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797271105001380285
+      nanoseconds_since_epoch: 1797278765166436468
     duration:
-      nanoseconds: 175064432
+      nanoseconds: 127740355
     message_count: 2
   - path: 000014_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797271105204565926
+      nanoseconds_since_epoch: 1797278765320301379
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797271103320750264'
-    ambush_planner.ended_ns: '1797271105226036119'
+    ambush_planner.started_ns: '1797278762617524940'
+    ambush_planner.ended_ns: '1797278765354511275'
   ros_distro: ''
