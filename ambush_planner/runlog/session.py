@@ -9,6 +9,8 @@ cleanly (the node was killed); every ``.mcap`` in it is still complete, and
 """
 from __future__ import annotations
 
+import functools
+import hashlib
 import importlib.metadata
 import os
 import platform
@@ -34,14 +36,33 @@ DISTRIBUTIONS = ('ambush_planner', 'numpy', 'scipy', 'shapely', 'networkx', 'mca
 
 
 def software_versions() -> dict[str, str]:
-    """Versions of Python and of the distributions that make a plan (``''``: not installed)."""
+    """Versions of Python and of the distributions that make a plan (``''``: not installed),
+    and ``ambush_planner_source``: a digest of the package's sources, which changes with the
+    code even when the version number does not (a replay notes it when it differs)."""
     versions = {'python': platform.python_version()}
     for name in DISTRIBUTIONS:
         try:
             versions[name] = importlib.metadata.version(name)
         except importlib.metadata.PackageNotFoundError:
             versions[name] = ''
+    versions['ambush_planner_source'] = source_digest()
     return versions
+
+
+@functools.cache
+def source_digest() -> str:
+    """:func:`tree_digest` of the installed ``ambush_planner`` package."""
+    return tree_digest(Path(__file__).resolve().parent.parent)
+
+
+def tree_digest(root: Path) -> str:
+    """The first 16 hex digits of the SHA-256 of every ``.py`` file under ``root`` (relative
+    paths and contents, in sorted order)."""
+    digest = hashlib.sha256()
+    for path in sorted(root.rglob('*.py')):
+        digest.update(path.relative_to(root).as_posix().encode() + b'\0')
+        digest.update(path.read_bytes() + b'\0')
+    return digest.hexdigest()[:16]
 
 
 def ros_distro() -> str:

@@ -90,3 +90,13 @@ def test_compare_sees_a_changed_probability(shipped_report):
     report = Report('plan', 'x', '')
     compare(report, logged, other)
     assert [c.name for c in report.checks if not c.ok] == ['routes']
+
+
+def test_a_replay_on_other_sources_says_so(monkeypatch):
+    import ambush_planner.runlog.replay as replay_module
+    log = read_log(SHIPPED)
+    logged = log.files[0].versions['ambush_planner_source']
+    now = dict(replay_module.software_versions(), ambush_planner_source='0' * 16)
+    monkeypatch.setattr(replay_module, 'software_versions', lambda: now)
+    assert any(f'ambush_planner_source {logged} -> {"0" * 16}' in n
+               for n in replay_module.notes(log))

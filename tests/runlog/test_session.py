@@ -161,3 +161,17 @@ def test_a_closed_session_takes_no_more_files(session):
     writer.close(T0)
     with pytest.raises(RunLogError, match='closed'):
         writer.write(PLAN, 'late', [], {}, T0)
+
+
+def test_the_source_digest_changes_with_the_code(tmp_path):
+    from ambush_planner.runlog.session import tree_digest
+    (tmp_path / 'pkg').mkdir()
+    (tmp_path / 'pkg' / 'a.py').write_text('x = 1\n')
+    before = tree_digest(tmp_path)
+    assert software_versions()['ambush_planner_source'] and len(before) == 16
+    (tmp_path / 'pkg' / 'a.py').write_text('x = 2\n')
+    assert tree_digest(tmp_path) != before
+    (tmp_path / 'pkg' / 'a.py').write_text('x = 1\n')
+    assert tree_digest(tmp_path) == before
+    (tmp_path / 'pkg' / 'b.py').write_text('')
+    assert tree_digest(tmp_path) != before

@@ -2,11 +2,33 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 2536513485
+    nanoseconds: 6908676423
   starting_time:
-    nanoseconds_since_epoch: 1797278762783787894
-  message_count: 27
+    nanoseconds_since_epoch: 1797278882598520772
+  message_count: 29
   topics_with_message_count:
+  - topic_metadata:
+      name: /ambush_planner/plan_route/_service_event
+      type: ambush_planner_msgs/srv/PlanRoute_Event
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 10
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: ''
+    message_count: 8
   - topic_metadata:
       name: /map
       type: nav_msgs/msg/OccupancyGrid
@@ -50,28 +72,6 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_37cfa8e853c3d137a45f6cf702b53bdd336fc1a44ccb1f7e082cbe64e6a3374d
-    message_count: 6
-  - topic_metadata:
-      name: /ambush_planner/plan_route/_service_event
-      type: ambush_planner_msgs/srv/PlanRoute_Event
-      serialization_format: cdr
-      offered_qos_profiles:
-      - history: keep_last
-        depth: 10
-        reliability: reliable
-        durability: volatile
-        deadline:
-          sec: 9223372036
-          nsec: 854775807
-        lifespan:
-          sec: 9223372036
-          nsec: 854775807
-        liveliness: automatic
-        liveliness_lease_duration:
-          sec: 9223372036
-          nsec: 854775807
-        avoid_ros_namespace_conventions: false
-      type_description_hash: ''
     message_count: 6
   - topic_metadata:
       name: /ambush_planner/dispatched_path
@@ -143,114 +143,121 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-32e477dd.mcap
-  - 000002_plan_route_000001.mcap
-  - 000003_dispatch_000001.mcap
-  - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-24bb7c6b.mcap
-  - 000006_plan_route_000002.mcap
-  - 000007_dispatch_000003.mcap
-  - 000008_plan_0003-61974f61.mcap
-  - 000009_plan_0004-c67f7f1d.mcap
-  - 000010_dispatch_000004.mcap
-  - 000011_plan_0005-ee15d45f.mcap
-  - 000012_plan_0006-2442606f.mcap
-  - 000013_plan_route_000003.mcap
-  - 000014_dispatch_000005.mcap
+  - 000001_plan_route_000001.mcap
+  - 000002_plan_0001-9168d175.mcap
+  - 000003_plan_route_000002.mcap
+  - 000004_dispatch_000001.mcap
+  - 000005_dispatch_000002.mcap
+  - 000006_plan_0002-17b583b5.mcap
+  - 000007_plan_route_000003.mcap
+  - 000008_dispatch_000003.mcap
+  - 000009_plan_0003-18e9d981.mcap
+  - 000010_plan_0004-2c77d415.mcap
+  - 000011_dispatch_000004.mcap
+  - 000012_plan_0005-6561b078.mcap
+  - 000013_plan_0006-1a2f73ab.mcap
+  - 000014_plan_route_000004.mcap
+  - 000015_dispatch_000005.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278762617524940
+      nanoseconds_since_epoch: 1797278881813155726
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-32e477dd.mcap
+  - path: 000001_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278762783787894
+      nanoseconds_since_epoch: 1797278882599375768
     duration:
-      nanoseconds: 1250850169
+      nanoseconds: 9774118
     message_count: 2
-  - path: 000002_plan_route_000001.mcap
+  - path: 000002_plan_0001-9168d175.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278762784873685
+      nanoseconds_since_epoch: 1797278882598520772
     duration:
-      nanoseconds: 1268046638
+      nanoseconds: 4184404252
     message_count: 2
-  - path: 000003_dispatch_000001.mcap
+  - path: 000003_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278764078305837
+      nanoseconds_since_epoch: 1797278882776903402
+    duration:
+      nanoseconds: 4024790623
+    message_count: 2
+  - path: 000004_dispatch_000001.mcap
+    starting_time:
+      nanoseconds_since_epoch: 1797278886873455186
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000004_dispatch_000002.mcap
+  - path: 000005_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278764095241694
+      nanoseconds_since_epoch: 1797278886898101553
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-24bb7c6b.mcap
+  - path: 000006_plan_0002-17b583b5.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278762783787894
+      nanoseconds_since_epoch: 1797278882598520772
     duration:
-      nanoseconds: 1425466523
+      nanoseconds: 4560519890
     message_count: 2
-  - path: 000006_plan_route_000002.mcap
+  - path: 000007_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278764108344336
+      nanoseconds_since_epoch: 1797278886917405804
     duration:
-      nanoseconds: 113404981
+      nanoseconds: 267854099
     message_count: 2
-  - path: 000007_dispatch_000003.mcap
+  - path: 000008_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278764251239389
+      nanoseconds_since_epoch: 1797278887252641842
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000008_plan_0003-61974f61.mcap
+  - path: 000009_plan_0003-18e9d981.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278762783787894
+      nanoseconds_since_epoch: 1797278882598520772
     duration:
-      nanoseconds: 1836107907
+      nanoseconds: 5261809835
     message_count: 3
-  - path: 000009_plan_0004-c67f7f1d.mcap
+  - path: 000010_plan_0004-2c77d415.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278762783787894
+      nanoseconds_since_epoch: 1797278882598520772
     duration:
-      nanoseconds: 1948720611
+      nanoseconds: 5663841892
     message_count: 3
-  - path: 000010_dispatch_000004.mcap
+  - path: 000011_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278764745957112
+      nanoseconds_since_epoch: 1797278888308025183
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000011_plan_0005-ee15d45f.mcap
+  - path: 000012_plan_0005-6561b078.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278764265496637
+      nanoseconds_since_epoch: 1797278887274540588
     duration:
-      nanoseconds: 886764955
+      nanoseconds: 1794626606
     message_count: 3
-  - path: 000012_plan_0006-2442606f.mcap
+  - path: 000013_plan_0006-1a2f73ab.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278764265496637
+      nanoseconds_since_epoch: 1797278887274540588
     duration:
-      nanoseconds: 1020755348
+      nanoseconds: 2111475965
     message_count: 3
-  - path: 000013_plan_route_000003.mcap
+  - path: 000014_plan_route_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278765166436468
+      nanoseconds_since_epoch: 1797278889103699612
     duration:
-      nanoseconds: 127740355
+      nanoseconds: 322063388
     message_count: 2
-  - path: 000014_dispatch_000005.mcap
+  - path: 000015_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278765320301379
+      nanoseconds_since_epoch: 1797278889507197195
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797278762617524940'
-    ambush_planner.ended_ns: '1797278765354511275'
+    ambush_planner.started_ns: '1797278881813155726'
+    ambush_planner.ended_ns: '1797278889600798951'
   ros_distro: ''
