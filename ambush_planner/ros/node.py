@@ -343,15 +343,21 @@ class AmbushPlannerNode(Node):
         return self._store(inputs, sampled)
 
     def _store(self, inputs: PlanInputs, sampled: SampledPlan) -> StoredPlan:
-        """Store and publish a new plan; requests that shared one solve share one plan."""
+        """Store and publish a new plan; requests that shared one solve share one plan. The
+        message is built before taking the lock, which dispatches wait on."""
         with self._lock:
-            for stored in reversed(self._plans.values()):
-                if stored.plan is sampled:
-                    return stored
+            shared = self._stored_for(sampled)
+        if shared is not None:
+            return shared
+        stamp = self.get_clock().now().to_msg()
+        message = conversions.route_distribution_msg(sampled, '', self.map_frame, stamp)
+        with self._lock:
+            shared = self._stored_for(sampled)
+            if shared is not None:
+                return shared
             self._plan_counter += 1
             plan_id = f'{self._plan_counter:04d}-{uuid.uuid4().hex[:8]}'
-            stamp = self.get_clock().now().to_msg()
-            message = conversions.route_distribution_msg(sampled, plan_id, self.map_frame, stamp)
+            message.plan_id = plan_id
             stored = StoredPlan(plan_id=plan_id, inputs=inputs, plan=sampled, message=message)
             self._run_log.plan(stored, self.params.snapshot())    # queued before anyone sees it
             self._plans[plan_id] = stored
@@ -364,6 +370,13 @@ class AmbushPlannerNode(Node):
         self._distribution_pub.publish(message)
         self._markers_pub.publish(conversions.markers_msg(sampled, self.map_frame, stamp))
         return stored
+
+    def _stored_for(self, sampled: SampledPlan) -> StoredPlan | None:
+        """The stored plan of the solve result ``sampled``, if any (call with the lock held)."""
+        for stored in reversed(self._plans.values()):
+            if stored.plan is sampled:
+                return stored
+        return None
 
     async def _on_plan_route(self, request: PlanRoute.Request, response: PlanRoute.Response):
         received = self._now_ns()

@@ -4,7 +4,9 @@ Building a large graph spends long stretches inside numpy and scipy calls that k
 (a sort of a few million pairs: 0.7 s), which would stall the node's dispatch and map
 callbacks if the solve ran on a thread. :class:`SolverProcess` keeps one child process,
 *spawned* (it inherits no rclpy or DDS state, and never forks a threaded process), runs one
-picklable call at a time there, and returns its result or re-raises its exception. A call
+picklable call at a time there, and returns its result or re-raises its exception. The child
+runs :data:`SOLVER_NICENESS` steps nicer than the node, so that on a busy vehicle computer
+the node's dispatches and map callbacks get the CPU before a background solve does. A call
 past its deadline kills the child (it cannot be interrupted otherwise) and raises
 :class:`~ambush_planner.errors.SolverTimeout`; the next call starts a fresh child.
 
@@ -15,6 +17,7 @@ from __future__ import annotations
 
 import ctypes
 import multiprocessing
+import os
 import signal
 import threading
 from collections.abc import Callable
@@ -24,6 +27,8 @@ from typing import Any
 from ..errors import SolverError, SolverTimeout
 
 PR_SET_PDEATHSIG = 1
+#: How much lower the solver process's CPU priority is than the node's (``nice`` steps).
+SOLVER_NICENESS = 5
 
 
 def _serve(connection: Connection) -> None:
@@ -32,6 +37,10 @@ def _serve(connection: Connection) -> None:
     try:                                                  # die with the parent (Linux)
         ctypes.CDLL('libc.so.6', use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
     except (OSError, AttributeError):
+        pass
+    try:
+        os.nice(SOLVER_NICENESS)
+    except OSError:
         pass
     while True:
         try:

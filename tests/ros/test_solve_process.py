@@ -7,7 +7,7 @@ import time
 import pytest
 
 from ambush_planner.errors import SolverTimeout
-from ambush_planner.ros.solve_process import SolverProcess
+from ambush_planner.ros.solve_process import SOLVER_NICENESS, SolverProcess
 
 
 @pytest.fixture
@@ -23,6 +23,10 @@ def test_calls_run_in_a_spawned_child(solver):
     assert child != os.getpid() and child == solver.pid
     # spawned, not forked: the child has none of this process's imports
     assert solver.call(eval, "'pytest' in __import__('sys').modules") is False
+
+
+def test_the_child_runs_nicer_than_the_node(solver):
+    assert solver.call(os.nice, 0) == min(os.nice(0) + SOLVER_NICENESS, 19)
 
 
 def test_exceptions_are_raised_here(solver):
