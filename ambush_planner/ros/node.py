@@ -26,6 +26,7 @@ import time
 import traceback
 import uuid
 from collections import OrderedDict
+from collections.abc import Mapping
 from concurrent.futures import Future as ThreadFuture
 from dataclasses import dataclass, field
 
@@ -62,8 +63,11 @@ RELIABLE = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 #: responses when many clients call at once; keeping all blocks the response writer instead.
 SERVICE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
                          reliability=ReliabilityPolicy.RELIABLE)
-#: Plans kept for ``~/dispatch`` by id (the oldest are forgotten first).
+#: Plans kept for ``~/dispatch`` by id (the oldest are forgotten first), and a bound on their
+#: total graph vertices: a stored plan holds its graph and LP, ~650 bytes per vertex (a
+#: 41,000-vertex plan: 27 MB), so this keeps the store under ~1.3 GB on any map.
 MAX_STORED_PLANS = 100
+MAX_STORED_VERTICES = 2_000_000
 #: Waiting service coroutines are re-polled at least this often (s).
 POLL_PERIOD = 0.05
 #: Map updates within this many seconds are coalesced into one replan.
@@ -128,6 +132,21 @@ class StoredPlan:
     inputs: PlanInputs
     plan: SampledPlan
     message: RouteDistribution
+
+
+def plans_to_forget(plans: Mapping[str, StoredPlan], max_plans: int = MAX_STORED_PLANS,
+                    max_vertices: int = MAX_STORED_VERTICES) -> list[StoredPlan]:
+    """The oldest of ``plans`` (oldest first) to forget so that at most ``max_plans`` remain
+    with at most ``max_vertices`` graph vertices in all; the newest plan is always kept."""
+    stored = list(plans.values())
+    total = sum(p.plan.num_vertices for p in stored)
+    forget = []
+    for p in stored[:-1]:
+        if len(stored) - len(forget) <= max_plans and total <= max_vertices:
+            break
+        forget.append(p)
+        total -= p.plan.num_vertices
+    return forget
 
 
 def error_code_of(exc: BaseException) -> int:
@@ -362,8 +381,8 @@ class AmbushPlannerNode(Node):
             self._run_log.plan(stored, self.params.snapshot())    # queued before anyone sees it
             self._plans[plan_id] = stored
             self._by_inputs[inputs] = plan_id
-            while len(self._plans) > MAX_STORED_PLANS:
-                _, old = self._plans.popitem(last=False)
+            for old in plans_to_forget(self._plans):
+                del self._plans[old.plan_id]
                 if self._by_inputs.get(old.inputs) == old.plan_id:
                     del self._by_inputs[old.inputs]
             self._latest = plan_id
@@ -416,7 +435,8 @@ class AmbushPlannerNode(Node):
             stored = self._plans.get(key)
         if stored is None:
             raise RequestError(DispatchRoute.Response.UNKNOWN_PLAN,
-                               f'unknown plan_id {plan_id!r} (kept: the last {MAX_STORED_PLANS})')
+                               f'unknown plan_id {plan_id!r} (kept: the last {MAX_STORED_PLANS}, '
+                               f'at most {MAX_STORED_VERTICES} graph vertices in all)')
         with self._lock:                          # the run log numbers the draws in draw order
             index = self._draw(stored)
             path = conversions.path_msg(stored.plan.routes[index].points, self.map_frame,
