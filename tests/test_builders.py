@@ -185,3 +185,21 @@ def test_long_segments_are_checked_in_chunks(monkeypatch):
     b = np.array([[97.5, 99.5]] * 20 + [[99.5, 50.5]])
     assert LineString([a[0], b[0]]).distance(shapely.box(50, 50, 51, 51)) > 0
     assert space.segments_free(a, b).tolist() == [True] * 20 + [False]
+
+
+def test_add_vertices_joins_free_points_by_free_edges():
+    from ambush_planner.builders import add_vertices
+    space = PolygonFreeSpace.from_environment(corridor_with_hole())
+    graph = build_graph(space, GraphSpec('grid', spacing=1.0), np.random.default_rng(0))
+    points = np.array([[4.9, 1.9], [5.1, 1.9], [5.0, 2.5],      # below the hole; inside it
+                       [5.1, 1.9], [0.5, 0.5]])                 # a duplicate; a grid vertex
+    more = add_vertices(graph, space, points, new_radius=0.3, link_radius=1.0)
+    assert more.num_vertices == graph.num_vertices + 2
+    assert np.allclose(more.xy[graph.num_vertices:], [[4.9, 1.9], [5.1, 1.9]])
+    assert set(map(tuple, graph.edges.tolist())) <= set(map(tuple, more.edges.tolist()))
+    new = more.edges[np.any(more.edges >= graph.num_vertices, axis=1)]
+    assert [graph.num_vertices, graph.num_vertices + 1] in new.tolist()
+    assert independent_segment_free(space, more.xy[new[:, 0]], more.xy[new[:, 1]]).all()
+    lengths = np.linalg.norm(more.xy[new[:, 0]] - more.xy[new[:, 1]], axis=1)
+    assert lengths.max() <= 1.0 + 1e-9 and more.kind == 'grid' and more.spacing == 1.0
+    assert add_vertices(graph, space, np.zeros((0, 2)), new_radius=0.3, link_radius=1.0) is graph

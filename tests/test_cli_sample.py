@@ -33,16 +33,36 @@ def test_text_summary_on_a_polygon_map_with_prm(capsys, tmp_path):
     path = tmp_path / 'corridor.json'
     corridor(8.0, 4.0).to_json(path)
     assert main(['sample', str(path), '--radius', '0.8', '--graph', 'prm', '--nodes', '200',
-                 '--seed', '3', '--capture', 'nodes']) == 0
+                 '--seed', '3', '--capture', 'nodes', '--no-offsets', '--site-rounds', '0']) == 0
     out = capsys.readouterr().out
     assert 'prm graph: 201 vertices' in out and 'game value:' in out and 'guaranteed' in out
-    assert 'BLUE routes' in out and 'RED ambush sites' in out
+    assert 'BLUE routes' in out and 'RED ambush sites' in out and 'site rounds' not in out
+
+
+def test_polygon_maps_get_offsets_gap_sites_and_site_rounds_by_default(capsys, tmp_path):
+    path = tmp_path / 'corridor.json'
+    corridor(8.0, 4.0).to_json(path)
+    base = ['sample', str(path), '--radius', '0.8', '--spacing', '0.8', '--json']
+    assert main(base) == 0
+    default = json.loads(capsys.readouterr().out)
+    assert main([*base, '--no-offsets', '--no-gap-sites', '--site-rounds', '0']) == 0
+    plain = json.loads(capsys.readouterr().out)
+    assert default['settings']['offset_spacing'] == pytest.approx(0.2)
+    assert default['settings']['gap_sites'] and default['settings']['offset_vertices']
+    assert default['settings']['site_rounds'] == 16 and plain['settings']['site_rounds'] == 0
+    assert default['num_vertices'] > plain['num_vertices'] == 10 * 5
+    assert default['num_ambush_sites'] > plain['num_ambush_sites']
+    assert plain['site_rounds'] == 0 and plain['rounds_seconds'] == 0
+    # l_R = ceil(4 / 1.6) = 3: the offsets give BLUE three routes 2R apart.
+    assert default['value'] == pytest.approx(1 / 3)
+    assert default['guarantee_attained'] == pytest.approx(1 / 3)
 
 
 def test_nodes_sets_the_grid_spacing(capsys, tmp_path):
     path = tmp_path / 'corridor.json'
     corridor(8.0, 4.0).to_json(path)
-    assert main(['sample', str(path), '--radius', '1', '--nodes', '128', '--json']) == 0
+    assert main(['sample', str(path), '--radius', '1', '--nodes', '128', '--json',
+                 '--no-offsets']) == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc['settings']['graph_spacing'] == pytest.approx(0.5)
     assert doc['num_vertices'] == 16 * 8

@@ -65,3 +65,62 @@ def test_random_network_games_solve_to_certified_strategies(game, method):
 @given(network_games())
 def test_methods_agree_on_the_value(game):
     assert abs(solve(game, 'auto').value - solve(game, 'lp').value) <= 1e-7
+
+
+# --- maps and polygon environments -----------------------------------------------------------
+MAP_PROPERTY = settings(max_examples=30, deadline=None, derandomize=True,
+                        suppress_health_check=[HealthCheck.too_slow])
+
+
+def check_plan(plan) -> None:
+    check_result(plan.game, plan.result)
+    probabilities = np.array([r.probability for r in plan.routes])
+    assert abs(probabilities.sum() - 1) <= 1e-9 and probabilities.min() >= 0
+    assert plan.guaranteed_value >= 0
+
+
+@st.composite
+def occupancy_grids(draw):
+    from ambush_planner.occupancy import OccupancyGrid
+    height, width = draw(st.integers(8, 30)), draw(st.integers(8, 30))
+    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
+    data = np.where(rng.random((height, width)) < draw(st.floats(0, 0.4)), 100, 0)
+    data[rng.random((height, width)) < 0.05] = -1
+    grid = OccupancyGrid(data=data.astype(np.int8), resolution=draw(st.sampled_from([0.1, 0.5, 1.0])))
+    x1, y1 = width * grid.resolution, height * grid.resolution
+    point = st.tuples(st.floats(-0.1 * x1, 1.1 * x1), st.floats(-0.1 * y1, 1.1 * y1))
+    return grid, draw(point), draw(point)
+
+
+@MAP_PROPERTY
+@given(occupancy_grids(), st.floats(0.3, 3.0), st.sampled_from(['grid', 'prm', 'rrg']),
+       st.integers(1, 2), st.booleans())
+def test_random_occupancy_grids_plan_or_refuse_clearly(case, radius_cells, graph, k, robust):
+    from ambush_planner.sampled import SampledGameSettings, plan
+    grid, start, goal = case
+    settings_ = SampledGameSettings(ambush_radius=radius_cells * grid.resolution * 3,
+                                    graph_type=graph, num_samples=150, num_ambushes=k,
+                                    robust=robust, seed=1)
+    try:
+        result = plan(grid, settings_, start=start, goal=goal)
+    except AmbushPlannerError:
+        return
+    check_plan(result)
+
+
+@MAP_PROPERTY
+@given(st.integers(0, 2**32 - 1), st.floats(0.2, 2.0), st.integers(0, 4))
+def test_random_polygon_environments_never_crash(seed, radius, holes):
+    from ambush_planner.continuous_game import solve_continuous
+    from ambush_planner.environments import random_environment
+    from ambush_planner.sampled import SampledGameSettings, plan
+    env = random_environment(np.random.default_rng(seed), num_holes=holes)
+    continuous = solve_continuous(env, radius, routes=False)
+    assert continuous.l_R >= 1 and continuous.separation_ok
+    try:
+        result = plan(env, SampledGameSettings(ambush_radius=radius, graph_spacing=radius / 1.5,
+                                               seed=seed))
+    except AmbushPlannerError:
+        return
+    check_plan(result)
+    assert result.guaranteed_value >= float(continuous.value) - 1e-9

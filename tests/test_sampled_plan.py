@@ -31,9 +31,12 @@ def test_guaranteed_value_never_below_the_continuous_value(graph_type, seed):
     env = random_environment(np.random.default_rng(seed), num_holes=3)
     radius = 0.8
     truth = 1 / ambush_cut(env, radius).l_R
+    # No site rounds (they only add sites; tests/test_sampled_rounds.py has them): PRM*'s long
+    # edges with the offset vertices make each round's LP slow.
     result = plan(env, SampledGameSettings(ambush_radius=radius, graph_type=graph_type,
-                                           seed=seed, **SMALL[graph_type]))
+                                           seed=seed, site_rounds=0, **SMALL[graph_type]))
     assert result.guaranteed_value >= truth - 1e-9
+    assert result.value >= truth - 1e-9          # gap sites: never below 1/l_R
     assert result.guarantee.attained <= result.guaranteed_value
     assert result.certificate.closes()
     assert sum(p for p, _ in result.routes) == pytest.approx(1.0)
@@ -44,13 +47,18 @@ def test_robust_plans_value_bounds_every_continuous_ambush(seed):
     env = random_environment(np.random.default_rng(seed), num_holes=3)
     radius = 0.8
     truth = 1 / ambush_cut(env, radius).l_R
-    plain = plan(env, SampledGameSettings(ambush_radius=radius, graph_spacing=0.4))
-    robust = plan(env, SampledGameSettings(ambush_radius=radius, graph_spacing=0.4, robust=True))
+    lattice = dict(gap_sites=False, offset_vertices=False, site_rounds=0)
+    plain = plan(env, SampledGameSettings(ambush_radius=radius, graph_spacing=0.4, **lattice))
+    robust = plan(env, SampledGameSettings(ambush_radius=radius, graph_spacing=0.4, robust=True,
+                                           **lattice))
     # An actual ambush point's reward never beats the robust LP value (for k = 1) ...
     assert robust.guarantee.attained <= robust.value + 1e-9
     assert robust.value >= truth - 1e-9
-    # ... and robust routes are no easier to ambush than plain ones.
+    # ... and robust routes are no easier to ambush than plain ones (on the same graph).
     assert robust.guarantee.attained <= plain.guarantee.attained + 1e-9
+    # With the polygon defaults (offsets, gap sites, site rounds) robust still bounds.
+    default = plan(env, SampledGameSettings(ambush_radius=radius, graph_spacing=0.4, robust=True))
+    assert default.guarantee.attained <= default.value + 1e-9
     with pytest.raises(InvalidSettingsError, match='lattice'):
         SampledGameSettings(ambush_radius=1.0, robust=True, ambush_sampling='random')
 
@@ -92,7 +100,8 @@ def test_demo_city_routes_stay_in_inflated_free_space_and_join_start_to_goal():
     # The safe zones: no site with a reward within 2R of the depot or the bank.
     for centre in (start, goal):
         assert np.hypot(*(result.game.site_xy - centre).T).min() > 2 * 4.0
-    assert result.sample(np.random.default_rng(0)) in result.routes
+    drawn = result.sample(np.random.default_rng(0))
+    assert any(drawn is route for route in result.routes)
 
 
 def test_num_ambushes_and_reward_layer_scale_the_value():
@@ -172,6 +181,11 @@ def test_grid_needs_start_and_goal_and_time_limit_is_passed_on():
     (dict(ambush_radius=1.0, num_samples=1), 'num_samples'),
     (dict(ambush_radius=1.0, seed=-1), 'seed'),
     (dict(ambush_radius=1.0, unknown_is_occupied=1), 'unknown_is_occupied'),
+    (dict(ambush_radius=1.0, gap_sites='yes'), 'gap_sites'),
+    (dict(ambush_radius=1.0, offset_vertices=1), 'offset_vertices'),
+    (dict(ambush_radius=1.0, offset_spacing=0.0), 'offset_spacing'),
+    (dict(ambush_radius=1.0, site_rounds=-1), 'site_rounds'),
+    (dict(ambush_radius=1.0, site_rounds=1.5), 'site_rounds'),
 ])
 def test_settings_are_validated(kwargs, match):
     with pytest.raises(InvalidSettingsError, match=match):
@@ -183,6 +197,15 @@ def test_settings_defaults_derive_from_the_radius():
     assert s.graph_spacing_m == 1.0 and s.ambush_spacing_m == 1.0 and s.rrg_step_m == 3.0
     assert s.safe_radius_m(at_pose=True) == 6.0 and s.safe_radius_m(at_pose=False) == 0.0
     assert SampledGameSettings(ambush_radius=3.0, safe_radius=1.0).safe_radius_m(True) == 1.0
+    # Gap sites, offsets and site rounds: on for polygon maps, off for grids, unless set.
+    assert s.offset_spacing_m == 0.75 and s.reach_m == 3.0
+    assert s.gap_sites_on(True) and not s.gap_sites_on(False)
+    assert s.offset_vertices_on(True) and not s.offset_vertices_on(False)
+    assert s.site_rounds_for(True) == 16 and s.site_rounds_for(False) == 0
+    off = SampledGameSettings(ambush_radius=3.0, gap_sites=False, offset_vertices=True,
+                              site_rounds=2)
+    assert not off.gap_sites_on(True) and off.offset_vertices_on(False)
+    assert off.site_rounds_for(False) == 2
 
 
 def test_random_sites_and_seeded_plans_are_reproducible():
@@ -208,7 +231,7 @@ def test_build_then_solve_elsewhere_equals_plan():
     from ambush_planner.sampled import build, finish_plan
     from ambush_planner.solve import solve
     env = corridor(6.0, 3.0)
-    settings = SampledGameSettings(ambush_radius=0.7, graph_spacing=0.35)
+    settings = SampledGameSettings(ambush_radius=0.7, graph_spacing=0.35, site_rounds=0)
     built = build(env, settings)
     assert built.game.num_arcs == built.game_graph.num_arcs and built.build_seconds >= 0
     split = finish_plan(built, solve(built.game, 'lp'))

@@ -21,6 +21,7 @@ from ..free_space import FreeSpace
 from .graph import GraphSpec, RoadGraph, canonical_edges, gamma_star
 from .grid import grid_graph
 from .prm import prm_graph
+from .refine import add_vertices
 from .rrg import rrg_graph
 
 Builder = Callable[[FreeSpace, GraphSpec, np.random.Generator, 'np.ndarray | None'], RoadGraph]
@@ -47,5 +48,5 @@ def build_graph(space: FreeSpace, spec: GraphSpec, rng: np.random.Generator,
     return builder(space, spec, rng, None if root is None else np.asarray(root, dtype=float))
 
 
-__all__ = ['BUILDERS', 'GRAPH_TYPES', 'GraphSpec', 'RoadGraph', 'build_graph', 'canonical_edges',
+__all__ = ['BUILDERS', 'add_vertices', 'GRAPH_TYPES', 'GraphSpec', 'RoadGraph', 'build_graph', 'canonical_edges',
            'gamma_star', 'grid_graph', 'prm_graph', 'rrg_graph']

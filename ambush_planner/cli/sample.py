@@ -35,6 +35,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument('--ambush-spacing', type=float, metavar='H',
                    help='ambush-site lattice step (m; default R/3)')
     p.add_argument('--ambush-sampling', default='lattice', choices=SITE_SAMPLINGS)
+    p.add_argument('--gap-sites', action=argparse.BooleanOptionalAction, default=None,
+                   help="RED's sites C_ik on the gaps between obstacles (default: on for "
+                        'polygon maps, off for occupancy grids)')
+    p.add_argument('--offsets', action=argparse.BooleanOptionalAction, default=None,
+                   help="graph vertices on the obstacles' offset curves at 2R multiples "
+                        '(default: on for polygon maps, off for occupancy grids)')
+    p.add_argument('--offset-spacing', type=float, metavar='H',
+                   help='spacing of the offset vertices (m; default R/4)')
+    p.add_argument('--site-rounds', type=int, metavar='N',
+                   help='rounds of RED site generation where the routes are exposed (default: '
+                        '16 for polygon maps, 0 for occupancy grids)')
     p.add_argument('--capture', default='segment', choices=CAPTURE_RULES,
                    help='segment: an edge passing within R is caught (default); nodes: the '
                         "paper's rule, only vertices within R count")
@@ -84,7 +95,9 @@ def settings_from(args: argparse.Namespace, world: PolygonEnvironment | Occupanc
     settings = SampledGameSettings(
         ambush_radius=args.radius, num_ambushes=args.ambushes, graph_type=args.graph,
         graph_spacing=args.spacing, ambush_spacing=args.ambush_spacing,
-        ambush_sampling=args.ambush_sampling, capture=args.capture, safe_radius=args.safe_radius,
+        ambush_sampling=args.ambush_sampling, gap_sites=args.gap_sites,
+        offset_vertices=args.offsets, offset_spacing=args.offset_spacing,
+        site_rounds=args.site_rounds, capture=args.capture, safe_radius=args.safe_radius,
         vehicle_radius=args.vehicle_radius, occupied_threshold=args.occupied_threshold,
         unknown_is_occupied=not args.unknown_free, robust=args.robust, seed=args.seed)
     if args.nodes is None:
@@ -99,8 +112,9 @@ def settings_from(args: argparse.Namespace, world: PolygonEnvironment | Occupanc
     return dataclasses.replace(settings, graph_spacing=math.sqrt(area / args.nodes))
 
 
-def summary(result: SampledPlan) -> dict:
-    """The JSON document of a solved sampled game (see the README)."""
+def summary(result: SampledPlan, polygon_map: bool = False) -> dict:
+    """The JSON document of a solved sampled game (see the README); ``polygon_map`` resolves
+    the settings whose default depends on the map kind."""
     s = result.settings
     return {
         'value': result.value,
@@ -115,7 +129,13 @@ def summary(result: SampledPlan) -> dict:
         'settings': {'ambush_radius': s.ambush_radius, 'num_ambushes': s.num_ambushes,
                      'graph_type': s.graph_type, 'graph_spacing': s.graph_spacing_m,
                      'num_samples': s.num_samples, 'ambush_spacing': s.ambush_spacing_m,
-                     'capture': s.capture, 'robust': s.robust, 'seed': s.seed},
+                     'capture': s.capture, 'robust': s.robust, 'seed': s.seed,
+                     'gap_sites': s.gap_sites_on(polygon_map),
+                     'offset_vertices': s.offset_vertices_on(polygon_map),
+                     'offset_spacing': s.offset_spacing_m,
+                     'site_rounds': s.site_rounds_for(polygon_map)},
+        'site_rounds': result.site_rounds,
+        'rounds_seconds': result.rounds_seconds,
         'routes': [{'probability': p, 'points': pts} for p, pts in result.routes],
         'red': [{'x': r.x, 'y': r.y, 'probability': r.probability, 'reward': r.reward}
                 for r in result.red],
@@ -135,7 +155,7 @@ def run(args: argparse.Namespace) -> int:
         from ..figures.sampled import save_plans
         save_plans([result], world, args.plot, columns=1, width=7.0)
     if args.json:
-        print_json(summary(result))
+        print_json(summary(result, isinstance(world, PolygonEnvironment)))
         return 0
     s = result.settings
     print(f'{s.graph_type} graph: {result.num_vertices} vertices, {result.num_edges} edges; '
@@ -145,7 +165,9 @@ def run(args: argparse.Namespace) -> int:
           f'{result.guaranteed_value:.6g} (attained {result.guarantee.attained:.6g})')
     print(f'certificate: upper {result.certificate.upper:.9g}, lower '
           f'{result.certificate.lower:.9g}, gap {result.certificate.gap:.2e}')
-    print(f'time: build {result.build_seconds:.2f} s, solve {result.solve_seconds:.2f} s')
+    rounds = (f', {result.site_rounds} site rounds {result.rounds_seconds:.2f} s'
+              if result.site_rounds else '')
+    print(f'time: build {result.build_seconds:.2f} s, solve {result.solve_seconds:.2f} s{rounds}')
     print(f'BLUE routes ({len(result.routes)}):')
     for p, pts in result.routes[:10]:
         print(f'  {p:.6f}  {len(pts)} points, ({pts[0, 0]:.2f}, {pts[0, 1]:.2f}) -> '

@@ -31,6 +31,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument('--ambush-divisor', type=float, metavar='F',
                    help='ambush sites every R/F (default 3)')
     p.add_argument('--robust', action='store_true', help='plan robustly (sample --robust)')
+    p.add_argument('--gap-sites', action=argparse.BooleanOptionalAction, default=None,
+                   help="RED's sites C_ik on the gaps between obstacles (default: on)")
+    p.add_argument('--offsets', action=argparse.BooleanOptionalAction, default=None,
+                   help='graph vertices on the obstacles\' offset curves (default: on)')
+    p.add_argument('--site-rounds', type=int, metavar='N',
+                   help='rounds of RED site generation (default 16; 0: none)')
     p.add_argument('--skip-example', action='store_true', help='only the random environments')
     p.add_argument('--resume', action='store_true',
                    help='keep the rows already in DIR/study.csv and run only the missing ones')
@@ -50,6 +56,14 @@ def config_from(args: argparse.Namespace) -> StudyConfig:
         changes['example_seeds'] = _positive(args.seeds, '--seeds')
     if args.robust:
         changes['robust'] = True
+    if args.gap_sites is not None:
+        changes['gap_sites'] = args.gap_sites
+    if args.offsets is not None:
+        changes['offset_vertices'] = args.offsets
+    if args.site_rounds is not None:
+        if args.site_rounds < 0:
+            raise InvalidSettingsError(f'--site-rounds must be >= 0, got {args.site_rounds}')
+        changes['site_rounds'] = args.site_rounds
     if args.ambush_divisor is not None:
         if not args.ambush_divisor > 0:
             raise InvalidSettingsError(f'--ambush-divisor must be > 0, got {args.ambush_divisor}')
@@ -77,11 +91,13 @@ def run(args: argparse.Namespace) -> int:
     print(f'random environments: value x l_R by density (within 5 %: |ratio - 1| <= {WITHIN}; '
           f'not below: ratio >= {1 - BELOW})')
     print(f'  {"builder":7} {"density":>8} {"mean |V|":>9} {"mean ratio":>10} {"within":>7} '
-          f'{"not below":>9} {"guarantee ok":>12} {"no path":>7}')
+          f'{"not below":>9} {"guarantee ok":>12} {"attained":>8} {"att. within":>11} '
+          f'{"no path":>7}')
     for s in levels:
         density = f'R/{s.density:g}' if s.builder == 'grid' else f'n={int(s.density)}'
         print(f'  {s.builder:7} {density:>8} {s.mean_vertices:9.0f} {s.mean_ratio:10.3f} '
-              f'{s.within:7.0%} {s.not_below:9.0%} {s.guaranteed_ok:12.0%} {s.undefined:7d}')
+              f'{s.within:7.0%} {s.not_below:9.0%} {s.guaranteed_ok:12.0%} '
+              f'{s.mean_attained:8.3f} {s.attained_within:11.0%} {s.undefined:7d}')
     for builder in ('grid', 'rrg'):
         level = converged_level(levels, builder)
         result['converged'][builder] = None if level is None else asdict(level)

@@ -130,6 +130,42 @@ def save_study_figures(rows: list[dict], out_dir: str | Path, dpi: int = 100) ->
     return written
 
 
+def save_variant_figure(variants: dict[str, list[dict]], path: str | Path,
+                        dpi: int = 100) -> Path:
+    """Per builder (columns) and density: the fraction of the random environments whose value
+    is within 5 % of ``1/l_R`` (top) and whose exposure to an ambush anywhere (the guarantee's
+    attained value) is at most 5 % above it (bottom), one line per study variant."""
+    from ..sampled.study import summarise
+    fig = Figure(figsize=(9, 5.5))
+    FigureCanvasAgg(fig)
+    summaries = {name: summarise(rows) for name, rows in variants.items()}
+    for col, builder in enumerate(('grid', 'rrg')):
+        for row, (field, ylabel) in enumerate((('within', 'value within 5 % of 1/l_R'),
+                                               ('attained_within',
+                                                'exposure at most 5 % above 1/l_R'))):
+            ax = fig.add_subplot(2, 2, 2 * row + col + 1)
+            for name, levels in summaries.items():
+                levels = [s for s in levels if s.builder == builder]
+                if not levels:
+                    continue
+                x = [s.density for s in levels]
+                ax.plot(x, [100 * getattr(s, field) for s in levels], 'o-', markersize=3,
+                        linewidth=1, label=name)
+            ax.axhline(90, color=RED_COLOUR, linestyle='--', linewidth=1)
+            ax.set_xscale('log')
+            ax.set_ylim(-5, 105)
+            ax.tick_params(labelsize=7)
+            ax.set_ylabel(ylabel + ' (%)', fontsize=7)
+            ax.set_xlabel('grid spacing R/x: x' if builder == 'grid' else 'RRG samples',
+                          fontsize=7)
+            ax.set_title('8-connected grid' if builder == 'grid' else 'RRG', fontsize=8)
+            if row == 0 and col == 0:
+                ax.legend(fontsize=6)
+    fig.tight_layout()
+    save_png(fig, path, dpi)
+    return Path(path)
+
+
 def _study_figure(rows: list[dict], column: str, reference: float, label: str, ylabel: str,
                   title: str, path: Path, dpi: int) -> Path:
     """Two panels (grid, RRG) of box plots of ``column`` with a reference line."""

@@ -126,6 +126,16 @@ def continuous_guarantee(routes: list[tuple[float, np.ndarray]], rewards: Reward
                      levels=level)
 
 
+def route_exposure(routes: list[tuple[float, np.ndarray]], points: np.ndarray,
+                   radius: float) -> np.ndarray:
+    """``P(x)`` at each of ``points``: the total probability of the routes passing within
+    ``radius`` (m) of it, a route counting once (what an ambush there gets, reward 1)."""
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    if not routes or points.shape[0] == 0:
+        return np.zeros(points.shape[0])
+    return _distinct_segments(routes).loads(points, radius, radius)[1]
+
+
 def _distinct_segments(routes: list[tuple[float, np.ndarray]]) -> _Routes:
     """Routes share most segments: keep each once, with a route-segment incidence matrix."""
     pieces_a, pieces_b, owner = [], [], []

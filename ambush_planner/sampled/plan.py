@@ -6,6 +6,7 @@ routes as polylines in map metres -> the continuous guarantee. Pure: no ROS.
 """
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass
 from typing import NamedTuple
@@ -14,19 +15,24 @@ import numpy as np
 from shapely.geometry import Point
 from shapely.ops import nearest_points
 
-from ..builders import RoadGraph, build_graph
-from ..errors import InvalidMapError, InvalidSettingsError
+from ..builders import RoadGraph, add_vertices, build_graph
+from ..errors import InvalidMapError, InvalidSettingsError, SolverTimeout
 from ..game import AmbushGame
 from ..occupancy import OccupancyGrid
 from ..result import Certificate, GameResult
 from ..solve import solve
 from .capture import capture_matrix
+from .gaps import gap_sites, world_gaps
+from .offsets import offset_points
+from .rounds import add_sites, exposed_points
 from .guarantee import Guarantee, continuous_guarantee
 from .settings import SampledGameSettings
 from .sites import RewardField, ambush_sites
 from .terminals import GameGraph, attach_terminals
 from .world import Map, World, make_world
 
+#: Offset vertices join each other within this many offset spacings.
+OFFSET_LINK = 1.5
 #: Sites whose RED probability is at most this are left out of :attr:`SampledPlan.red`.
 RED_TOLERANCE = 1e-9
 
@@ -57,7 +63,8 @@ class SampledPlan:
     (see :mod:`~ambush_planner.sampled.guarantee`). ``routes``: BLUE's distribution, most
     probable first, probabilities summing to 1 (the order of ``result.routes``). ``red``: RED's
     sites with positive probability, most probable first. ``graph``: the road graph, start and
-    goal included; ``game_graph`` the LP's directed graph; ``game`` the LP data.
+    goal included; ``game_graph`` the LP's directed graph; ``game`` the LP data (with the
+    sites the site rounds added; ``site_rounds`` of them ran, taking ``rounds_seconds``).
     """
 
     settings: SampledGameSettings
@@ -70,6 +77,8 @@ class SampledPlan:
     frame_id: str
     build_seconds: float
     guarantee_seconds: float
+    site_rounds: int = 0             # rounds of site generation that added sites
+    rounds_seconds: float = 0.0      # time spent in them (s)
 
     @property
     def graph(self) -> RoadGraph:
@@ -139,14 +148,30 @@ def build(world: Map, settings: SampledGameSettings, *,
                                    'start and goal')
     start_xy, goal_xy = w.locate(start, 'start'), w.locate(goal, 'goal')
     rng = np.random.default_rng(settings.seed)
+    margin = settings.site_margin_m
+    radius = settings.reach_m                     # the reach zones the LP uses
+    polygon_map = w.source is not None
+    with_sites, with_offsets = (settings.gap_sites_on(polygon_map),
+                                settings.offset_vertices_on(polygon_map))
+    # Polygon maps' offsets need the cut's l_R, which comes with the gaps.
+    gaps = world_gaps(w, radius, settings.vehicle_radius) \
+        if with_sites or (with_offsets and polygon_map) else None
     graph = build_graph(w.space, settings.graph_spec(), rng, root=_root(w, start_xy))
+    if with_offsets:
+        spacing = settings.offset_spacing_m
+        points = offset_points(w, radius, spacing, vehicle_radius=settings.vehicle_radius,
+                               levels=None if gaps is None else gaps.cut_count)
+        graph = add_vertices(graph, w.space, points, new_radius=OFFSET_LINK * spacing,
+                             link_radius=max(graph.spacing, OFFSET_LINK * spacing))
     gg = attach_terminals(w, graph, start_xy, goal_xy)
     field = _reward_field(w, settings, rewards, start_xy, goal_xy)
-    margin = settings.site_margin_m
     sites = ambush_sites(w.region, settings.ambush_spacing_m, settings.ambush_sampling, rng,
                          margin)
+    if with_sites:
+        assert gaps is not None
+        sites = np.vstack([sites, gap_sites(gaps, radius)])
     alpha = field.upper(sites, margin) if margin > 0 else field.at(sites)
-    capture = capture_matrix(gg, sites, alpha, settings.ambush_radius + margin, settings.capture)
+    capture = capture_matrix(gg, sites, alpha, radius, settings.capture)
     # Sites that can catch nothing stay out of the LP; keep at least k (zero rows) for RED.
     used = (alpha > 0) & (capture.getnnz(axis=1) > 0)
     spare = np.flatnonzero(~used)[:max(settings.num_ambushes - int(used.sum()), 0)]
@@ -169,12 +194,56 @@ def plan(world: Map, settings: SampledGameSettings, *,
     its source/sink segment. ``rewards`` is an optional reward layer (0..100 -> alpha 0..1).
     ``method`` and ``time_limit`` (s) go to :func:`~ambush_planner.solve.solve`.
 
+    With site rounds (``settings.site_rounds``; on by default for polygon maps) the LP is
+    solved again with RED's sites where BLUE's routes were exposed (:func:`refine_sites`);
+    ``time_limit`` then bounds all solves together, and a round that would exceed it is
+    skipped (the last solved plan is returned).
+
     Raises StartOutsideMapError, GoalOutsideMapError, StartOccupiedError, GoalOccupiedError,
     NoPathError (start and goal not connected), InvalidMapError, InvalidSettingsError and
-    SolverTimeout.
+    SolverTimeout (when the first solve exceeds ``time_limit``).
     """
+    deadline = None if time_limit is None else time.perf_counter() + time_limit
     built = build(world, settings, start=start, goal=goal, rewards=rewards)
-    return finish_plan(built, solve(built.game, method, time_limit=time_limit))
+    result = finish_plan(built, solve(built.game, method, time_limit=time_limit))
+    started, rounds = time.perf_counter(), 0
+    for _ in range(settings.site_rounds_for(built.world.source is not None)):
+        more = refine_sites(built, result)
+        if more is None:
+            break
+        remaining = None if deadline is None else deadline - time.perf_counter()
+        if remaining is not None and remaining <= 0:
+            break
+        try:
+            solved = solve(more.game, method, time_limit=remaining)
+        except SolverTimeout:
+            break                    # the last round's plan stands: it is solved and valid
+        built, result = more, finish_plan(more, solved)
+        rounds += 1
+    if rounds:
+        result = dataclasses.replace(result, site_rounds=rounds,
+                                     rounds_seconds=time.perf_counter() - started)
+    return result
+
+
+def refine_sites(built: SampledGame, result: SampledPlan) -> SampledGame | None:
+    """One round of RED's site generation (:mod:`~ambush_planner.sampled.rounds`): ``built``
+    with sites where ``result``'s routes are exposed beyond its value, or None if nowhere."""
+    settings = built.settings
+    margin, radius = settings.site_margin_m, settings.reach_m
+
+    def rewards_at(xy: np.ndarray) -> np.ndarray:
+        return built.rewards.upper(xy, margin) if margin > 0 else built.rewards.at(xy)
+
+    points = exposed_points(result.routes, result.guarantee.worst, result.value,
+                            settings.num_ambushes, radius, rewards_at, built.world.region)
+    if points.shape[0] == 0:
+        return None
+    game = add_sites(built.game, built.game_graph, points, rewards_at(points), radius,
+                     settings.capture)
+    if game.num_sites == built.game.num_sites:
+        return None
+    return dataclasses.replace(built, game=game)
 
 
 def finish_plan(built: SampledGame, result: GameResult) -> SampledPlan:

@@ -17,6 +17,9 @@ from ..occupancy import DEFAULT_OCCUPIED_THRESHOLD
 
 CAPTURE_RULES = ('segment', 'nodes')
 SITE_SAMPLINGS = ('lattice', 'random')
+#: Rounds of site generation on polygon maps by default, and the most accepted.
+DEFAULT_SITE_ROUNDS = 16
+MAX_SITE_ROUNDS = 1000
 
 
 @dataclass(frozen=True)
@@ -34,6 +37,21 @@ class SampledGameSettings:
       (one site per ``ambush_spacing**2`` of map); default R / 3.
     - ``ambush_sampling``: ``'lattice'`` or ``'random'`` (uniform) sites over the whole map,
       obstacles included (RED may hide where BLUE cannot drive).
+    - ``gap_sites`` (RED): ambush sites also at the points ``C_ik`` of Theorem III.2 on every
+      gap between obstacles (:mod:`~ambush_planner.sampled.gaps`: the critical graph's free
+      edges and the ambush-minimal cut on polygon maps, the narrowest gap between neighbouring
+      obstacle components on occupancy grids), each at the gap's own count.
+    - ``offset_vertices`` (BLUE): graph vertices also along the obstacles' offset curves at
+      distances ``eps + j (2R + mu)`` (:mod:`~ambush_planner.sampled.offsets`), where the
+      continuous game's ``2R``-separated routes run; every ``offset_spacing`` (m, default
+      R / 4), joined to each other within 1.5 ``offset_spacing`` and to the graph within its
+      spacing.
+    - ``site_rounds`` (RED): after each solve, points where an ambush would beat the value
+      (two routes' closest approaches within 2R, the guarantee's worst point) become sites
+      and the LP is solved again, at most this many times
+      (:mod:`~ambush_planner.sampled.rounds`); 0: no rounds.
+      For these three, ``None`` (default) means on for polygon maps (``site_rounds`` =
+      :data:`DEFAULT_SITE_ROUNDS`), off for occupancy grids.
     - ``capture``: ``'segment'`` (default: an arc enters site k's zone when its segment comes
       within R of the site while its tail is outside; faithful to the continuous game) or
       ``'nodes'`` (the paper's rule: the arc's head is within R, its tail is not).
@@ -60,6 +78,10 @@ class SampledGameSettings:
     rrg_step: float | None = None
     ambush_spacing: float | None = None
     ambush_sampling: str = 'lattice'
+    gap_sites: bool | None = None
+    offset_vertices: bool | None = None
+    offset_spacing: float | None = None
+    site_rounds: int | None = None
     capture: str = 'segment'
     safe_radius: float | None = None
     vehicle_radius: float = 0.0
@@ -79,7 +101,8 @@ class SampledGameSettings:
         _choice(self.capture, 'capture', CAPTURE_RULES)
         _integer(self.num_samples, 'num_samples', 2)
         _integer(self.occupied_threshold, 'occupied_threshold', 1, 100)
-        for name in ('graph_spacing', 'rrg_step', 'ambush_spacing', 'guarantee_spacing'):
+        for name in ('graph_spacing', 'rrg_step', 'ambush_spacing', 'guarantee_spacing',
+                     'offset_spacing'):
             value = getattr(self, name)
             if value is not None:
                 value = _length(value, name)
@@ -96,11 +119,17 @@ class SampledGameSettings:
         for name in ('unknown_is_occupied', 'robust'):
             if not isinstance(getattr(self, name), bool):
                 raise InvalidSettingsError(f'{name} must be a bool, got {getattr(self, name)!r}')
+        for name in ('gap_sites', 'offset_vertices'):
+            if getattr(self, name) is not None and not isinstance(getattr(self, name), bool):
+                raise InvalidSettingsError(f'{name} must be a bool or None, got '
+                                           f'{getattr(self, name)!r}')
         if self.robust and self.ambush_sampling != 'lattice':
             raise InvalidSettingsError('robust planning needs ambush_sampling = lattice (random '
                                        'sites do not cover the map within a known radius)')
         if self.seed is not None:
             _integer(self.seed, 'seed', 0)
+        if self.site_rounds is not None:
+            _integer(self.site_rounds, 'site_rounds', 0, MAX_SITE_ROUNDS)
 
     @property
     def graph_spacing_m(self) -> float:
@@ -123,6 +152,30 @@ class SampledGameSettings:
     def site_margin_m(self) -> float:
         """How much robust planning grows the reach zones (m): the lattice's covering radius."""
         return self.ambush_spacing_m / math.sqrt(2) if self.robust else 0.0
+
+    @property
+    def reach_m(self) -> float:
+        """The radius of the LP's reach zones (m): R, plus the margin when robust."""
+        return self.ambush_radius + self.site_margin_m
+
+    @property
+    def offset_spacing_m(self) -> float:
+        return self.offset_spacing if self.offset_spacing is not None \
+            else self.ambush_radius / 4
+
+    def gap_sites_on(self, polygon_map: bool) -> bool:
+        """Whether RED gets the gap sites on a polygon map (``polygon_map``) or a grid."""
+        return polygon_map if self.gap_sites is None else self.gap_sites
+
+    def offset_vertices_on(self, polygon_map: bool) -> bool:
+        """Whether the graph gets the offset vertices on a polygon map or a grid."""
+        return polygon_map if self.offset_vertices is None else self.offset_vertices
+
+    def site_rounds_for(self, polygon_map: bool) -> int:
+        """Rounds of site generation on a polygon map or a grid."""
+        if self.site_rounds is not None:
+            return self.site_rounds
+        return DEFAULT_SITE_ROUNDS if polygon_map else 0
 
     def safe_radius_m(self, at_pose: bool) -> float:
         """The safe radius around a start/goal pose (``at_pose``) or a source/sink segment."""

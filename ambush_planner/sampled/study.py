@@ -30,7 +30,8 @@ WITHIN = 0.05
 BELOW = 0.02
 FIELDS = ('part', 'environment', 'builder', 'density', 'seed', 'radius', 'num_vertices', 'num_edges',
           'num_sites', 'l_R', 'value', 'ratio', 'guaranteed_value', 'guaranteed_ratio',
-          'attained_value', 'build_seconds', 'solve_seconds')
+          'attained_value', 'attained_ratio', 'site_rounds', 'build_seconds', 'solve_seconds',
+          'rounds_seconds')
 
 
 @dataclass(frozen=True)
@@ -38,8 +39,8 @@ class StudyConfig:
     """Sizes of the study. Grid densities are spacings ``R / f`` for ``f`` in ``grid_divisors``;
     RRG densities are sample counts. ``radius``: R on the example (the paper's 1.3 m) and
     ``random_radius`` on the random 10 x 6 m environments; ambush sites every
-    ``R / ambush_divisor``. ``robust``: plan robustly (see
-    :class:`~ambush_planner.sampled.SampledGameSettings`)."""
+    ``R / ambush_divisor``. ``robust``, ``gap_sites``, ``offset_vertices``, ``site_rounds``:
+    as in :class:`~ambush_planner.sampled.SampledGameSettings` (None: its default)."""
 
     radius: float = 1.3
     random_radius: float = 0.8
@@ -52,13 +53,16 @@ class StudyConfig:
     random_seeds: int = 1
     ambush_divisor: float = 3.0          # ambush sites every R / ambush_divisor
     robust: bool = False
+    gap_sites: bool | None = None        # None: the settings' default (on for polygon maps)
+    offset_vertices: bool | None = None
+    site_rounds: int | None = None
     seed: int = 2024
 
     @classmethod
     def quick(cls) -> StudyConfig:
-        """A preset of a few seconds (for tests and a first look)."""
+        """A preset of a few seconds (for tests and a first look): no site rounds."""
         return cls(example_grid_divisors=(0.5, 1), example_rrg_samples=(60,), example_seeds=2,
-                   grid_divisors=(1, 2), rrg_samples=(80,), num_environments=2)
+                   grid_divisors=(1, 2), rrg_samples=(80,), num_environments=2, site_rounds=0)
 
 
 @dataclass(frozen=True)
@@ -125,7 +129,7 @@ class Study:
                 self.progress(f'[{i}/{len(todo)}] {run.part} env {run.environment} {run.builder} '
                               f'{_density_label(run.builder, run.density)} seed {run.seed}: '
                               f'|V| = {row["num_vertices"]}, value * l_R = {row["ratio"]:.3f} '
-                              f'({row["build_seconds"] + row["solve_seconds"]:.1f} s; '
+                              f'({_seconds(row):.1f} s; '
                               f'{time.perf_counter() - started:.0f} s so far)')
         return rows
 
@@ -133,8 +137,10 @@ class Study:
         env = self.environment(run.environment)
         radius = self.config.radius if run.part == 'example' else self.config.random_radius
         l_r = ambush_cut(env, radius).l_R
-        common = dict(ambush_radius=radius, robust=self.config.robust,
-                      ambush_spacing=radius / self.config.ambush_divisor)
+        c = self.config
+        common = dict(ambush_radius=radius, robust=c.robust,
+                      ambush_spacing=radius / c.ambush_divisor, gap_sites=c.gap_sites,
+                      offset_vertices=c.offset_vertices, site_rounds=c.site_rounds)
         if run.builder == 'grid':
             settings = SampledGameSettings(graph_spacing=radius / run.density, **common)
         else:
@@ -148,14 +154,18 @@ class Study:
             nan = float('nan')
             return base | {'num_vertices': 0, 'num_edges': 0, 'num_sites': 0, 'value': nan,
                            'ratio': nan, 'guaranteed_value': nan, 'guaranteed_ratio': nan,
-                           'attained_value': nan, 'build_seconds': 0.0, 'solve_seconds': 0.0}
+                           'attained_value': nan, 'attained_ratio': nan, 'site_rounds': 0,
+                           'build_seconds': 0.0, 'solve_seconds': 0.0, 'rounds_seconds': 0.0}
         return base | {'num_vertices': result.num_vertices, 'num_edges': result.num_edges,
                        'num_sites': result.num_ambush_sites, 'value': result.value,
                        'ratio': result.value * l_r, 'guaranteed_value': result.guaranteed_value,
                        'guaranteed_ratio': result.guaranteed_value * l_r,
                        'attained_value': result.guarantee.attained,
+                       'attained_ratio': result.guarantee.attained * l_r,
+                       'site_rounds': result.site_rounds,
                        'build_seconds': result.build_seconds,
-                       'solve_seconds': result.solve_seconds}
+                       'solve_seconds': result.solve_seconds,
+                       'rounds_seconds': result.rounds_seconds}
 
 
 @dataclass(frozen=True)
@@ -171,6 +181,9 @@ class LevelSummary:
     guaranteed_ok: float          # fraction of the defined runs with guaranteed_value >= 1/l_R
     runs: int
     undefined: int                # runs whose graph did not join source and sink
+    mean_attained: float = float('nan')      # mean attained_value * l_R (RED's best found point)
+    attained_within: float = float('nan')    # fraction with attained_value * l_R <= 1 + WITHIN
+    mean_seconds: float = float('nan')       # mean build + solve + site-round time (s)
 
 
 def summarise(rows: list[dict]) -> list[LevelSummary]:
@@ -183,6 +196,7 @@ def summarise(rows: list[dict]) -> list[LevelSummary]:
             group = [r for r in random_rows if r['builder'] == builder and float(r['density']) == d]
             ratio = np.array([float(r['ratio']) for r in group])
             guaranteed = np.array([float(r['guaranteed_ratio']) for r in group])
+            attained = np.array([float(r['attained_value']) * float(r['l_R']) for r in group])
             defined = ~np.isnan(ratio)
             out.append(LevelSummary(
                 builder=builder, density=d,
@@ -192,7 +206,11 @@ def summarise(rows: list[dict]) -> list[LevelSummary]:
                 not_below=float(np.mean(ratio >= 1 - BELOW)),
                 guaranteed_ok=float(np.mean(guaranteed[defined] >= 1 - 1e-9))
                 if defined.any() else float('nan'),
-                runs=len(group), undefined=int((~defined).sum())))
+                runs=len(group), undefined=int((~defined).sum()),
+                mean_attained=float(np.mean(attained[defined])) if defined.any()
+                else float('nan'),
+                attained_within=float(np.mean(attained <= 1 + WITHIN)),
+                mean_seconds=float(np.mean([_seconds(r) for r in group]))))
     return out
 
 
@@ -214,6 +232,12 @@ def read_rows(path: Path) -> list[dict]:
 def _key(row: dict) -> tuple:
     return (row['part'], int(row['environment']), row['builder'], float(row['density']),
             int(row['seed']))
+
+
+def _seconds(row: dict) -> float:
+    """Build, solve and site-round time of a row (rows of older studies lack the last)."""
+    return sum(float(row.get(k) or 0.0) for k in ('build_seconds', 'solve_seconds',
+                                                   'rounds_seconds'))
 
 
 def _density_label(builder: str, density: float) -> str:
