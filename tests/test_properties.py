@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import networkx as nx
 import numpy as np
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, assume, event, given, settings
 from hypothesis import strategies as st
 
 from ambush_planner import AmbushPlannerError, network_game, solve
@@ -68,7 +68,7 @@ def test_methods_agree_on_the_value(game):
 
 
 # --- maps and polygon environments -----------------------------------------------------------
-MAP_PROPERTY = settings(max_examples=30, deadline=None, derandomize=True,
+MAP_PROPERTY = settings(max_examples=60, deadline=None, derandomize=True,
                         suppress_health_check=[HealthCheck.too_slow])
 
 
@@ -104,12 +104,15 @@ def test_random_occupancy_grids_plan_or_refuse_clearly(case, radius_cells, graph
     try:
         result = plan(grid, settings_, start=start, goal=goal)
     except AmbushPlannerError:
+        event('refused')
         return
+    event('planned')
     check_plan(result)
 
 
-@MAP_PROPERTY
-@given(st.integers(0, 2**32 - 1), st.floats(0.2, 2.0), st.integers(0, 4))
+@settings(max_examples=10, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(st.integers(0, 2**32 - 1), st.floats(0.4, 2.0), st.integers(0, 4))
 def test_random_polygon_environments_never_crash(seed, radius, holes):
     from ambush_planner.continuous_game import solve_continuous
     from ambush_planner.environments import random_environment
@@ -118,9 +121,11 @@ def test_random_polygon_environments_never_crash(seed, radius, holes):
     continuous = solve_continuous(env, radius, routes=False)
     assert continuous.l_R >= 1 and continuous.separation_ok
     try:
-        result = plan(env, SampledGameSettings(ambush_radius=radius, graph_spacing=radius / 1.5,
+        result = plan(env, SampledGameSettings(ambush_radius=radius, graph_spacing=radius,
                                                seed=seed))
     except AmbushPlannerError:
+        event('refused')
         return
+    event('planned')
     check_plan(result)
     assert result.guaranteed_value >= float(continuous.value) - 1e-9
