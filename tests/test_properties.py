@@ -110,9 +110,12 @@ def test_random_occupancy_grids_plan_or_refuse_clearly(case, radius_cells, graph
     check_plan(result)
 
 
+# The polygon defaults (gap sites, offset vertices, site rounds) but at most 4 site rounds, and
+# R >= 0.6 (l_R <= 5 on these 10 x 6 m maps): at R = 0.4 (l_R = 8, eight offset curves per
+# obstacle) or with all 16 rounds one plan can take tens of seconds (README, Limitations).
 @settings(max_examples=10, deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.too_slow])
-@given(st.integers(0, 2**32 - 1), st.floats(0.4, 2.0), st.integers(0, 4))
+@given(st.integers(0, 2**32 - 1), st.floats(0.6, 2.0), st.integers(0, 4))
 def test_random_polygon_environments_never_crash(seed, radius, holes):
     from ambush_planner.continuous_game import solve_continuous
     from ambush_planner.environments import random_environment
@@ -122,10 +125,12 @@ def test_random_polygon_environments_never_crash(seed, radius, holes):
     assert continuous.l_R >= 1 and continuous.separation_ok
     try:
         result = plan(env, SampledGameSettings(ambush_radius=radius, graph_spacing=radius,
-                                               seed=seed))
+                                               site_rounds=4, seed=seed))
     except AmbushPlannerError:
         event('refused')
         return
     event('planned')
     check_plan(result)
     assert result.guaranteed_value >= float(continuous.value) - 1e-9
+    # Gap sites (on by default here): RED holds the cut's C_ik, so the LP value is not below.
+    assert result.value >= float(continuous.value) - 1e-9

@@ -48,5 +48,5 @@ def build_graph(space: FreeSpace, spec: GraphSpec, rng: np.random.Generator,
     return builder(space, spec, rng, None if root is None else np.asarray(root, dtype=float))
 
 
-__all__ = ['BUILDERS', 'add_vertices', 'GRAPH_TYPES', 'GraphSpec', 'RoadGraph', 'build_graph', 'canonical_edges',
-           'gamma_star', 'grid_graph', 'prm_graph', 'rrg_graph']
+__all__ = ['BUILDERS', 'GRAPH_TYPES', 'GraphSpec', 'RoadGraph', 'add_vertices', 'build_graph',
+           'canonical_edges', 'gamma_star', 'grid_graph', 'prm_graph', 'rrg_graph']

@@ -118,13 +118,20 @@ def world_of(entry: PlanEntry) -> Any:
     return messages.occupancy_grid(entry.map.value)
 
 
+#: Settings added after the first logging version, with what that version did (off). A log
+#: that lacks one was recorded before it existed, so it replays with that behaviour, not with
+#: today's default (the logging node records every field, ``None`` included).
+LEGACY_SETTINGS: dict[str, Any] = {'gap_sites': False, 'offset_vertices': False,
+                                   'site_rounds': 0}
+
+
 def settings_of(entry: PlanEntry) -> SampledGameSettings:
     known = {f.name for f in dataclasses.fields(SampledGameSettings)}
     unknown = sorted(set(entry.info.settings) - known)
     if unknown:
         raise AmbushPlannerError(f'the log has settings {", ".join(unknown)} that this version of '
                                  'ambush_planner does not know (logged by another version)')
-    return SampledGameSettings(**entry.info.settings)
+    return SampledGameSettings(**(LEGACY_SETTINGS | entry.info.settings))
 
 
 def solve_method(solver: str) -> str:

@@ -5,11 +5,13 @@ with circular reach zones, the capture matrix (6), solves the LP and returns a
 :class:`SampledPlan` with BLUE's routes in map metres and a continuous guarantee.
 """
 from .guarantee import Guarantee, continuous_guarantee
-from .plan import AmbushSite, PlannedRoute, SampledGame, SampledPlan, build, finish_plan, plan
+from .plan import (AmbushSite, PlannedRoute, SampledGame, SampledPlan, build, finish_plan, plan,
+                   refine_sites)
 from .settings import CAPTURE_RULES, SITE_SAMPLINGS, SampledGameSettings
 from .sites import RewardField, ambush_sites
 from .world import World, make_world
 
 __all__ = ['AmbushSite', 'CAPTURE_RULES', 'Guarantee', 'PlannedRoute', 'RewardField',
            'SITE_SAMPLINGS', 'SampledGame', 'SampledGameSettings', 'SampledPlan', 'World',
-           'ambush_sites', 'build', 'continuous_guarantee', 'finish_plan', 'make_world', 'plan']
+           'ambush_sites', 'build', 'continuous_guarantee', 'finish_plan', 'make_world', 'plan',
+           'refine_sites']

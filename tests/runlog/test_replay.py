@@ -8,6 +8,7 @@ from nav_msgs.msg import Path
 
 from ambush_planner.ros.conversions import occupancy_grid_msg
 from ambush_planner.runlog import read_log
+from ambush_planner.sampled import SampledGameSettings
 from ambush_planner.runlog.replay import Outcome, Report, compare, replay
 
 from ..ros.maps import corridor_map
@@ -90,3 +91,25 @@ def test_compare_sees_a_changed_probability(shipped_report):
     report = Report('plan', 'x', '')
     compare(report, logged, other)
     assert [c.name for c in report.checks if not c.ok] == ['routes']
+
+
+def test_settings_a_log_predates_replay_as_that_version_ran_them():
+    """Logs recorded before gap sites, offset vertices and site rounds existed replay with
+    them off (what the recording version did), not with today's polygon-map defaults."""
+    from types import SimpleNamespace
+
+    from ambush_planner import AmbushPlannerError
+    from ambush_planner.runlog.replay import LEGACY_SETTINGS, settings_of
+
+    def entry(**settings):
+        return SimpleNamespace(info=SimpleNamespace(settings=settings))
+
+    old = settings_of(entry(ambush_radius=1.0))
+    assert (old.gap_sites, old.offset_vertices, old.site_rounds) == (False, False, 0)
+    assert not old.gap_sites_on(True) and old.site_rounds_for(True) == 0
+    new = settings_of(entry(ambush_radius=1.0, gap_sites=None, offset_vertices=None,
+                            site_rounds=None))
+    assert new.gap_sites_on(True) and new.offset_vertices_on(True) and new.site_rounds_for(True)
+    assert set(LEGACY_SETTINGS) <= set(SampledGameSettings.__dataclass_fields__)
+    with pytest.raises(AmbushPlannerError, match='does not know'):
+        settings_of(entry(ambush_radius=1.0, future_setting=1))
