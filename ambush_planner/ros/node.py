@@ -270,6 +270,11 @@ class AmbushPlannerNode(Node):
         except RequestError as exc:
             self.get_logger().warning(f'replan skipped: {exc}')
             return
+        with self._lock:
+            if inputs in self._by_inputs:
+                # Already planned on these maps: the update raced with the request that set
+                # the active one (a map callback and a request run on different threads).
+                return
         future = self._worker.submit_latest('replan', inputs, self._job(inputs))
         future.add_done_callback(lambda f: self._on_replan_done(inputs, f))
 

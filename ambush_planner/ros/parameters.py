@@ -15,9 +15,12 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from ..builders import GRAPH_TYPES
-from ..sampled.settings import CAPTURE_RULES, SampledGameSettings
+from ..sampled.settings import CAPTURE_RULES, MAX_SITE_ROUNDS, SampledGameSettings
 
 BIG = 1e9
+#: Values of the on/off/auto parameters, and the settings they give (None: the map decides).
+SWITCH = ('auto', 'on', 'off')
+SWITCH_SETTING = {'auto': None, 'on': True, 'off': False}
 #: Upper bound on num_ambushes accepted from parameters and requests.
 MAX_AMBUSHES = 64
 
@@ -45,6 +48,13 @@ SPECS: dict[str, Spec] = {
                     choices=CAPTURE_RULES),
     'safe_radius': Spec(-1.0, 'no reward within this distance (m) of start and goal; -1 = 2 R',
                         -1.0, BIG),
+    'gap_sites': Spec('auto', "RED's sites C_ik on the gaps between obstacles; auto = on for "
+                              'polygon maps, off for occupancy grids', choices=SWITCH),
+    'offset_vertices': Spec('auto', "graph vertices on the obstacles' offset curves at 2R "
+                                    'multiples; auto = on for polygon maps, off for grids',
+                            choices=SWITCH),
+    'site_rounds': Spec(-1, 'rounds of RED site generation where the routes are exposed; '
+                            '-1 = 16 for polygon maps, 0 for grids', -1, MAX_SITE_ROUNDS),
     'robust': Spec(True, 'grow reach zones by the site spacing / sqrt(2), so that the value '
                          'bounds an ambush anywhere on the map (k = 1)'),
     'vehicle_radius': Spec(0.0, 'obstacles are inflated by this radius (m)', 0.0, BIG),
@@ -109,7 +119,9 @@ class NodeParameters:
             ambush_radius=ambush_radius, num_ambushes=num_ambushes,
             graph_type=self['graph_type'], graph_spacing=self['graph_spacing'] or None,
             num_samples=self['num_samples'], ambush_spacing=self['ambush_spacing'] or None,
-            capture=self['capture'],
+            capture=self['capture'], gap_sites=SWITCH_SETTING[self['gap_sites']],
+            offset_vertices=SWITCH_SETTING[self['offset_vertices']],
+            site_rounds=None if self['site_rounds'] < 0 else self['site_rounds'],
             safe_radius=None if self['safe_radius'] < 0 else self['safe_radius'],
             vehicle_radius=self['vehicle_radius'], occupied_threshold=self['occupied_threshold'],
             unknown_is_occupied=self['unknown_is_occupied'], robust=self['robust'], seed=seed)

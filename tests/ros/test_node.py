@@ -211,6 +211,12 @@ def test_parameters_are_validated_on_set(planner):
     good = set_param('graph_type', ParameterValue(type=ParameterType.PARAMETER_STRING,
                                                   string_value='prm'))
     assert good.successful
+    switch = set_param('gap_sites', ParameterValue(type=ParameterType.PARAMETER_STRING,
+                                                   string_value='maybe'))
+    assert not switch.successful and 'auto, on, off' in switch.reason
+    rounds = set_param('site_rounds', ParameterValue(type=ParameterType.PARAMETER_INTEGER,
+                                                     integer_value=-2))
+    assert not rounds.successful
 
 
 def test_polygon_map_is_planned_on(start_node, client):
