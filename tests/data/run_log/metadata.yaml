@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 6908676423
+    nanoseconds: 3846523918
   starting_time:
-    nanoseconds_since_epoch: 1797278882598520772
+    nanoseconds_since_epoch: 1797281472305391538
   message_count: 29
   topics_with_message_count:
   - topic_metadata:
@@ -144,120 +144,120 @@ rosbag2_bagfile_information:
   relative_file_paths:
   - 000000_session.mcap
   - 000001_plan_route_000001.mcap
-  - 000002_plan_0001-9168d175.mcap
+  - 000002_plan_0001-7355e718.mcap
   - 000003_plan_route_000002.mcap
   - 000004_dispatch_000001.mcap
   - 000005_dispatch_000002.mcap
-  - 000006_plan_0002-17b583b5.mcap
+  - 000006_plan_0002-29f59cf3.mcap
   - 000007_plan_route_000003.mcap
   - 000008_dispatch_000003.mcap
-  - 000009_plan_0003-18e9d981.mcap
-  - 000010_plan_0004-2c77d415.mcap
+  - 000009_plan_0003-588efc3d.mcap
+  - 000010_plan_0004-2548acc0.mcap
   - 000011_dispatch_000004.mcap
-  - 000012_plan_0005-6561b078.mcap
-  - 000013_plan_0006-1a2f73ab.mcap
+  - 000012_plan_0005-042346cd.mcap
+  - 000013_plan_0006-5f65d9a0.mcap
   - 000014_plan_route_000004.mcap
   - 000015_dispatch_000005.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278881813155726
+      nanoseconds_since_epoch: 1797281469956676781
     duration:
       nanoseconds: 0
     message_count: 0
   - path: 000001_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278882599375768
+      nanoseconds_since_epoch: 1797281472305391538
     duration:
-      nanoseconds: 9774118
+      nanoseconds: 1581841
     message_count: 2
-  - path: 000002_plan_0001-9168d175.mcap
+  - path: 000002_plan_0001-7355e718.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278882598520772
+      nanoseconds_since_epoch: 1797281472370665204
     duration:
-      nanoseconds: 4184404252
+      nanoseconds: 153519966
     message_count: 2
   - path: 000003_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278882776903402
+      nanoseconds_since_epoch: 1797281472421296974
     duration:
-      nanoseconds: 4024790623
+      nanoseconds: 117358179
     message_count: 2
   - path: 000004_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278886873455186
+      nanoseconds_since_epoch: 1797281472557325901
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000005_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278886898101553
+      nanoseconds_since_epoch: 1797281472568078221
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000006_plan_0002-17b583b5.mcap
+  - path: 000006_plan_0002-29f59cf3.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278882598520772
+      nanoseconds_since_epoch: 1797281472370665204
     duration:
-      nanoseconds: 4560519890
+      nanoseconds: 309910583
     message_count: 2
   - path: 000007_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278886917405804
+      nanoseconds_since_epoch: 1797281472577614847
     duration:
-      nanoseconds: 267854099
+      nanoseconds: 112348482
     message_count: 2
   - path: 000008_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278887252641842
+      nanoseconds_since_epoch: 1797281472723749913
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000009_plan_0003-18e9d981.mcap
+  - path: 000009_plan_0003-588efc3d.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278882598520772
+      nanoseconds_since_epoch: 1797281472370665204
     duration:
-      nanoseconds: 5261809835
+      nanoseconds: 736831757
     message_count: 3
-  - path: 000010_plan_0004-2c77d415.mcap
+  - path: 000010_plan_0004-2548acc0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278882598520772
+      nanoseconds_since_epoch: 1797281472370665204
     duration:
-      nanoseconds: 5663841892
+      nanoseconds: 860278260
     message_count: 3
   - path: 000011_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278888308025183
+      nanoseconds_since_epoch: 1797281473239163763
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000012_plan_0005-6561b078.mcap
+  - path: 000012_plan_0005-042346cd.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278887274540588
+      nanoseconds_since_epoch: 1797281472750576008
     duration:
-      nanoseconds: 1794626606
+      nanoseconds: 3023841794
     message_count: 3
-  - path: 000013_plan_0006-1a2f73ab.mcap
+  - path: 000013_plan_0006-5f65d9a0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278887274540588
+      nanoseconds_since_epoch: 1797281472750576008
     duration:
-      nanoseconds: 2111475965
+      nanoseconds: 3362936270
     message_count: 3
   - path: 000014_plan_route_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278889103699612
+      nanoseconds_since_epoch: 1797281475801834148
     duration:
-      nanoseconds: 322063388
+      nanoseconds: 327901010
     message_count: 2
   - path: 000015_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797278889507197195
+      nanoseconds_since_epoch: 1797281476151915456
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797278881813155726'
-    ambush_planner.ended_ns: '1797278889600798951'
+    ambush_planner.started_ns: '1797281469956676781'
+    ambush_planner.ended_ns: '1797281476195809018'
   ros_distro: ''
