@@ -8,8 +8,10 @@ of gaps (Section III), so the sampled game is decided there:
   count ``n = ceil(|s| / 2R)``, the midpoints of ``n`` equal sub-segments; their closed discs
   of radius R cover the gap. A site lattice hits the thin lens where one disc covers a gap
   just under a multiple of ``2R`` only by chance; these points hit it exactly.
-- BLUE (:func:`~ambush_planner.builders.refine.refine_near_gaps`): extra graph vertices
-  across the gaps, so that the graph holds routes exactly ``2R`` apart through them.
+- BLUE (:mod:`~ambush_planner.sampled.offsets`, added by
+  :func:`~ambush_planner.builders.refine.add_vertices`): extra graph vertices along the
+  obstacles' offset curves, so that the graph holds routes exactly ``2R`` apart through the
+  gaps.
 
 Two sources of gaps:
 

@@ -2,33 +2,11 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 3846523918
+    nanoseconds: 5040963268
   starting_time:
-    nanoseconds_since_epoch: 1797281472305391538
-  message_count: 29
+    nanoseconds_since_epoch: 1797281776909307765
+  message_count: 27
   topics_with_message_count:
-  - topic_metadata:
-      name: /ambush_planner/plan_route/_service_event
-      type: ambush_planner_msgs/srv/PlanRoute_Event
-      serialization_format: cdr
-      offered_qos_profiles:
-      - history: keep_last
-        depth: 10
-        reliability: reliable
-        durability: volatile
-        deadline:
-          sec: 9223372036
-          nsec: 854775807
-        lifespan:
-          sec: 9223372036
-          nsec: 854775807
-        liveliness: automatic
-        liveliness_lease_duration:
-          sec: 9223372036
-          nsec: 854775807
-        avoid_ros_namespace_conventions: false
-      type_description_hash: ''
-    message_count: 8
   - topic_metadata:
       name: /map
       type: nav_msgs/msg/OccupancyGrid
@@ -72,6 +50,28 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_37cfa8e853c3d137a45f6cf702b53bdd336fc1a44ccb1f7e082cbe64e6a3374d
+    message_count: 6
+  - topic_metadata:
+      name: /ambush_planner/plan_route/_service_event
+      type: ambush_planner_msgs/srv/PlanRoute_Event
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 10
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: ''
     message_count: 6
   - topic_metadata:
       name: /ambush_planner/dispatched_path
@@ -143,121 +143,114 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_route_000001.mcap
-  - 000002_plan_0001-7355e718.mcap
-  - 000003_plan_route_000002.mcap
-  - 000004_dispatch_000001.mcap
-  - 000005_dispatch_000002.mcap
-  - 000006_plan_0002-29f59cf3.mcap
-  - 000007_plan_route_000003.mcap
-  - 000008_dispatch_000003.mcap
-  - 000009_plan_0003-588efc3d.mcap
-  - 000010_plan_0004-2548acc0.mcap
-  - 000011_dispatch_000004.mcap
-  - 000012_plan_0005-042346cd.mcap
-  - 000013_plan_0006-5f65d9a0.mcap
-  - 000014_plan_route_000004.mcap
-  - 000015_dispatch_000005.mcap
+  - 000001_plan_0001-c2102431.mcap
+  - 000002_plan_route_000001.mcap
+  - 000003_dispatch_000001.mcap
+  - 000004_dispatch_000002.mcap
+  - 000005_plan_0002-2228096a.mcap
+  - 000006_plan_route_000002.mcap
+  - 000007_dispatch_000003.mcap
+  - 000008_plan_0003-b7dae481.mcap
+  - 000009_plan_0004-8ded62c3.mcap
+  - 000010_dispatch_000004.mcap
+  - 000011_plan_0005-f79c6e09.mcap
+  - 000012_plan_0006-e26a4af9.mcap
+  - 000013_plan_route_000003.mcap
+  - 000014_dispatch_000005.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281469956676781
+      nanoseconds_since_epoch: 1797281776625104407
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_route_000001.mcap
+  - path: 000001_plan_0001-c2102431.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281472305391538
+      nanoseconds_since_epoch: 1797281776909307765
     duration:
-      nanoseconds: 1581841
+      nanoseconds: 1571805877
     message_count: 2
-  - path: 000002_plan_0001-7355e718.mcap
+  - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281472370665204
+      nanoseconds_since_epoch: 1797281776912929901
     duration:
-      nanoseconds: 153519966
+      nanoseconds: 1581642688
     message_count: 2
-  - path: 000003_plan_route_000002.mcap
+  - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281472421296974
-    duration:
-      nanoseconds: 117358179
-    message_count: 2
-  - path: 000004_dispatch_000001.mcap
-    starting_time:
-      nanoseconds_since_epoch: 1797281472557325901
+      nanoseconds_since_epoch: 1797281778529630492
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_dispatch_000002.mcap
+  - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281472568078221
+      nanoseconds_since_epoch: 1797281778548250031
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000006_plan_0002-29f59cf3.mcap
+  - path: 000005_plan_0002-2228096a.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281472370665204
+      nanoseconds_since_epoch: 1797281776909307765
     duration:
-      nanoseconds: 309910583
+      nanoseconds: 1755270337
     message_count: 2
-  - path: 000007_plan_route_000003.mcap
+  - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281472577614847
+      nanoseconds_since_epoch: 1797281778564378133
     duration:
-      nanoseconds: 112348482
+      nanoseconds: 116440577
     message_count: 2
-  - path: 000008_dispatch_000003.mcap
+  - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281472723749913
+      nanoseconds_since_epoch: 1797281778706470307
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000009_plan_0003-588efc3d.mcap
+  - path: 000008_plan_0003-b7dae481.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281472370665204
+      nanoseconds_since_epoch: 1797281776909307765
     duration:
-      nanoseconds: 736831757
+      nanoseconds: 2170265669
     message_count: 3
-  - path: 000010_plan_0004-2548acc0.mcap
+  - path: 000009_plan_0004-8ded62c3.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281472370665204
+      nanoseconds_since_epoch: 1797281776909307765
     duration:
-      nanoseconds: 860278260
+      nanoseconds: 2293674286
     message_count: 3
-  - path: 000011_dispatch_000004.mcap
+  - path: 000010_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281473239163763
+      nanoseconds_since_epoch: 1797281779212953384
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000012_plan_0005-042346cd.mcap
+  - path: 000011_plan_0005-f79c6e09.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281472750576008
+      nanoseconds_since_epoch: 1797281778722893156
     duration:
-      nanoseconds: 3023841794
+      nanoseconds: 2872145751
     message_count: 3
-  - path: 000013_plan_0006-5f65d9a0.mcap
+  - path: 000012_plan_0006-e26a4af9.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281472750576008
+      nanoseconds_since_epoch: 1797281778722893156
     duration:
-      nanoseconds: 3362936270
+      nanoseconds: 3194333575
     message_count: 3
-  - path: 000014_plan_route_000004.mcap
+  - path: 000013_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281475801834148
+      nanoseconds_since_epoch: 1797281781621005346
     duration:
-      nanoseconds: 327901010
+      nanoseconds: 302743037
     message_count: 2
-  - path: 000015_dispatch_000005.mcap
+  - path: 000014_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281476151915456
+      nanoseconds_since_epoch: 1797281781950271033
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797281469956676781'
-    ambush_planner.ended_ns: '1797281476195809018'
+    ambush_planner.started_ns: '1797281776625104407'
+    ambush_planner.ended_ns: '1797281781982549830'
   ros_distro: ''
