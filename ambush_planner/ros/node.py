@@ -42,6 +42,7 @@ from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
+from rclpy.subscription import RCLError
 from visualization_msgs.msg import MarkerArray
 
 from ..errors import (AmbushPlannerError, GoalOccupiedError, GoalOutsideMapError,
@@ -518,6 +519,11 @@ def main(args: list[str] | None = None) -> None:
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RCLError:
+        # A signal that shuts the context down while spin() is building its wait set makes
+        # rcl report an invalid context instead of spin() returning: a shutdown all the same.
+        if node.context.ok():
+            raise
     finally:
         executor.shutdown()
         node.destroy_node()
