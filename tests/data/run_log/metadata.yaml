@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 5040963268
+    nanoseconds: 4309375034
   starting_time:
-    nanoseconds_since_epoch: 1797281776909307765
+    nanoseconds_since_epoch: 1797282888429877148
   message_count: 27
   topics_with_message_count:
   - topic_metadata:
@@ -143,114 +143,114 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-c2102431.mcap
+  - 000001_plan_0001-8f754fa6.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-2228096a.mcap
+  - 000005_plan_0002-2c4e7dba.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
-  - 000008_plan_0003-b7dae481.mcap
-  - 000009_plan_0004-8ded62c3.mcap
+  - 000008_plan_0003-8635a08b.mcap
+  - 000009_plan_0004-a760a3fc.mcap
   - 000010_dispatch_000004.mcap
-  - 000011_plan_0005-f79c6e09.mcap
-  - 000012_plan_0006-e26a4af9.mcap
+  - 000011_plan_0005-56f35deb.mcap
+  - 000012_plan_0006-a1e537c2.mcap
   - 000013_plan_route_000003.mcap
   - 000014_dispatch_000005.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281776625104407
+      nanoseconds_since_epoch: 1797282888264679749
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-c2102431.mcap
+  - path: 000001_plan_0001-8f754fa6.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281776909307765
+      nanoseconds_since_epoch: 1797282888429877148
     duration:
-      nanoseconds: 1571805877
+      nanoseconds: 1120121201
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281776912929901
+      nanoseconds_since_epoch: 1797282888431567747
     duration:
-      nanoseconds: 1581642688
+      nanoseconds: 1127775276
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281778529630492
+      nanoseconds_since_epoch: 1797282889669964187
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281778548250031
+      nanoseconds_since_epoch: 1797282889684361028
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-2228096a.mcap
+  - path: 000005_plan_0002-2c4e7dba.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281776909307765
+      nanoseconds_since_epoch: 1797282888429877148
     duration:
-      nanoseconds: 1755270337
+      nanoseconds: 1359222721
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281778564378133
+      nanoseconds_since_epoch: 1797282889693587623
     duration:
-      nanoseconds: 116440577
+      nanoseconds: 106379884
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281778706470307
+      nanoseconds_since_epoch: 1797282889821995049
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000008_plan_0003-b7dae481.mcap
+  - path: 000008_plan_0003-8635a08b.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281776909307765
+      nanoseconds_since_epoch: 1797282888429877148
     duration:
-      nanoseconds: 2170265669
+      nanoseconds: 1751812165
     message_count: 3
-  - path: 000009_plan_0004-8ded62c3.mcap
+  - path: 000009_plan_0004-a760a3fc.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281776909307765
+      nanoseconds_since_epoch: 1797282888429877148
     duration:
-      nanoseconds: 2293674286
+      nanoseconds: 1943175022
     message_count: 3
   - path: 000010_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281779212953384
+      nanoseconds_since_epoch: 1797282890380800959
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000011_plan_0005-f79c6e09.mcap
+  - path: 000011_plan_0005-56f35deb.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281778722893156
+      nanoseconds_since_epoch: 1797282889830829506
     duration:
-      nanoseconds: 2872145751
+      nanoseconds: 2642361644
     message_count: 3
-  - path: 000012_plan_0006-e26a4af9.mcap
+  - path: 000012_plan_0006-a1e537c2.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281778722893156
+      nanoseconds_since_epoch: 1797282889830829506
     duration:
-      nanoseconds: 3194333575
+      nanoseconds: 2887990695
     message_count: 3
   - path: 000013_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281781621005346
+      nanoseconds_since_epoch: 1797282892491001858
     duration:
-      nanoseconds: 302743037
+      nanoseconds: 236758767
     message_count: 2
   - path: 000014_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797281781950271033
+      nanoseconds_since_epoch: 1797282892739252182
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797281776625104407'
-    ambush_planner.ended_ns: '1797281781982549830'
+    ambush_planner.started_ns: '1797282888264679749'
+    ambush_planner.ended_ns: '1797282892763613541'
   ros_distro: ''
