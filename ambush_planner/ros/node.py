@@ -419,13 +419,21 @@ class AmbushPlannerNode(Node):
             self.get_logger().warning(f'plan_route: {exc}')
             return
         except Exception as exc:  # noqa: BLE001 - never let a request crash the node
-            self.get_logger().error(f'plan_route failed: {traceback.format_exc()}')
+            self._log_failure('plan_route')
             response.error_code, response.error_msg = E.UNKNOWN, f'internal error: {exc}'
             return
         response.error_code = E.NONE
         response.distribution = stored.message
         self.get_logger().info(f'plan {stored.plan_id}: value {stored.plan.value:.6g}, '
                                f'{len(stored.plan.routes)} routes')
+
+    def _log_failure(self, what: str) -> None:
+        """Log the exception being handled in ``what`` with its traceback; during shutdown
+        (the context is gone, so publishing fails) only one line: that is not a bug."""
+        if self.context.ok():
+            self.get_logger().error(f'{what} failed: {traceback.format_exc()}')
+        else:
+            self.get_logger().info(f'{what} abandoned: the node is shutting down')
 
     # --- dispatch ------------------------------------------------------------------------------
     def _draw(self, stored: StoredPlan) -> int:
@@ -458,6 +466,11 @@ class AmbushPlannerNode(Node):
         except RequestError as exc:
             response.error_code, response.error_msg = exc.code, str(exc)
             return response
+        except Exception as exc:  # noqa: BLE001 - never let a request crash the node
+            self._log_failure('dispatch')
+            response.error_code = DispatchRoute.Response.UNKNOWN
+            response.error_msg = f'internal error: {exc}'
+            return response
         await self._until_logged(self._run_log.flushed())
         response.error_code = DispatchRoute.Response.NONE
         response.path = path
@@ -477,7 +490,7 @@ class AmbushPlannerNode(Node):
             response.plan = Path()
             response.plan.header.frame_id = self.map_frame
         except Exception:  # noqa: BLE001
-            self.get_logger().error(f'get_plan failed: {traceback.format_exc()}')
+            self._log_failure('get_plan')
             response.plan = Path()
         return response
 
