@@ -2,11 +2,33 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 4309375034
+    nanoseconds: 3752036609
   starting_time:
-    nanoseconds_since_epoch: 1797282888429877148
-  message_count: 27
+    nanoseconds_since_epoch: 1797283529809422307
+  message_count: 29
   topics_with_message_count:
+  - topic_metadata:
+      name: /ambush_planner/plan_route/_service_event
+      type: ambush_planner_msgs/srv/PlanRoute_Event
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 10
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: ''
+    message_count: 8
   - topic_metadata:
       name: /map
       type: nav_msgs/msg/OccupancyGrid
@@ -50,28 +72,6 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_37cfa8e853c3d137a45f6cf702b53bdd336fc1a44ccb1f7e082cbe64e6a3374d
-    message_count: 6
-  - topic_metadata:
-      name: /ambush_planner/plan_route/_service_event
-      type: ambush_planner_msgs/srv/PlanRoute_Event
-      serialization_format: cdr
-      offered_qos_profiles:
-      - history: keep_last
-        depth: 10
-        reliability: reliable
-        durability: volatile
-        deadline:
-          sec: 9223372036
-          nsec: 854775807
-        lifespan:
-          sec: 9223372036
-          nsec: 854775807
-        liveliness: automatic
-        liveliness_lease_duration:
-          sec: 9223372036
-          nsec: 854775807
-        avoid_ros_namespace_conventions: false
-      type_description_hash: ''
     message_count: 6
   - topic_metadata:
       name: /ambush_planner/dispatched_path
@@ -143,114 +143,121 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-8f754fa6.mcap
-  - 000002_plan_route_000001.mcap
-  - 000003_dispatch_000001.mcap
-  - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-2c4e7dba.mcap
-  - 000006_plan_route_000002.mcap
-  - 000007_dispatch_000003.mcap
-  - 000008_plan_0003-8635a08b.mcap
-  - 000009_plan_0004-a760a3fc.mcap
-  - 000010_dispatch_000004.mcap
-  - 000011_plan_0005-56f35deb.mcap
-  - 000012_plan_0006-a1e537c2.mcap
-  - 000013_plan_route_000003.mcap
-  - 000014_dispatch_000005.mcap
+  - 000001_plan_route_000001.mcap
+  - 000002_plan_0001-05904e2a.mcap
+  - 000003_plan_route_000002.mcap
+  - 000004_dispatch_000001.mcap
+  - 000005_dispatch_000002.mcap
+  - 000006_plan_0002-b8627819.mcap
+  - 000007_plan_route_000003.mcap
+  - 000008_dispatch_000003.mcap
+  - 000009_plan_0003-09f47253.mcap
+  - 000010_plan_0004-e1088c91.mcap
+  - 000011_dispatch_000004.mcap
+  - 000012_plan_0005-856329fe.mcap
+  - 000013_plan_0006-87493d32.mcap
+  - 000014_plan_route_000004.mcap
+  - 000015_dispatch_000005.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797282888264679749
+      nanoseconds_since_epoch: 1797283529660664861
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-8f754fa6.mcap
+  - path: 000001_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797282888429877148
+      nanoseconds_since_epoch: 1797283529809422307
     duration:
-      nanoseconds: 1120121201
+      nanoseconds: 759566
     message_count: 2
-  - path: 000002_plan_route_000001.mcap
+  - path: 000002_plan_0001-05904e2a.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797282888431567747
+      nanoseconds_since_epoch: 1797283529811719061
     duration:
-      nanoseconds: 1127775276
+      nanoseconds: 913182161
     message_count: 2
-  - path: 000003_dispatch_000001.mcap
+  - path: 000003_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797282889669964187
+      nanoseconds_since_epoch: 1797283529932936808
+    duration:
+      nanoseconds: 798839268
+    message_count: 2
+  - path: 000004_dispatch_000001.mcap
+    starting_time:
+      nanoseconds_since_epoch: 1797283530831977085
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000004_dispatch_000002.mcap
+  - path: 000005_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797282889684361028
+      nanoseconds_since_epoch: 1797283530843203963
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-2c4e7dba.mcap
+  - path: 000006_plan_0002-b8627819.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797282888429877148
+      nanoseconds_since_epoch: 1797283529811719061
     duration:
-      nanoseconds: 1359222721
+      nanoseconds: 1109870193
     message_count: 2
-  - path: 000006_plan_route_000002.mcap
+  - path: 000007_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797282889693587623
+      nanoseconds_since_epoch: 1797283530852793872
     duration:
-      nanoseconds: 106379884
+      nanoseconds: 76552024
     message_count: 2
-  - path: 000007_dispatch_000003.mcap
+  - path: 000008_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797282889821995049
+      nanoseconds_since_epoch: 1797283530952521208
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000008_plan_0003-8635a08b.mcap
+  - path: 000009_plan_0003-09f47253.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797282888429877148
+      nanoseconds_since_epoch: 1797283529811719061
     duration:
-      nanoseconds: 1751812165
+      nanoseconds: 1599120355
     message_count: 3
-  - path: 000009_plan_0004-a760a3fc.mcap
+  - path: 000010_plan_0004-e1088c91.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797282888429877148
+      nanoseconds_since_epoch: 1797283529811719061
     duration:
-      nanoseconds: 1943175022
+      nanoseconds: 1705062884
     message_count: 3
-  - path: 000010_dispatch_000004.mcap
+  - path: 000011_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797282890380800959
+      nanoseconds_since_epoch: 1797283531522918397
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000011_plan_0005-56f35deb.mcap
+  - path: 000012_plan_0005-856329fe.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797282889830829506
+      nanoseconds_since_epoch: 1797283531008712179
     duration:
-      nanoseconds: 2642361644
+      nanoseconds: 2305558787
     message_count: 3
-  - path: 000012_plan_0006-a1e537c2.mcap
+  - path: 000013_plan_0006-87493d32.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797282889830829506
+      nanoseconds_since_epoch: 1797283531008712179
     duration:
-      nanoseconds: 2887990695
+      nanoseconds: 2530882256
     message_count: 3
-  - path: 000013_plan_route_000003.mcap
+  - path: 000014_plan_route_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797282892491001858
+      nanoseconds_since_epoch: 1797283533334834364
     duration:
-      nanoseconds: 236758767
+      nanoseconds: 209649494
     message_count: 2
-  - path: 000014_dispatch_000005.mcap
+  - path: 000015_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797282892739252182
+      nanoseconds_since_epoch: 1797283533561458916
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797282888264679749'
-    ambush_planner.ended_ns: '1797282892763613541'
+    ambush_planner.started_ns: '1797283529660664861'
+    ambush_planner.ended_ns: '1797283533588869185'
   ros_distro: ''
