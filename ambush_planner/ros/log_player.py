@@ -32,6 +32,8 @@ from ..runlog.errors import RunLogError
 from ..runlog.layout import PLAN_ROUTE_EVENT, REQUEST_RECEIVED
 from ..runlog.reader import ExchangeEntry, Message, RunLog
 from ..runlog.replay import Outcome, Report, ReplayReport, compare, notes
+from .client_warm_up import warm_up
+from .parameters import MAX_AMBUSHES
 
 #: Seconds between publishing a map and the next request (the node converts the map).
 MAP_SETTLE = 0.25
@@ -122,6 +124,11 @@ class Player:
         if client is None:
             client = self._clients[service] = self.node.create_client(PlanRoute, service)
             self._until(client.service_is_ready, f'service {service} did not appear')
+            # An instant refusal (num_ambushes above the cap) first: see client_warm_up.
+            try:
+                warm_up(self.executor, client, PlanRoute.Request(num_ambushes=MAX_AMBUSHES + 1))
+            except TimeoutError as exc:
+                raise RunLogError(f'--publish: {exc}') from None
         future = client.call_async(request)
         self._until(future.done, f'no answer from {service}')
         return future.result()

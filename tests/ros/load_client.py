@@ -4,12 +4,10 @@ Run by the fault suite as ``python -m tests.ros.load_client --clients N --second
 ROS_DOMAIN_ID set; prints one JSON line: calls made, calls answered, error codes, latencies.
 Every call has its own timeout, so an unanswered call is counted, never waited on forever.
 
-Each client first makes one cheap warm-up call per service, retried until answered: the
-server sends a response only once it has matched the client's response reader, and
-rmw_fastrtps waits just 100 ms for that match (ros2/rmw_fastrtps#390, #467). Under CPU load,
-discovery of 50 new clients can take longer, and a client's very first response is then
-dropped. The retries this took are reported as ``warmup_retries``; the measured calls start
-after discovery has finished.
+Each client first makes one cheap warm-up call per service, retried until answered
+(:mod:`ambush_planner.ros.client_warm_up`: a new client's first response can be dropped
+while discovery is under way); the retries are reported as ``warmup_retries``, and the
+measured calls start after discovery has finished.
 """
 from __future__ import annotations
 
@@ -21,6 +19,7 @@ import time
 from collections import Counter
 
 import rclpy
+from ambush_planner.ros.client_warm_up import warm_up
 from ambush_planner.ros.parameters import MAX_AMBUSHES
 from ambush_planner_msgs.srv import DispatchRoute, PlanRoute
 from geometry_msgs.msg import PoseStamped
@@ -33,8 +32,6 @@ NODE = '/ambush_planner'
 #: default depth of 10, a burst of other clients' responses evicts its own before it is taken.
 CLIENT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
                         reliability=ReliabilityPolicy.RELIABLE)
-#: Warm-up: attempts and the timeout of each (s).
-WARMUP_ATTEMPTS, WARMUP_TIMEOUT = 30, 2.0
 #: Start/goal pairs of the three-corridor test map (tests/ros/maps.py): a few distinct solves.
 REQUESTS = [((1.0, 5.0), (15.0, 5.0)), ((1.0, 1.0), (15.0, 9.0)), ((1.0, 9.0), (15.0, 1.0))]
 
@@ -76,8 +73,10 @@ def client_loop(context: Context, index: int, seconds: float, timeout: float, st
     dispatch = node.create_client(DispatchRoute, f'{NODE}/dispatch', qos_profile=CLIENT_QOS)
     plan.wait_for_service(timeout_sec=30)
     dispatch.wait_for_service(timeout_sec=30)
-    warm_up(executor, stats, [(plan, PlanRoute.Request(num_ambushes=MAX_AMBUSHES + 1)),
-                              (dispatch, DispatchRoute.Request(plan_id='warm-up'))])
+    retries = (warm_up(executor, plan, PlanRoute.Request(num_ambushes=MAX_AMBUSHES + 1))
+               + warm_up(executor, dispatch, DispatchRoute.Request(plan_id='warm-up')))
+    with stats.lock:
+        stats.warmup_retries += retries
 
     count = 0
 
@@ -100,21 +99,6 @@ def client_loop(context: Context, index: int, seconds: float, timeout: float, st
             call('dispatch', dispatch, DispatchRoute.Request())
     executor.shutdown()
     node.destroy_node()
-
-
-def warm_up(executor: SingleThreadedExecutor, stats: Stats, calls: list) -> None:
-    """One call per client whose answer is a quick refusal, retried until it is answered."""
-    for client, request in calls:
-        for _ in range(WARMUP_ATTEMPTS):
-            future = client.call_async(request)
-            executor.spin_until_future_complete(future, timeout_sec=WARMUP_TIMEOUT)
-            if future.done():
-                break
-            client.remove_pending_request(future)
-            with stats.lock:
-                stats.warmup_retries += 1
-        else:
-            raise RuntimeError(f'{client.srv_name}: no answer in {WARMUP_ATTEMPTS} warm-up calls')
 
 
 def main(argv: list[str] | None = None) -> int:
