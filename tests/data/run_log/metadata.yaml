@@ -2,33 +2,11 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 3752036609
+    nanoseconds: 3468672828
   starting_time:
-    nanoseconds_since_epoch: 1797283529809422307
-  message_count: 29
+    nanoseconds_since_epoch: 1797284490534609771
+  message_count: 27
   topics_with_message_count:
-  - topic_metadata:
-      name: /ambush_planner/plan_route/_service_event
-      type: ambush_planner_msgs/srv/PlanRoute_Event
-      serialization_format: cdr
-      offered_qos_profiles:
-      - history: keep_last
-        depth: 10
-        reliability: reliable
-        durability: volatile
-        deadline:
-          sec: 9223372036
-          nsec: 854775807
-        lifespan:
-          sec: 9223372036
-          nsec: 854775807
-        liveliness: automatic
-        liveliness_lease_duration:
-          sec: 9223372036
-          nsec: 854775807
-        avoid_ros_namespace_conventions: false
-      type_description_hash: ''
-    message_count: 8
   - topic_metadata:
       name: /map
       type: nav_msgs/msg/OccupancyGrid
@@ -72,6 +50,28 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_37cfa8e853c3d137a45f6cf702b53bdd336fc1a44ccb1f7e082cbe64e6a3374d
+    message_count: 6
+  - topic_metadata:
+      name: /ambush_planner/plan_route/_service_event
+      type: ambush_planner_msgs/srv/PlanRoute_Event
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: keep_last
+        depth: 10
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: ''
     message_count: 6
   - topic_metadata:
       name: /ambush_planner/dispatched_path
@@ -143,121 +143,114 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_route_000001.mcap
-  - 000002_plan_0001-05904e2a.mcap
-  - 000003_plan_route_000002.mcap
-  - 000004_dispatch_000001.mcap
-  - 000005_dispatch_000002.mcap
-  - 000006_plan_0002-b8627819.mcap
-  - 000007_plan_route_000003.mcap
-  - 000008_dispatch_000003.mcap
-  - 000009_plan_0003-09f47253.mcap
-  - 000010_plan_0004-e1088c91.mcap
-  - 000011_dispatch_000004.mcap
-  - 000012_plan_0005-856329fe.mcap
-  - 000013_plan_0006-87493d32.mcap
-  - 000014_plan_route_000004.mcap
-  - 000015_dispatch_000005.mcap
+  - 000001_plan_0001-7bcbfce2.mcap
+  - 000002_plan_route_000001.mcap
+  - 000003_dispatch_000001.mcap
+  - 000004_dispatch_000002.mcap
+  - 000005_plan_0002-49391c9a.mcap
+  - 000006_plan_route_000002.mcap
+  - 000007_dispatch_000003.mcap
+  - 000008_plan_0003-1ccdebd9.mcap
+  - 000009_plan_0004-3500df1b.mcap
+  - 000010_dispatch_000004.mcap
+  - 000011_plan_0005-f0415d7b.mcap
+  - 000012_plan_0006-48dcd907.mcap
+  - 000013_plan_route_000003.mcap
+  - 000014_dispatch_000005.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797283529660664861
+      nanoseconds_since_epoch: 1797284490380658402
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_route_000001.mcap
+  - path: 000001_plan_0001-7bcbfce2.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797283529809422307
+      nanoseconds_since_epoch: 1797284490534609771
     duration:
-      nanoseconds: 759566
+      nanoseconds: 793170950
     message_count: 2
-  - path: 000002_plan_0001-05904e2a.mcap
+  - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797283529811719061
+      nanoseconds_since_epoch: 1797284490535685076
     duration:
-      nanoseconds: 913182161
+      nanoseconds: 798064979
     message_count: 2
-  - path: 000003_plan_route_000002.mcap
+  - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797283529932936808
-    duration:
-      nanoseconds: 798839268
-    message_count: 2
-  - path: 000004_dispatch_000001.mcap
-    starting_time:
-      nanoseconds_since_epoch: 1797283530831977085
+      nanoseconds_since_epoch: 1797284491440951297
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_dispatch_000002.mcap
+  - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797283530843203963
+      nanoseconds_since_epoch: 1797284491450434026
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000006_plan_0002-b8627819.mcap
+  - path: 000005_plan_0002-49391c9a.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797283529811719061
+      nanoseconds_since_epoch: 1797284490534609771
     duration:
-      nanoseconds: 1109870193
+      nanoseconds: 989414017
     message_count: 2
-  - path: 000007_plan_route_000003.mcap
+  - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797283530852793872
+      nanoseconds_since_epoch: 1797284491457864959
     duration:
-      nanoseconds: 76552024
+      nanoseconds: 75151465
     message_count: 2
-  - path: 000008_dispatch_000003.mcap
+  - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797283530952521208
+      nanoseconds_since_epoch: 1797284491554513648
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000009_plan_0003-09f47253.mcap
+  - path: 000008_plan_0003-1ccdebd9.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797283529811719061
+      nanoseconds_since_epoch: 1797284490534609771
     duration:
-      nanoseconds: 1599120355
+      nanoseconds: 1367441517
     message_count: 3
-  - path: 000010_plan_0004-e1088c91.mcap
+  - path: 000009_plan_0004-3500df1b.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797283529811719061
+      nanoseconds_since_epoch: 1797284490534609771
     duration:
-      nanoseconds: 1705062884
+      nanoseconds: 1443334670
     message_count: 3
-  - path: 000011_dispatch_000004.mcap
+  - path: 000010_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797283531522918397
+      nanoseconds_since_epoch: 1797284491987738797
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000012_plan_0005-856329fe.mcap
+  - path: 000011_plan_0005-f0415d7b.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797283531008712179
+      nanoseconds_since_epoch: 1797284491562011800
     duration:
-      nanoseconds: 2305558787
+      nanoseconds: 2225980332
     message_count: 3
-  - path: 000013_plan_0006-87493d32.mcap
+  - path: 000012_plan_0006-48dcd907.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797283531008712179
+      nanoseconds_since_epoch: 1797284491562011800
     duration:
-      nanoseconds: 2530882256
+      nanoseconds: 2424691064
     message_count: 3
-  - path: 000014_plan_route_000004.mcap
+  - path: 000013_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797283533334834364
+      nanoseconds_since_epoch: 1797284493802018989
     duration:
-      nanoseconds: 209649494
+      nanoseconds: 187187514
     message_count: 2
-  - path: 000015_dispatch_000005.mcap
+  - path: 000014_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797283533561458916
+      nanoseconds_since_epoch: 1797284494003282599
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797283529660664861'
-    ambush_planner.ended_ns: '1797283533588869185'
+    ambush_planner.started_ns: '1797284490380658402'
+    ambush_planner.ended_ns: '1797284494020317667'
   ros_distro: ''
