@@ -5,9 +5,12 @@ rmw_fastrtps waits just 100 ms for that match (ros2/rmw_fastrtps#390, #467): a n
 first response can be dropped while discovery is still under way on a loaded machine, and
 the call then never completes. :func:`warm_up` makes one call whose answer is an instant
 refusal (a request the node rejects before doing anything), retried until it is answered.
+Where such a call would be out of place (it would show in the node's run log),
+:func:`settle` just gives discovery time to finish once the service is ready.
 """
 from __future__ import annotations
 
+import time
 from typing import Any
 
 from rclpy.client import Client
@@ -15,6 +18,8 @@ from rclpy.executors import Executor
 
 #: Attempts, and the time each waits for its answer (s).
 ATTEMPTS, ATTEMPT_TIMEOUT = 30, 2.0
+#: How long :func:`settle` spins (s): discovery on localhost finishes well within it.
+DISCOVERY_SETTLE = 1.0
 
 
 def warm_up(executor: Executor, client: Client, request: Any, *, attempts: int = ATTEMPTS,
@@ -28,3 +33,10 @@ def warm_up(executor: Executor, client: Client, request: Any, *, attempts: int =
             return retries
         client.remove_pending_request(future)
     raise TimeoutError(f'{client.srv_name}: no answer to {attempts} warm-up calls')
+
+
+def settle(executor: Executor, seconds: float = DISCOVERY_SETTLE) -> None:
+    """Spin ``executor`` for ``seconds`` (call once, after a new client's service is ready)."""
+    end = time.monotonic() + seconds
+    while (left := end - time.monotonic()) > 0:
+        executor.spin_once(timeout_sec=min(0.05, left))

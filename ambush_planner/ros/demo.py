@@ -27,6 +27,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from ..occupancy import OccupancyGrid
+from .client_warm_up import settle
 from .conversions import occupancy_grid_msg, path_points
 from .domain import DomainLease, local_ros_env
 
@@ -60,14 +61,19 @@ class Client:
         self.node = rclpy.create_node('ambush_planner_demo', context=self.context)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
+        self._clients: dict[str, object] = {}
 
     def call(self, srv_type, name: str, request, timeout: float):
-        client = self.node.create_client(srv_type, name)
         deadline = time.monotonic() + timeout
-        while not client.service_is_ready():
-            if time.monotonic() > deadline:
-                raise TimeoutError(f'{name} did not come up within {timeout:.0f} s')
-            self.executor.spin_once(timeout_sec=0.1)
+        client = self._clients.get(name)
+        if client is None:
+            client = self.node.create_client(srv_type, name)
+            while not client.service_is_ready():
+                if time.monotonic() > deadline:
+                    raise TimeoutError(f'{name} did not come up within {timeout:.0f} s')
+                self.executor.spin_once(timeout_sec=0.1)
+            settle(self.executor)                 # see client_warm_up: a first response
+            self._clients[name] = client
         future = client.call_async(request)
         self.executor.spin_until_future_complete(future, timeout_sec=max(1.0, deadline - time.monotonic()))
         if not future.done():

@@ -13,6 +13,7 @@ from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
+from ambush_planner.ros.client_warm_up import settle
 from ambush_planner.ros.domain import DomainLease, local_ros_env
 
 __all__ = ['DomainLease', 'LATCHED', 'NodeProcess', 'RosClient']
@@ -77,6 +78,7 @@ class RosClient:
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
         self._clients: dict[tuple[type, str], object] = {}
+        self._settled: set[tuple[type, str]] = set()
 
     def client(self, srv_type: type, name: str):
         key = (srv_type, name)
@@ -91,6 +93,9 @@ class RosClient:
             if time.monotonic() > deadline:
                 raise TimeoutError(f'service {name} did not appear within {timeout} s')
             self.executor.spin_once(timeout_sec=0.1)
+        if (srv_type, name) not in self._settled:     # see ambush_planner.ros.client_warm_up
+            settle(self.executor)
+            self._settled.add((srv_type, name))
 
     def call(self, srv_type: type, name: str, request, timeout: float = 60.0):
         """Call a service and return its response (waits for the service first)."""
