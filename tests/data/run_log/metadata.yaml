@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 3468672828
+    nanoseconds: 5917658835
   starting_time:
-    nanoseconds_since_epoch: 1797284490534609771
+    nanoseconds_since_epoch: 1797285143354788920
   message_count: 27
   topics_with_message_count:
   - topic_metadata:
@@ -143,114 +143,114 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-7bcbfce2.mcap
+  - 000001_plan_0001-cc536115.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-49391c9a.mcap
+  - 000005_plan_0002-883ab902.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
-  - 000008_plan_0003-1ccdebd9.mcap
-  - 000009_plan_0004-3500df1b.mcap
+  - 000008_plan_0003-c87570ed.mcap
+  - 000009_plan_0004-43d3d616.mcap
   - 000010_dispatch_000004.mcap
-  - 000011_plan_0005-f0415d7b.mcap
-  - 000012_plan_0006-48dcd907.mcap
+  - 000011_plan_0005-1a0cefa5.mcap
+  - 000012_plan_0006-471d84c1.mcap
   - 000013_plan_route_000003.mcap
   - 000014_dispatch_000005.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797284490380658402
+      nanoseconds_since_epoch: 1797285143181648881
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-7bcbfce2.mcap
+  - path: 000001_plan_0001-cc536115.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797284490534609771
+      nanoseconds_since_epoch: 1797285143354788920
     duration:
-      nanoseconds: 793170950
+      nanoseconds: 1143125091
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797284490535685076
+      nanoseconds_since_epoch: 1797285144314850873
     duration:
-      nanoseconds: 798064979
+      nanoseconds: 190981277
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797284491440951297
+      nanoseconds_since_epoch: 1797285145534625096
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797284491450434026
+      nanoseconds_since_epoch: 1797285145547624072
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-49391c9a.mcap
+  - path: 000005_plan_0002-883ab902.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797284490534609771
+      nanoseconds_since_epoch: 1797285143354788920
     duration:
-      nanoseconds: 989414017
+      nanoseconds: 2304406104
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797284491457864959
+      nanoseconds_since_epoch: 1797285145557173397
     duration:
-      nanoseconds: 75151465
+      nanoseconds: 112030654
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797284491554513648
+      nanoseconds_since_epoch: 1797285145693561220
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000008_plan_0003-1ccdebd9.mcap
+  - path: 000008_plan_0003-c87570ed.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797284490534609771
+      nanoseconds_since_epoch: 1797285143354788920
     duration:
-      nanoseconds: 1367441517
+      nanoseconds: 2693388828
     message_count: 3
-  - path: 000009_plan_0004-3500df1b.mcap
+  - path: 000009_plan_0004-43d3d616.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797284490534609771
+      nanoseconds_since_epoch: 1797285143354788920
     duration:
-      nanoseconds: 1443334670
+      nanoseconds: 3799156766
     message_count: 3
   - path: 000010_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797284491987738797
+      nanoseconds_since_epoch: 1797285147161421170
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000011_plan_0005-f0415d7b.mcap
+  - path: 000011_plan_0005-1a0cefa5.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797284491562011800
+      nanoseconds_since_epoch: 1797285145703591073
     duration:
-      nanoseconds: 2225980332
+      nanoseconds: 3295519481
     message_count: 3
-  - path: 000012_plan_0006-48dcd907.mcap
+  - path: 000012_plan_0006-471d84c1.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797284491562011800
+      nanoseconds_since_epoch: 1797285145703591073
     duration:
-      nanoseconds: 2424691064
+      nanoseconds: 3542299570
     message_count: 3
   - path: 000013_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797284493802018989
+      nanoseconds_since_epoch: 1797285149013835653
     duration:
-      nanoseconds: 187187514
+      nanoseconds: 242863955
     message_count: 2
   - path: 000014_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797284494003282599
+      nanoseconds_since_epoch: 1797285149272447755
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797284490380658402'
-    ambush_planner.ended_ns: '1797284494020317667'
+    ambush_planner.started_ns: '1797285143181648881'
+    ambush_planner.ended_ns: '1797285149300704739'
   ros_distro: ''
