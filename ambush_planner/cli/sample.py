@@ -12,6 +12,7 @@ from pathlib import Path
 from ..errors import InvalidSettingsError
 from ..occupancy import OccupancyGrid
 from ..polygon import PolygonEnvironment
+from ..builders import GRAPH_TYPES
 from ..sampled import SampledGameSettings, SampledPlan, make_world, plan
 from ..sampled.settings import CAPTURE_RULES, SITE_SAMPLINGS
 from .output import print_json
@@ -27,7 +28,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument('map', metavar='MAP')
     p.add_argument('--radius', '-R', type=float, required=True, metavar='R',
                    help='ambush radius R (m): BLUE is caught within this distance of an ambush')
-    p.add_argument('--graph', default='grid', choices=['grid', 'prm', 'rrg'],
+    p.add_argument('--graph', default='grid', choices=GRAPH_TYPES,
                    help='graph builder (default grid)')
     p.add_argument('--nodes', type=int, metavar='N',
                    help='PRM*/RRG: samples; grid: about N vertices (spacing sqrt(free area / N))')

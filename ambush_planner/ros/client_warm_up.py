@@ -13,13 +13,22 @@ from __future__ import annotations
 import time
 from typing import Any
 
+from ambush_planner_msgs.srv import PlanRoute
 from rclpy.client import Client
 from rclpy.executors import Executor
+
+from .parameters import MAX_AMBUSHES
 
 #: Attempts, and the time each waits for its answer (s).
 ATTEMPTS, ATTEMPT_TIMEOUT = 30, 2.0
 #: How long :func:`settle` spins (s): discovery on localhost finishes well within it.
 DISCOVERY_SETTLE = 1.0
+
+
+def refused_plan_request() -> PlanRoute.Request:
+    """A ``PlanRoute`` request the node refuses at once, without side effects
+    (``num_ambushes`` above its cap; NO_MAP before any map)."""
+    return PlanRoute.Request(num_ambushes=MAX_AMBUSHES + 1)
 
 
 def warm_up(executor: Executor, client: Client, request: Any, *, attempts: int = ATTEMPTS,

@@ -32,8 +32,7 @@ from ..runlog.errors import RunLogError
 from ..runlog.layout import PLAN_ROUTE_EVENT, REQUEST_RECEIVED
 from ..runlog.reader import ExchangeEntry, Message, RunLog
 from ..runlog.replay import Outcome, Report, ReplayReport, compare, notes
-from .client_warm_up import warm_up
-from .parameters import MAX_AMBUSHES
+from .client_warm_up import refused_plan_request, warm_up
 
 #: Seconds between publishing a map and the next request (the node converts the map).
 MAP_SETTLE = 0.25
@@ -124,9 +123,8 @@ class Player:
         if client is None:
             client = self._clients[service] = self.node.create_client(PlanRoute, service)
             self._until(client.service_is_ready, f'service {service} did not appear')
-            # An instant refusal (num_ambushes above the cap) first: see client_warm_up.
-            try:
-                warm_up(self.executor, client, PlanRoute.Request(num_ambushes=MAX_AMBUSHES + 1))
+            try:                                    # see client_warm_up
+                warm_up(self.executor, client, refused_plan_request())
             except TimeoutError as exc:
                 raise RunLogError(f'--publish: {exc}') from None
         future = client.call_async(request)

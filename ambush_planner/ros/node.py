@@ -271,11 +271,10 @@ class AmbushPlannerNode(Node):
         except RequestError as exc:
             self.get_logger().warning(f'replan skipped: {exc}')
             return
-        with self._lock:
-            if inputs in self._by_inputs:
-                # Already planned on these maps: the update raced with the request that set
-                # the active one (a map callback and a request run on different threads).
-                return
+        if self._planned(inputs) is not None:
+            # Already planned on these maps: the update raced with the request that set the
+            # active one (a map callback and a request run on different threads).
+            return
         future = self._worker.submit_latest('replan', inputs, self._job(inputs))
         future.add_done_callback(lambda f: self._on_replan_done(inputs, f))
 
@@ -350,8 +349,7 @@ class AmbushPlannerNode(Node):
     async def _solve(self, inputs: PlanInputs) -> StoredPlan:
         """The stored plan for ``inputs`` if there is one (plans are deterministic given their
         inputs), else submit (or join) its solve and wait without blocking a thread."""
-        with self._lock:
-            stored = self._plans.get(self._by_inputs.get(inputs, ''))
+        stored = self._planned(inputs)
         if stored is not None:
             return stored
         thread_future = self._worker.submit(inputs, self._job(inputs))
@@ -367,9 +365,14 @@ class AmbushPlannerNode(Node):
             raise RequestError(error_code_of(exc), str(exc)) from None
         return self._store(inputs, sampled)
 
+    def _planned(self, inputs: PlanInputs) -> StoredPlan | None:
+        """The stored plan for ``inputs``, if one is kept."""
+        with self._lock:
+            return self._plans.get(self._by_inputs.get(inputs, ''))
+
     def _store(self, inputs: PlanInputs, sampled: SampledPlan) -> StoredPlan:
         """Store and publish a new plan; requests that shared one solve share one plan. The
-        message is built before taking the lock, which dispatches wait on."""
+        message is built before taking the lock, which dispatches wait on, once per solve."""
         with self._lock:
             shared = self._stored_for(sampled)
         if shared is not None:

@@ -173,7 +173,7 @@ def build(world: Map, settings: SampledGameSettings, *,
     if with_sites:
         assert gaps is not None
         sites = np.vstack([sites, gap_sites(gaps, radius)])
-    alpha = field.upper(sites, margin) if margin > 0 else field.at(sites)
+    alpha = field.site_rewards(sites, margin)
     capture = capture_matrix(gg, sites, alpha, radius, settings.capture)
     # Sites that can catch nothing stay out of the LP; keep at least k (zero rows) for RED.
     used = (alpha > 0) & (capture.getnnz(axis=1) > 0)
@@ -237,7 +237,7 @@ def refine_sites(built: SampledGame, result: SampledPlan) -> SampledGame | None:
     margin, radius = settings.site_margin_m, settings.reach_m
 
     def rewards_at(xy: np.ndarray) -> np.ndarray:
-        return built.rewards.upper(xy, margin) if margin > 0 else built.rewards.at(xy)
+        return built.rewards.site_rewards(xy, margin)
 
     points = exposed_points(result.routes, result.guarantee.worst, result.value,
                             settings.num_ambushes, radius, rewards_at, built.world.region)

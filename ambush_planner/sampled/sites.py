@@ -74,6 +74,11 @@ class RewardField:
         alpha[self._within_safe(xy, 0.0)] = 0.0
         return alpha
 
+    def site_rewards(self, xy: np.ndarray, margin: float) -> np.ndarray:
+        """alpha of ambush sites at ``xy``: :meth:`upper` over their ``margin`` (m; robust
+        planning grows the zones by it), or :meth:`at` when the margin is 0."""
+        return self.upper(xy, margin) if margin > 0 else self.at(xy)
+
     def upper(self, xy: np.ndarray, radius: float) -> np.ndarray:
         """An upper bound on alpha over the disc of ``radius`` (m) around each point: the
         largest layer value of the cells the disc meets, 0 only if the disc lies inside one

@@ -19,8 +19,7 @@ import time
 from collections import Counter
 
 import rclpy
-from ambush_planner.ros.client_warm_up import warm_up
-from ambush_planner.ros.parameters import MAX_AMBUSHES
+from ambush_planner.ros.client_warm_up import refused_plan_request, warm_up
 from ambush_planner_msgs.srv import DispatchRoute, PlanRoute
 from geometry_msgs.msg import PoseStamped
 from rclpy.context import Context
@@ -73,7 +72,7 @@ def client_loop(context: Context, index: int, seconds: float, timeout: float, st
     dispatch = node.create_client(DispatchRoute, f'{NODE}/dispatch', qos_profile=CLIENT_QOS)
     plan.wait_for_service(timeout_sec=30)
     dispatch.wait_for_service(timeout_sec=30)
-    retries = (warm_up(executor, plan, PlanRoute.Request(num_ambushes=MAX_AMBUSHES + 1))
+    retries = (warm_up(executor, plan, refused_plan_request())
                + warm_up(executor, dispatch, DispatchRoute.Request(plan_id='warm-up')))
     with stats.lock:
         stats.warmup_retries += retries
