@@ -237,3 +237,26 @@ def test_build_then_solve_elsewhere_equals_plan():
     split = finish_plan(built, solve(built.game, 'lp'))
     assert split.value == pytest.approx(plan(env, settings, method='lp').value)
     assert split.guaranteed_value >= 1 / ambush_cut(env, 0.7).l_R - 1e-9
+
+
+def test_a_200_by_200_cell_map_with_r_10_cells_plans_end_to_end():
+    """The README's large-map timing case (benchmarks/sampled_large_map.py), checked here."""
+    import importlib.util
+    from pathlib import Path
+    path = Path(__file__).resolve().parent.parent / 'benchmarks' / 'sampled_large_map.py'
+    spec = importlib.util.spec_from_file_location('sampled_large_map', path)
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    grid = bench.synthetic_city()
+    assert (grid.width, grid.height) == (200, 200) and bench.RADIUS == 10 * grid.resolution
+    result = plan(grid, SampledGameSettings(ambush_radius=bench.RADIUS, seed=0),
+                  start=bench.START, goal=bench.GOAL)
+    assert result.num_vertices > 1000 and result.certificate.gap <= 1e-7
+    assert 0 < result.value <= 1 and result.guaranteed_value >= result.value - 1e-9
+    free = grid.free_mask(65, True, 0.0)
+    for _, points in result.routes:
+        assert np.allclose(points[0], bench.START) and np.allclose(points[-1], bench.GOAL)
+        t = np.linspace(0, 1, 20)
+        dense = points[:-1, None, :] + t[None, :, None] * (points[1:] - points[:-1])[:, None, :]
+        rows, cols = grid.world_to_cell(dense[..., 0].ravel(), dense[..., 1].ravel())
+        assert free[rows, cols].all()
