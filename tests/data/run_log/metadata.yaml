@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 5917658835
+    nanoseconds: 5922771213
   starting_time:
-    nanoseconds_since_epoch: 1797285143354788920
+    nanoseconds_since_epoch: 1797285812947815278
   message_count: 27
   topics_with_message_count:
   - topic_metadata:
@@ -143,114 +143,114 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-cc536115.mcap
+  - 000001_plan_0001-e2188ea9.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-883ab902.mcap
+  - 000005_plan_0002-c860c7a6.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
-  - 000008_plan_0003-c87570ed.mcap
-  - 000009_plan_0004-43d3d616.mcap
+  - 000008_plan_0003-dd658b19.mcap
+  - 000009_plan_0004-a4279e41.mcap
   - 000010_dispatch_000004.mcap
-  - 000011_plan_0005-1a0cefa5.mcap
-  - 000012_plan_0006-471d84c1.mcap
+  - 000011_plan_0005-3299e525.mcap
+  - 000012_plan_0006-d8947924.mcap
   - 000013_plan_route_000003.mcap
   - 000014_dispatch_000005.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285143181648881
+      nanoseconds_since_epoch: 1797285812786975356
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-cc536115.mcap
+  - path: 000001_plan_0001-e2188ea9.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285143354788920
+      nanoseconds_since_epoch: 1797285812947815278
     duration:
-      nanoseconds: 1143125091
+      nanoseconds: 1094794392
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285144314850873
+      nanoseconds_since_epoch: 1797285813959407303
     duration:
-      nanoseconds: 190981277
+      nanoseconds: 94800549
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285145534625096
+      nanoseconds_since_epoch: 1797285815072461737
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285145547624072
+      nanoseconds_since_epoch: 1797285815085318876
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-883ab902.mcap
+  - path: 000005_plan_0002-c860c7a6.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285143354788920
+      nanoseconds_since_epoch: 1797285812947815278
     duration:
-      nanoseconds: 2304406104
+      nanoseconds: 2247388142
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285145557173397
+      nanoseconds_since_epoch: 1797285815094704947
     duration:
-      nanoseconds: 112030654
+      nanoseconds: 111529901
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285145693561220
+      nanoseconds_since_epoch: 1797285815226168140
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000008_plan_0003-c87570ed.mcap
+  - path: 000008_plan_0003-dd658b19.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285143354788920
+      nanoseconds_since_epoch: 1797285812947815278
     duration:
-      nanoseconds: 2693388828
+      nanoseconds: 2658189951
     message_count: 3
-  - path: 000009_plan_0004-43d3d616.mcap
+  - path: 000009_plan_0004-a4279e41.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285143354788920
+      nanoseconds_since_epoch: 1797285812947815278
     duration:
-      nanoseconds: 3799156766
+      nanoseconds: 3768361596
     message_count: 3
   - path: 000010_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285147161421170
+      nanoseconds_since_epoch: 1797285816722658215
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000011_plan_0005-1a0cefa5.mcap
+  - path: 000011_plan_0005-3299e525.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285145703591073
+      nanoseconds_since_epoch: 1797285815267103902
     duration:
-      nanoseconds: 3295519481
+      nanoseconds: 3341656581
     message_count: 3
-  - path: 000012_plan_0006-471d84c1.mcap
+  - path: 000012_plan_0006-d8947924.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285145703591073
+      nanoseconds_since_epoch: 1797285815267103902
     duration:
-      nanoseconds: 3542299570
+      nanoseconds: 3576835714
     message_count: 3
   - path: 000013_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285149013835653
+      nanoseconds_since_epoch: 1797285818626052977
     duration:
-      nanoseconds: 242863955
+      nanoseconds: 222437248
     message_count: 2
   - path: 000014_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285149272447755
+      nanoseconds_since_epoch: 1797285818870586491
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797285143181648881'
-    ambush_planner.ended_ns: '1797285149300704739'
+    ambush_planner.started_ns: '1797285812786975356'
+    ambush_planner.ended_ns: '1797285818893860676'
   ros_distro: ''
