@@ -110,6 +110,11 @@ class PolygonEnvironment:
         """(min_x, min_y, max_x, max_y) of the boundary."""
         return self.boundary.bounds
 
+    def boundary_piece(self, segment: LineString) -> LineString:
+        """The part of the boundary ring covered by ``segment`` (the source or the sink), in the
+        ring's own coordinates (the segment may lie slightly off the ring)."""
+        return self._chain(*self._interval(segment))
+
     def _ring_line(self) -> LineString:
         return LineString(self.boundary.exterior.coords)
 

@@ -29,7 +29,7 @@ from shapely.geometry.polygon import orient
 
 from .critical_graph import check_radius, closed_gaps, critical_graph
 from .polygon import PolygonEnvironment
-from .separation import CONTACT_TOLERANCE, boundary_piece, crossing_components, gap_barrier
+from .separation import CONTACT_TOLERANCE, crossing_components, gap_barrier
 
 #: Relative margin over ``2R`` kept between BLUE's routes (WSP separation is strict: > 2R).
 SEPARATION_MARGIN = 1e-9
@@ -52,8 +52,8 @@ def upper_chain(env: PolygonEnvironment, region: Polygon) -> LineString | None:
     xy = np.asarray(orient(region, -1.0).exterior.coords)[:-1]
     ring = [tuple(p) for p in xy]
     n = len(ring)
-    on_source = _on(boundary_piece(env, env.source), xy).tolist()
-    on_sink = _on(boundary_piece(env, env.sink), xy).tolist()
+    on_source = _on(env.boundary_piece(env.source), xy).tolist()
+    on_sink = _on(env.boundary_piece(env.sink), xy).tolist()
     source_top = Point(env.top.coords[-1])
     best: tuple[float, list] | None = None
     for i in range(n):

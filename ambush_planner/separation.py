@@ -27,7 +27,7 @@ from .polygon import ON_BOUNDARY_TOLERANCE, PolygonEnvironment
 #: Relative enlargement of RED's discs in :func:`discs_separate` (see the module docstring).
 DISC_TOLERANCE = 1e-6
 #: Distance (metres) within which a point counts as lying on the source or sink, measured to
-#: the exact piece of the boundary ring they cover (:func:`boundary_piece`).
+#: the exact piece of the boundary ring they cover (``PolygonEnvironment.boundary_piece``).
 CONTACT_TOLERANCE = 1e-9
 #: Distance (metres) within which BLUE's routes count as starting on the source (as given in
 #: the map, up to ON_BOUNDARY_TOLERANCE off the ring), ending on the sink, staying in free space.
@@ -56,12 +56,6 @@ def components(geometry: shapely.Geometry) -> list[Polygon]:
     return [p for p in parts if isinstance(p, Polygon) and not p.is_empty]
 
 
-def boundary_piece(env: PolygonEnvironment, segment: LineString) -> LineString:
-    """The part of ``env``'s boundary ring covered by ``segment`` (its source or sink), in the
-    ring's own coordinates (the map's segment may lie up to ON_BOUNDARY_TOLERANCE off it)."""
-    return env._chain(*env._interval(segment))
-
-
 def touches(region: Polygon, piece: LineString) -> bool:
     """Whether ``region``'s boundary runs along ``piece`` (of the boundary ring) over more than
     a point: a contact longer than ``4 CONTACT_TOLERANCE`` within ``CONTACT_TOLERANCE``."""
@@ -71,7 +65,7 @@ def touches(region: Polygon, piece: LineString) -> bool:
 
 def crossing_components(env: PolygonEnvironment, region: shapely.Geometry) -> list[Polygon]:
     """The connected components of ``region`` touching both the source and the sink."""
-    source, sink = boundary_piece(env, env.source), boundary_piece(env, env.sink)
+    source, sink = env.boundary_piece(env.source), env.boundary_piece(env.sink)
     return [c for c in components(region) if touches(c, source) and touches(c, sink)]
 
 

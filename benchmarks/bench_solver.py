@@ -5,9 +5,14 @@ holes, ambush sites on a lattice, R = 1.3 m, the paper's node capture rule, buil
 product path (``ambush_planner.sampled.plan.build``, the same code ``plan()`` runs). Every
 solve runs in a child process of its own, so its peak memory (``VmHWM``) is its own.
 
-    .venv/bin/python benchmarks/bench_solver.py                 # small, medium, large, replan
+    .venv/bin/python benchmarks/bench_solver.py                 # small, medium, large, replans
     .venv/bin/python benchmarks/bench_solver.py --instances huge --reference-limit 600
     .venv/bin/python benchmarks/bench_solver.py --instances large --rewards random --k 3
+    .venv/bin/python benchmarks/bench_solver.py --instances '' --replan medium-dense
+
+Replanning closes a corridor on each ``--replan`` instance (default ``large`` and
+``small-dense``) and times the cold and the warm-started fast solve of the new game (the warm
+start mapped from the old game's plan) and the one-shot LP.
 
 Columns: sizes, both solvers' wall times and their ratio, both values, their relative
 difference, the fast solver's certificate gap and both peak memories (MiB).
@@ -53,8 +58,12 @@ class Instance:
     sites: int
 
 
+#: The issue's instances, the 50k one, and two in the hard regime (sites every R / 13: RED's
+#: optimum spreads over 100-450 sites, see the README section *The fast exact solver*).
 INSTANCES = {i.name: i for i in (Instance('small', 30, 30), Instance('medium', 60, 40),
-                                 Instance('large', 100, 50), Instance('huge', 244, 100))}
+                                 Instance('large', 100, 50), Instance('huge', 244, 100),
+                                 Instance('small-dense', 30, 100),
+                                 Instance('medium-dense', 60, 100))}
 
 
 def occupancy(holes=HOLES) -> OccupancyGrid:
@@ -108,7 +117,7 @@ def child(method: str, path: str, time_limit: float | None, old: str | None) -> 
             result = solve_fast(game, warm_start=hints)
             out['seconds'] = out['map_seconds'] + result.solve_seconds
             out.update(cold_seconds=cold.solve_seconds, cold_value=cold.value,
-                       cold_stats=_plain(cold.stats))
+                       cold_method=cold.method, cold_stats=_plain(cold.stats))
         out.setdefault('seconds', time.perf_counter() - started)
         out.update(value=result.value, gap=result.certificate.gap, method=result.method,
                    stats=_plain(result.stats))
@@ -157,6 +166,34 @@ def fmt_time(row: dict) -> str:
     return f"{'>' if 'timeout' in row else ''}{row['seconds']:.2f}"
 
 
+def rounds(method: str, stats: dict) -> str:
+    """How a fast solve ended: its rounds, or the one-shot LP it fell back to."""
+    if method == 'fast':
+        return f"{stats['iterations']} rounds"
+    return f"fell back to {method.split('->')[-1]}: {stats.get('fallback', '?')}"
+
+
+def replan(name: str, tmp: Path, *, k: int, rewards: str,
+           reference_limit: float | None) -> None:
+    """Close :data:`CLOSED_CORRIDOR` on instance ``name``: cold, warm-started and LP solves."""
+    instance = INSTANCES[name]
+    old, new = tmp / f'{name}-before.pkl', tmp / f'{name}-after.pkl'
+    old.write_bytes(pickle.dumps(build_game(instance, k=k, rewards=rewards)))
+    after = build_game(instance, k=k, rewards=rewards, holes=HOLES + (CLOSED_CORRIDOR,))
+    new.write_bytes(pickle.dumps(after))
+    warm = run_child('warm', new, None, old)
+    ref = run_child('lp', new, reference_limit)
+    print(f'\nreplanning on {name} after closing the corridor {CLOSED_CORRIDOR}: '
+          f'{describe(after)}')
+    print(f"  cold fast solve {warm['cold_seconds']:.3f} s "
+          f"({rounds(warm['cold_method'], warm['cold_stats'])}), warm {warm['seconds']:.3f} s "
+          f"(mapping {warm['map_seconds']:.3f} s, {rounds(warm['method'], warm['stats'])}): "
+          f"{100 * warm['seconds'] / warm['cold_seconds']:.0f}% of cold; "
+          f"LP {ref['seconds']:.2f} s", flush=True)
+    print(f"  values: warm {warm['value']:.10f}, cold {warm['cold_value']:.10f}, "
+          f"LP {ref['value']:.10f}; warm gap {warm['gap']:.1e}", flush=True)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     parser.add_argument('--instances', default='small,medium,large',
@@ -168,8 +205,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('--fast-limit', type=float, default=None,
                         help='time limit (s) of the fast solver; with it, no LP fallback')
     parser.add_argument('--skip-reference', action='store_true', help='fast solver only')
-    parser.add_argument('--replan', default='large',
-                        help='instance for the corridor-closed replanning case ("" to skip)')
+    parser.add_argument('--replan', default='large,small-dense',
+                        help='comma-separated instances for the corridor-closed replanning case '
+                             '("" to skip)')
     parser.add_argument('--child', help=argparse.SUPPRESS)
     parser.add_argument('--old', help=argparse.SUPPRESS)
     parser.add_argument('path', nargs='?', help=argparse.SUPPRESS)
@@ -180,7 +218,7 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     print(f'rewards={args.rewards} k={args.k}  (times in s, memory = peak RSS of the '
           'solving process in MiB)')
-    print(f'{"instance":<8} {"vertices":>7} {"arcs":>8} {"sites":>6} {"nnz(D)":>10} | '
+    print(f'{"instance":<12} {"vertices":>7} {"arcs":>8} {"sites":>6} {"nnz(D)":>10} | '
           f'{"LP s":>8} {"fast s":>7} {"ratio":>6} | {"LP value":>14} {"fast value":>14} '
           f'{"rel diff":>8} {"gap":>8} | {"LP MiB":>6} {"fast MiB":>8} rounds')
     with tempfile.TemporaryDirectory() as tmp:
@@ -195,35 +233,20 @@ def main(argv: list[str] | None = None) -> int:
             ratio = ref['seconds'] / fast['seconds']
             diff = abs(fast.get('value', np.nan) - ref.get('value', np.nan)) / max(
                 abs(ref.get('value', np.nan)), 1e-12)
-            rounds = fast.get('stats', {}).get('iterations', '-')
+            solved = fast.get('method') == 'fast'        # else its iterations are the LP's
+            done = fast.get('stats', {}).get('iterations', '-') if solved else '-'
             note = fast.get('method', '') if fast.get('method') != 'fast' else ''
             for row, who in ((ref, 'LP'), (fast, 'fast')):
                 if 'timeout' in row:
                     note += f"  [{who}: {row['timeout']}]"
-            print(f'{name:<8} {describe(game)} | {fmt_time(ref):>8} {fmt_time(fast):>7} '
+            print(f'{name:<12} {describe(game)} | {fmt_time(ref):>8} {fmt_time(fast):>7} '
                   f'{ratio:>6.1f} | {ref.get("value", np.nan):>14.10f} '
                   f'{fast.get("value", np.nan):>14.10f} {diff:>8.1e} '
                   f'{fast.get("gap", np.nan):>8.1e} | {ref["peak_mib"]:>6.0f} '
-                  f'{fast["peak_mib"]:>8.0f} {rounds} {note}', flush=True)
-        if args.replan:
-            instance = INSTANCES[args.replan]
-            old = Path(tmp) / 'before.pkl'
-            new = Path(tmp) / 'after.pkl'
-            old.write_bytes(pickle.dumps(build_game(instance, k=args.k, rewards=args.rewards)))
-            after = build_game(instance, k=args.k, rewards=args.rewards,
-                               holes=HOLES + (CLOSED_CORRIDOR,))
-            new.write_bytes(pickle.dumps(after))
-            warm = run_child('warm', new, None, old)
-            ref = run_child('lp', new, args.reference_limit)
-            print(f'\nreplanning on {args.replan} after closing the corridor {CLOSED_CORRIDOR}: '
-                  f'{describe(after)}')
-            print(f"  cold fast solve {warm['cold_seconds']:.3f} s "
-                  f"({warm['cold_stats']['iterations']} rounds), warm {warm['seconds']:.3f} s "
-                  f"(mapping {warm['map_seconds']:.3f} s, {warm['stats']['iterations']} rounds): "
-                  f"{100 * warm['seconds'] / warm['cold_seconds']:.0f}% of cold; "
-                  f"LP {ref['seconds']:.2f} s")
-            print(f"  values: warm {warm['value']:.10f}, cold {warm['cold_value']:.10f}, "
-                  f"LP {ref['value']:.10f}; warm gap {warm['gap']:.1e}")
+                  f'{fast["peak_mib"]:>8.0f} {done} {note}', flush=True)
+        for name in [n for n in args.replan.split(',') if n]:
+            replan(name, Path(tmp), k=args.k, rewards=args.rewards,
+                   reference_limit=args.reference_limit)
     return 0
 
 

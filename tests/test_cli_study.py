@@ -22,6 +22,9 @@ def test_quick_study_writes_csv_summary_and_figures(tmp_path, capsys):
     # The continuous guarantee is never below 1/l_R where the graph joined source and sink.
     assert all(float(r['guaranteed_ratio']) >= 1 - 1e-9 for r in rows
                if r['guaranteed_ratio'] != 'nan')
+    # A row's time is its whole plan: at least the build and the solve it reports.
+    assert all(float(r['seconds']) >= float(r['build_seconds']) + float(r['solve_seconds'])
+               for r in rows)
     for name in ('fig9_example.png', 'fig10_random.png'):
         assert (out / name).read_bytes()[:4] == b'\x89PNG'
     assert 'within 5 %' in captured.out

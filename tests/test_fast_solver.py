@@ -106,6 +106,18 @@ def test_warm_start_on_the_same_game_and_without_coordinates():
     assert solve_fast(bare, warm_start=mapped).value == pytest.approx(first.value, abs=1e-9)
 
 
+def test_warm_start_in_the_hard_regime_needs_no_fallback():
+    # Sites every R / 13: RED's optimum spreads over ~40 sites and a cold start needs more than
+    # 60 rounds (it falls back to the one-shot LP). Started from that optimum, generation alone
+    # certifies the same value.
+    game = grid_game(30, 100)
+    reference = solve_lp(game)
+    assert np.count_nonzero(reference.red > 1e-9) > 20
+    warm = solve_fast(game, warm_start=WarmStart.from_result(game, reference))
+    assert warm.method == 'fast' and 'fallback' not in warm.stats
+    assert_same_optimum(warm, reference)
+
+
 def test_warm_start_is_checked_against_the_game():
     small = grid_game(30, 30)
     hints = WarmStart.from_result(small, solve_fast(small))

@@ -16,6 +16,7 @@ from ..builders import GRAPH_TYPES
 from ..sampled import SampledGameSettings, SampledPlan, make_world, plan
 from ..sampled.settings import CAPTURE_RULES, SITE_SAMPLINGS
 from .output import print_json
+from .site_flags import add_site_generation_flags
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -36,17 +37,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument('--ambush-spacing', type=float, metavar='H',
                    help='ambush-site lattice step (m; default R/3)')
     p.add_argument('--ambush-sampling', default='lattice', choices=SITE_SAMPLINGS)
-    p.add_argument('--gap-sites', action=argparse.BooleanOptionalAction, default=None,
-                   help="RED's sites C_ik on the gaps between obstacles (default: on for "
-                        'polygon maps, off for occupancy grids)')
-    p.add_argument('--offsets', action=argparse.BooleanOptionalAction, default=None,
-                   help="graph vertices on the obstacles' offset curves at 2R multiples "
-                        '(default: on for polygon maps, off for occupancy grids)')
+    add_site_generation_flags(p, on='on for polygon maps, off for occupancy grids',
+                              rounds='16 for polygon maps, 0 for occupancy grids')
     p.add_argument('--offset-spacing', type=float, metavar='H',
                    help='spacing of the offset vertices (m; default R/4)')
-    p.add_argument('--site-rounds', type=int, metavar='N',
-                   help='rounds of RED site generation where the routes are exposed (default: '
-                        '16 for polygon maps, 0 for occupancy grids)')
     p.add_argument('--capture', default='segment', choices=CAPTURE_RULES,
                    help='segment: an edge passing within R is caught (default); nodes: the '
                         "paper's rule, only vertices within R count")

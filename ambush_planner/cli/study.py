@@ -9,6 +9,7 @@ from pathlib import Path
 
 from ..errors import InvalidSettingsError
 from ..sampled.study import (BELOW, WITHIN, Study, StudyConfig, converged_level, summarise)
+from .site_flags import add_site_generation_flags
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -31,12 +32,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument('--ambush-divisor', type=float, metavar='F',
                    help='ambush sites every R/F (default 3)')
     p.add_argument('--robust', action='store_true', help='plan robustly (sample --robust)')
-    p.add_argument('--gap-sites', action=argparse.BooleanOptionalAction, default=None,
-                   help="RED's sites C_ik on the gaps between obstacles (default: on)")
-    p.add_argument('--offsets', action=argparse.BooleanOptionalAction, default=None,
-                   help='graph vertices on the obstacles\' offset curves (default: on)')
-    p.add_argument('--site-rounds', type=int, metavar='N',
-                   help='rounds of RED site generation (default 16; 0: none)')
+    add_site_generation_flags(p, on='on', rounds='16')
     p.add_argument('--skip-example', action='store_true', help='only the random environments')
     p.add_argument('--resume', action='store_true',
                    help='keep the rows already in DIR/study.csv and run only the missing ones')

@@ -31,7 +31,7 @@ BELOW = 0.02
 FIELDS = ('part', 'environment', 'builder', 'density', 'seed', 'radius', 'num_vertices', 'num_edges',
           'num_sites', 'l_R', 'value', 'ratio', 'guaranteed_value', 'guaranteed_ratio',
           'attained_value', 'attained_ratio', 'site_rounds', 'build_seconds', 'solve_seconds',
-          'rounds_seconds')
+          'rounds_seconds', 'seconds')
 
 
 @dataclass(frozen=True)
@@ -148,6 +148,7 @@ class Study:
                                            seed=self.config.seed * 1000 + run.seed, **common)
         base = {'part': run.part, 'environment': run.environment, 'builder': run.builder,
                 'density': run.density, 'seed': run.seed, 'radius': radius, 'l_R': l_r}
+        started = time.perf_counter()
         try:
             result = plan(env, settings)
         except NoPathError:                  # too sparse to join source and sink: undefined
@@ -155,7 +156,8 @@ class Study:
             return base | {'num_vertices': 0, 'num_edges': 0, 'num_sites': 0, 'value': nan,
                            'ratio': nan, 'guaranteed_value': nan, 'guaranteed_ratio': nan,
                            'attained_value': nan, 'attained_ratio': nan, 'site_rounds': 0,
-                           'build_seconds': 0.0, 'solve_seconds': 0.0, 'rounds_seconds': 0.0}
+                           'build_seconds': 0.0, 'solve_seconds': 0.0, 'rounds_seconds': 0.0,
+                           'seconds': time.perf_counter() - started}
         return base | {'num_vertices': result.num_vertices, 'num_edges': result.num_edges,
                        'num_sites': result.num_ambush_sites, 'value': result.value,
                        'ratio': result.value * l_r, 'guaranteed_value': result.guaranteed_value,
@@ -165,7 +167,8 @@ class Study:
                        'site_rounds': result.site_rounds,
                        'build_seconds': result.build_seconds,
                        'solve_seconds': result.solve_seconds,
-                       'rounds_seconds': result.rounds_seconds}
+                       'rounds_seconds': result.rounds_seconds,
+                       'seconds': time.perf_counter() - started}
 
 
 @dataclass(frozen=True)
@@ -235,7 +238,10 @@ def _key(row: dict) -> tuple:
 
 
 def _seconds(row: dict) -> float:
-    """Build, solve and site-round time of a row (rows of older studies lack the last)."""
+    """Wall time of a row's plan (s). Rows of older studies lack ``seconds``: their build + solve
+    + site-round times (approximate: the first solve is left out, the last counted twice)."""
+    if row.get('seconds') not in (None, ''):
+        return float(row['seconds'])
     return sum(float(row.get(k) or 0.0) for k in ('build_seconds', 'solve_seconds',
                                                    'rounds_seconds'))
 

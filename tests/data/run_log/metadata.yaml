@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 5922771213
+    nanoseconds: 5769045955
   starting_time:
-    nanoseconds_since_epoch: 1797285812947815278
+    nanoseconds_since_epoch: 1797288015773083162
   message_count: 27
   topics_with_message_count:
   - topic_metadata:
@@ -143,114 +143,114 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-e2188ea9.mcap
+  - 000001_plan_0001-d686adea.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-c860c7a6.mcap
+  - 000005_plan_0002-4a98ed2c.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
-  - 000008_plan_0003-dd658b19.mcap
-  - 000009_plan_0004-a4279e41.mcap
+  - 000008_plan_0003-4e516310.mcap
+  - 000009_plan_0004-c63fb891.mcap
   - 000010_dispatch_000004.mcap
-  - 000011_plan_0005-3299e525.mcap
-  - 000012_plan_0006-d8947924.mcap
+  - 000011_plan_0005-70d97257.mcap
+  - 000012_plan_0006-efda66e7.mcap
   - 000013_plan_route_000003.mcap
   - 000014_dispatch_000005.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285812786975356
+      nanoseconds_since_epoch: 1797288015565859963
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-e2188ea9.mcap
+  - path: 000001_plan_0001-d686adea.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285812947815278
+      nanoseconds_since_epoch: 1797288015773083162
     duration:
-      nanoseconds: 1094794392
+      nanoseconds: 1047203842
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285813959407303
+      nanoseconds_since_epoch: 1797288016742345960
     duration:
-      nanoseconds: 94800549
+      nanoseconds: 85517729
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285815072461737
+      nanoseconds_since_epoch: 1797288017855486955
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285815085318876
+      nanoseconds_since_epoch: 1797288017867501407
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-c860c7a6.mcap
+  - path: 000005_plan_0002-4a98ed2c.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285812947815278
+      nanoseconds_since_epoch: 1797288015773083162
     duration:
-      nanoseconds: 2247388142
+      nanoseconds: 2169789201
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285815094704947
+      nanoseconds_since_epoch: 1797288017876599692
     duration:
-      nanoseconds: 111529901
+      nanoseconds: 74933610
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285815226168140
+      nanoseconds_since_epoch: 1797288017969275359
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000008_plan_0003-dd658b19.mcap
+  - path: 000008_plan_0003-4e516310.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285812947815278
+      nanoseconds_since_epoch: 1797288015773083162
     duration:
-      nanoseconds: 2658189951
+      nanoseconds: 2525722948
     message_count: 3
-  - path: 000009_plan_0004-a4279e41.mcap
+  - path: 000009_plan_0004-c63fb891.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285812947815278
+      nanoseconds_since_epoch: 1797288015773083162
     duration:
-      nanoseconds: 3768361596
+      nanoseconds: 3620120930
     message_count: 3
   - path: 000010_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285816722658215
+      nanoseconds_since_epoch: 1797288019395874000
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000011_plan_0005-3299e525.mcap
+  - path: 000011_plan_0005-70d97257.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285815267103902
+      nanoseconds_since_epoch: 1797288017979851064
     duration:
-      nanoseconds: 3341656581
+      nanoseconds: 3271280074
     message_count: 3
-  - path: 000012_plan_0006-d8947924.mcap
+  - path: 000012_plan_0006-efda66e7.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285815267103902
+      nanoseconds_since_epoch: 1797288017979851064
     duration:
-      nanoseconds: 3576835714
+      nanoseconds: 3535488107
     message_count: 3
   - path: 000013_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285818626052977
+      nanoseconds_since_epoch: 1797288021275908195
     duration:
-      nanoseconds: 222437248
+      nanoseconds: 246045631
     message_count: 2
   - path: 000014_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797285818870586491
+      nanoseconds_since_epoch: 1797288021542129117
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797285812786975356'
-    ambush_planner.ended_ns: '1797285818893860676'
+    ambush_planner.started_ns: '1797288015565859963'
+    ambush_planner.ended_ns: '1797288021562810091'
   ros_distro: ''
