@@ -19,8 +19,8 @@ from ..sampled.settings import CAPTURE_RULES, MAX_SITE_ROUNDS, SampledGameSettin
 
 BIG = 1e9
 #: Values of the on/off/auto parameters, and the settings they give (None: the map decides).
-SWITCH = ('auto', 'on', 'off')
 SWITCH_SETTING = {'auto': None, 'on': True, 'off': False}
+SWITCH = tuple(SWITCH_SETTING)
 #: Upper bound on num_ambushes accepted from parameters and requests.
 MAX_AMBUSHES = 64
 

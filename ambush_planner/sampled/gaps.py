@@ -45,7 +45,6 @@ FREE_TOLERANCE = 1e-9
 MAX_GAP_COUNT = 64
 
 
-
 class Gaps(NamedTuple):
     """Gap segments ``a[i] -> b[i]`` (``(n, 2)`` each, metres) and, for a polygon map, the
     ambush cardinality ``l_R`` of its (vehicle-radius shrunk) ambush-minimal cut."""
@@ -77,20 +76,17 @@ def polygon_gaps(env: PolygonEnvironment, radius: float, vehicle_radius: float =
     for u, v, data in graph.edges(data=True):
         a, b = (np.asarray(c, dtype=float) for c in (data['segment'].coords[0],
                                                      data['segment'].coords[-1]))
-        length = float(data['length'])
-        a, b, length = _shorten(a, b, length, vehicle_radius)
-        shrunk.add_edge(u, v, length=length)
+        a, b, length = _shorten(a, b, float(data['length']), vehicle_radius)
+        shrunk.add_edge(u, v, length=length, a=a, b=b)
         if length > TOUCH_TOLERANCE and free.covers(data['segment']):
             keep[frozenset((u, v))] = (a, b)
     path = shortest_cut_path(shrunk, radius)
-    count = sum(ambush_count(shrunk.edges[u, v]['length'], radius) for u, v in zip(path, path[1:]))
+    count = 0
     for u, v in zip(path, path[1:]):
-        seg = graph.edges[u, v]['segment']
-        a, b, length = _shorten(np.asarray(seg.coords[0], dtype=float),
-                                np.asarray(seg.coords[-1], dtype=float),
-                                float(graph.edges[u, v]['length']), vehicle_radius)
-        if length > TOUCH_TOLERANCE:
-            keep[frozenset((u, v))] = (a, b)
+        edge = shrunk.edges[u, v]
+        count += ambush_count(edge['length'], radius)
+        if edge['length'] > TOUCH_TOLERANCE:
+            keep[frozenset((u, v))] = (edge['a'], edge['b'])
     return Gaps(*_stack(list(keep.values())), cut_count=count)
 
 

@@ -23,9 +23,9 @@ from ..result import Certificate, GameResult
 from ..solve import solve
 from .capture import capture_matrix
 from .gaps import gap_sites, world_gaps
+from .guarantee import Guarantee, continuous_guarantee
 from .offsets import offset_points
 from .rounds import add_sites, exposed_points
-from .guarantee import Guarantee, continuous_guarantee
 from .settings import SampledGameSettings
 from .sites import RewardField, ambush_sites
 from .terminals import GameGraph, attach_terminals

@@ -11,9 +11,8 @@ from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 from nav_msgs.msg import Path
 from nav_msgs.srv import GetPlan
-from rcl_interfaces.msg import Parameter as ParameterMsg
-from rcl_interfaces.msg import ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
+from rclpy.parameter import Parameter
 from scipy.stats import chisquare
 
 from ambush_planner.environments import paper_example
@@ -195,28 +194,19 @@ def test_request_radius_and_ambushes_override_the_parameters(planner):
 def test_parameters_are_validated_on_set(planner):
     _, client, _ = planner
 
-    def set_param(name, value: ParameterValue):
-        request = SetParameters.Request(parameters=[ParameterMsg(name=name, value=value)])
+    def set_param(name, value):
+        parameter = Parameter(name, value=value).to_parameter_msg()   # typed by the value
+        request = SetParameters.Request(parameters=[parameter])
         return client.call(SetParameters, f'{NODE}/set_parameters', request).results[0]
 
-    bad = set_param('graph_type', ParameterValue(type=ParameterType.PARAMETER_STRING,
-                                                 string_value='voronoi'))
+    bad = set_param('graph_type', 'voronoi')
     assert not bad.successful and 'voronoi' in bad.reason
-    negative = set_param('ambush_radius', ParameterValue(type=ParameterType.PARAMETER_DOUBLE,
-                                                         double_value=-1.0))
-    assert not negative.successful
-    read_only = set_param('map_frame', ParameterValue(type=ParameterType.PARAMETER_STRING,
-                                                      string_value='odom'))
-    assert not read_only.successful
-    good = set_param('graph_type', ParameterValue(type=ParameterType.PARAMETER_STRING,
-                                                  string_value='prm'))
-    assert good.successful
-    switch = set_param('gap_sites', ParameterValue(type=ParameterType.PARAMETER_STRING,
-                                                   string_value='maybe'))
+    assert not set_param('ambush_radius', -1.0).successful
+    assert not set_param('map_frame', 'odom').successful          # read-only
+    assert set_param('graph_type', 'prm').successful
+    switch = set_param('gap_sites', 'maybe')
     assert not switch.successful and 'auto, on, off' in switch.reason
-    rounds = set_param('site_rounds', ParameterValue(type=ParameterType.PARAMETER_INTEGER,
-                                                     integer_value=-2))
-    assert not rounds.successful
+    assert not set_param('site_rounds', -2).successful
 
 
 def test_polygon_map_is_planned_on(start_node, client):
@@ -242,8 +232,7 @@ def test_dispatch_is_answered_during_a_long_solve(start_node, client):
     # A much finer graph and site lattice (about 40 000 vertices) make the next plan take
     # seconds; we dispatch while it runs.
     fine = SetParameters.Request(parameters=[
-        ParameterMsg(name=name, value=ParameterValue(type=ParameterType.PARAMETER_DOUBLE,
-                                                     double_value=value))
+        Parameter(name, value=value).to_parameter_msg()
         for name, value in (('graph_spacing', 0.06), ('ambush_spacing', 0.25))])
     assert all(r.successful for r in
                client.call(SetParameters, f'{NODE}/set_parameters', fine).results)

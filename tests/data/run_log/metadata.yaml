@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 5769045955
+    nanoseconds: 5843509260
   starting_time:
-    nanoseconds_since_epoch: 1797288015773083162
+    nanoseconds_since_epoch: 1797288867706049441
   message_count: 27
   topics_with_message_count:
   - topic_metadata:
@@ -143,114 +143,114 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-d686adea.mcap
+  - 000001_plan_0001-67d9dda3.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-4a98ed2c.mcap
+  - 000005_plan_0002-eac8b41a.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
-  - 000008_plan_0003-4e516310.mcap
-  - 000009_plan_0004-c63fb891.mcap
+  - 000008_plan_0003-0d9307ff.mcap
+  - 000009_plan_0004-7e924079.mcap
   - 000010_dispatch_000004.mcap
-  - 000011_plan_0005-70d97257.mcap
-  - 000012_plan_0006-efda66e7.mcap
+  - 000011_plan_0005-50ade361.mcap
+  - 000012_plan_0006-159c4027.mcap
   - 000013_plan_route_000003.mcap
   - 000014_dispatch_000005.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288015565859963
+      nanoseconds_since_epoch: 1797288867492606335
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-d686adea.mcap
+  - path: 000001_plan_0001-67d9dda3.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288015773083162
+      nanoseconds_since_epoch: 1797288867706049441
     duration:
-      nanoseconds: 1047203842
+      nanoseconds: 1026887058
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288016742345960
+      nanoseconds_since_epoch: 1797288868635647401
     duration:
-      nanoseconds: 85517729
+      nanoseconds: 104226724
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288017855486955
+      nanoseconds_since_epoch: 1797288869773322662
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288017867501407
+      nanoseconds_since_epoch: 1797288869784755065
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-4a98ed2c.mcap
+  - path: 000005_plan_0002-eac8b41a.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288015773083162
+      nanoseconds_since_epoch: 1797288867706049441
     duration:
-      nanoseconds: 2169789201
+      nanoseconds: 2176910919
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288017876599692
+      nanoseconds_since_epoch: 1797288869794041656
     duration:
-      nanoseconds: 74933610
+      nanoseconds: 104083263
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288017969275359
+      nanoseconds_since_epoch: 1797288869919441139
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000008_plan_0003-4e516310.mcap
+  - path: 000008_plan_0003-0d9307ff.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288015773083162
+      nanoseconds_since_epoch: 1797288867706049441
     duration:
-      nanoseconds: 2525722948
+      nanoseconds: 2569309299
     message_count: 3
-  - path: 000009_plan_0004-c63fb891.mcap
+  - path: 000009_plan_0004-7e924079.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288015773083162
+      nanoseconds_since_epoch: 1797288867706049441
     duration:
-      nanoseconds: 3620120930
+      nanoseconds: 3663175817
     message_count: 3
   - path: 000010_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288019395874000
+      nanoseconds_since_epoch: 1797288871377379178
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000011_plan_0005-70d97257.mcap
+  - path: 000011_plan_0005-50ade361.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288017979851064
+      nanoseconds_since_epoch: 1797288869930543580
     duration:
-      nanoseconds: 3271280074
+      nanoseconds: 3394319972
     message_count: 3
-  - path: 000012_plan_0006-efda66e7.mcap
+  - path: 000012_plan_0006-159c4027.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288017979851064
+      nanoseconds_since_epoch: 1797288869930543580
     duration:
-      nanoseconds: 3535488107
+      nanoseconds: 3597461753
     message_count: 3
   - path: 000013_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288021275908195
+      nanoseconds_since_epoch: 1797288873339528155
     duration:
-      nanoseconds: 246045631
+      nanoseconds: 191920336
     message_count: 2
   - path: 000014_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288021542129117
+      nanoseconds_since_epoch: 1797288873549558701
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797288015565859963'
-    ambush_planner.ended_ns: '1797288021562810091'
+    ambush_planner.started_ns: '1797288867492606335'
+    ambush_planner.ended_ns: '1797288873570895758'
   ros_distro: ''
