@@ -2,17 +2,21 @@
 
 The instances are the issue's: an 8-connected grid over a 10 x 10 m map with three rectangular
 holes, ambush sites on a lattice, R = 1.3 m, the paper's node capture rule, built through the
-product path (``ambush_planner.sampled.plan.build``, the same code ``plan()`` runs). Every
-solve runs in a child process of its own, so its peak memory (``VmHWM``) is its own.
+product path (``ambush_planner.sampled.plan.build``, the same code ``plan()`` runs); and
+``city``, the same builder on the shipped demo map (60 x 40 m, depot to bank, R = 4 m) at
+50k vertices and 10k sites. Every solve runs in a child process of its own, so its peak
+memory (``VmHWM``) is its own.
 
     .venv/bin/python benchmarks/bench_solver.py                 # small, medium, large, replans
+    .venv/bin/python benchmarks/bench_solver.py --instances city --reference-limit 600
     .venv/bin/python benchmarks/bench_solver.py --instances huge --reference-limit 600
     .venv/bin/python benchmarks/bench_solver.py --instances large --rewards random --k 3
     .venv/bin/python benchmarks/bench_solver.py --instances '' --replan medium-dense
 
 Replanning closes a corridor on each ``--replan`` instance (default ``large`` and
-``small-dense``) and times the cold and the warm-started fast solve of the new game (the warm
-start mapped from the old game's plan) and the one-shot LP.
+``small-dense``; on ``city`` a wall across the middle street) and times the cold and the
+warm-started fast solve of the new game (the warm start mapped from the old game's plan) and
+the one-shot LP.
 
 Columns: sizes, both solvers' wall times and their ratio, both values, their relative
 difference, the fast solver's certificate gap and both peak memories (MiB).
@@ -32,6 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ambush_planner.demo_map import demo_map
 from ambush_planner.errors import SolverError, SolverTimeout
 from ambush_planner.fast import FastOptions, WarmStart, solve_fast
 from ambush_planner.game import AmbushGame
@@ -43,52 +48,79 @@ from ambush_planner.sampled.plan import build
 SIDE = 10.0                       # m
 RESOLUTION = 0.025                # m per occupancy cell
 HOLES = ((2.5, 4.5, 1.5, 5.5), (6.0, 8.0, 5.5, 7.5), (5.0, 7.0, 1.0, 3.0))
-#: "A corridor closed": a wall from the second hole to the top of the map.
+#: "A corridor closed" (x0, x1, y0, y1 in m): a wall from the second hole to the top of the
+#: 10 x 10 m map, and on the city map a wall across the middle east-west street.
 CLOSED_CORRIDOR = (6.5, 7.5, 7.5, 10.0)
+CLOSED_STREET = (28.0, 30.0, 16.0, 24.0)
 START, GOAL = (0.5, 5.0), (9.5, 5.0)
 RADIUS = 1.3
 
 
 @dataclass(frozen=True)
 class Instance:
-    """Grid cells and site lattice points per side of the map."""
+    """Grid cells and site lattice points per side of the 10 x 10 m map, or, for ``city``
+    instances, the grid and site spacings (m) on the shipped demo map."""
 
     name: str
-    cells: int
-    sites: int
+    cells: int = 0
+    sites: int = 0
+    city: tuple[float, float] | None = None
 
 
 #: The issue's instances, the 50k one, and two in the hard regime (sites every R / 13: RED's
-#: optimum spreads over 100-450 sites, see the README section *The fast exact solver*).
+#: optimum spreads over 100-450 sites, see the README section *The fast exact solver*); and
+#: the 50k / 10k one on the shipped CIT map (depot to bank, R = 4 m, sites every R / 9).
 INSTANCES = {i.name: i for i in (Instance('small', 30, 30), Instance('medium', 60, 40),
                                  Instance('large', 100, 50), Instance('huge', 244, 100),
                                  Instance('small-dense', 30, 100),
-                                 Instance('medium-dense', 60, 100))}
+                                 Instance('medium-dense', 60, 100),
+                                 Instance('city', city=(0.16, 0.45)))}
 
 
 def occupancy(holes=HOLES) -> OccupancyGrid:
     """The 10 x 10 m map as an occupancy grid: 100 inside the holes, 0 elsewhere."""
     n = round(SIDE / RESOLUTION)
-    centres = (np.arange(n) + 0.5) * RESOLUTION
-    x, y = np.meshgrid(centres, centres)
-    data = np.zeros((n, n), dtype=np.int8)
-    for x0, x1, y0, y1 in holes:
-        data[(x >= x0) & (x <= x1) & (y >= y0) & (y <= y1)] = 100
-    return OccupancyGrid(data=data, resolution=RESOLUTION)
+    return with_walls(OccupancyGrid(data=np.zeros((n, n), dtype=np.int8), resolution=RESOLUTION),
+                      holes)
 
 
-def reward_layer(seed: int) -> OccupancyGrid:
-    """A seeded random reward layer: alpha in [0.5, 1] per 0.5 m block."""
-    blocks = np.random.default_rng(seed).integers(50, 101, size=(20, 20)).astype(np.int8)
+def with_walls(grid: OccupancyGrid, walls) -> OccupancyGrid:
+    """``grid`` with the cells whose centres lie in the ``(x0, x1, y0, y1)`` boxes occupied."""
+    x0, y0, _, _ = grid.bounds
+    x, y = np.meshgrid(x0 + (np.arange(grid.width) + 0.5) * grid.resolution,
+                       y0 + (np.arange(grid.height) + 0.5) * grid.resolution)
+    data = np.array(grid.data)
+    for a, b, c, d in walls:
+        data[(x >= a) & (x <= b) & (y >= c) & (y <= d)] = 100
+    return OccupancyGrid(data=data, resolution=grid.resolution, origin=grid.origin,
+                         frame_id=grid.frame_id)
+
+
+def reward_layer(seed: int, width: float = SIDE, height: float = SIDE) -> OccupancyGrid:
+    """A seeded random reward layer over a ``width`` x ``height`` m map: alpha in [0.5, 1]
+    per 0.5 m block."""
+    shape = (round(height / 0.5), round(width / 0.5))
+    blocks = np.random.default_rng(seed).integers(50, 101, size=shape).astype(np.int8)
     return OccupancyGrid(data=blocks, resolution=0.5)
 
 
-def build_game(instance: Instance, *, k: int, rewards: str, holes=HOLES) -> AmbushGame:
-    settings = SampledGameSettings(ambush_radius=RADIUS, num_ambushes=k, graph_type='grid',
-                                   graph_spacing=SIDE / instance.cells,
-                                   ambush_spacing=SIDE / instance.sites, capture='nodes')
-    layer = reward_layer(instance.cells) if rewards == 'random' else None
-    return build(occupancy(holes), settings, start=START, goal=GOAL, rewards=layer).game
+def build_game(instance: Instance, *, k: int, rewards: str, closed: bool = False) -> AmbushGame:
+    """The instance's game; ``closed``: with :data:`CLOSED_CORRIDOR` / :data:`CLOSED_STREET`."""
+    if instance.city is None:
+        grid = occupancy(HOLES + ((CLOSED_CORRIDOR,) if closed else ()))
+        start, goal, radius = START, GOAL, RADIUS
+        spacings = (SIDE / instance.cells, SIDE / instance.sites)
+    else:
+        grid, meta = demo_map()
+        grid = with_walls(grid, (CLOSED_STREET,) if closed else ())
+        start, goal, radius = tuple(meta['start']), tuple(meta['goal']), meta['ambush_radius']
+        spacings = instance.city
+    settings = SampledGameSettings(ambush_radius=radius, num_ambushes=k, graph_type='grid',
+                                   graph_spacing=spacings[0], ambush_spacing=spacings[1],
+                                   capture='nodes')
+    x0, y0, x1, y1 = grid.bounds
+    layer = reward_layer(instance.cells, x1 - x0, y1 - y0) if rewards == 'random' else None
+    return build(grid, settings, start=start, goal=goal, rewards=layer).game
 
 
 # --- child processes: one solve each, JSON on stdout ----------------------------------------
@@ -173,25 +205,26 @@ def rounds(method: str, stats: dict) -> str:
     return f"fell back to {method.split('->')[-1]}: {stats.get('fallback', '?')}"
 
 
-def replan(name: str, tmp: Path, *, k: int, rewards: str,
-           reference_limit: float | None) -> None:
-    """Close :data:`CLOSED_CORRIDOR` on instance ``name``: cold, warm-started and LP solves."""
+def replan(name: str, tmp: Path, *, k: int, rewards: str, reference_limit: float | None,
+           reference: bool = True) -> None:
+    """Close a corridor of instance ``name`` (:data:`CLOSED_CORRIDOR`, or
+    :data:`CLOSED_STREET` on the city): cold, warm-started and (with ``reference``) LP solves."""
     instance = INSTANCES[name]
     old, new = tmp / f'{name}-before.pkl', tmp / f'{name}-after.pkl'
     old.write_bytes(pickle.dumps(build_game(instance, k=k, rewards=rewards)))
-    after = build_game(instance, k=k, rewards=rewards, holes=HOLES + (CLOSED_CORRIDOR,))
+    after = build_game(instance, k=k, rewards=rewards, closed=True)
     new.write_bytes(pickle.dumps(after))
     warm = run_child('warm', new, None, old)
-    ref = run_child('lp', new, reference_limit)
-    print(f'\nreplanning on {name} after closing the corridor {CLOSED_CORRIDOR}: '
-          f'{describe(after)}')
+    ref = run_child('lp', new, reference_limit) if reference else {}
+    wall = CLOSED_CORRIDOR if instance.city is None else CLOSED_STREET
+    print(f'\nreplanning on {name} after closing the corridor {wall}: {describe(after)}')
+    lp = f"LP {fmt_time(ref)} s" if ref else 'LP not run'
     print(f"  cold fast solve {warm['cold_seconds']:.3f} s "
           f"({rounds(warm['cold_method'], warm['cold_stats'])}), warm {warm['seconds']:.3f} s "
           f"(mapping {warm['map_seconds']:.3f} s, {rounds(warm['method'], warm['stats'])}): "
-          f"{100 * warm['seconds'] / warm['cold_seconds']:.0f}% of cold; "
-          f"LP {ref['seconds']:.2f} s", flush=True)
+          f"{100 * warm['seconds'] / warm['cold_seconds']:.0f}% of cold; {lp}", flush=True)
     print(f"  values: warm {warm['value']:.10f}, cold {warm['cold_value']:.10f}, "
-          f"LP {ref['value']:.10f}; warm gap {warm['gap']:.1e}", flush=True)
+          f"LP {ref.get('value', np.nan):.10f}; warm gap {warm['gap']:.1e}", flush=True)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -204,7 +237,7 @@ def main(argv: list[str] | None = None) -> int:
                         help='time limit (s) of the one-shot LP (e.g. 600 on huge)')
     parser.add_argument('--fast-limit', type=float, default=None,
                         help='time limit (s) of the fast solver; with it, no LP fallback')
-    parser.add_argument('--skip-reference', action='store_true', help='fast solver only')
+    parser.add_argument('--skip-reference', action='store_true', help='fast solver only (also in the replanning case)')
     parser.add_argument('--replan', default='large,small-dense',
                         help='comma-separated instances for the corridor-closed replanning case '
                              '("" to skip)')
@@ -246,7 +279,7 @@ def main(argv: list[str] | None = None) -> int:
                   f'{fast["peak_mib"]:>8.0f} {done} {note}', flush=True)
         for name in [n for n in args.replan.split(',') if n]:
             replan(name, Path(tmp), k=args.k, rewards=args.rewards,
-                   reference_limit=args.reference_limit)
+                   reference_limit=args.reference_limit, reference=not args.skip_reference)
     return 0
 
 

@@ -1,8 +1,9 @@
 """The fast solver returns the one-shot LP's optimum with a closed certificate.
 
 Values are compared with :func:`solve_lp` (the reference) on random networks, vertex games with
-uniform rewards (Theorem II.3), and grid games with lattice sites (k = 1..3, random rewards),
-cold and warm-started after a corridor is closed. No timing assertions.
+uniform rewards (Theorem II.3), grid games with lattice sites (k = 1..3, random rewards), cold
+and warm-started after a corridor is closed, and the shipped city map built through the product
+path. No timing assertions.
 """
 import dataclasses
 
@@ -21,7 +22,10 @@ from ambush_planner import (
     solve_lp,
     solve_uniform,
 )
+from ambush_planner.demo_map import demo_map
 from ambush_planner.fast import FastOptions, WarmStart, solve_fast
+from ambush_planner.sampled import SampledGameSettings
+from ambush_planner.sampled.plan import build
 from ambush_planner.solve import METHODS
 
 from .fast_games import HOLES, grid_game
@@ -81,6 +85,20 @@ def test_grid_games_match_the_reference(cells, sites, rewards, k):
 def test_corner_to_corner_with_a_smaller_radius():
     game = grid_game(40, 30, radius=0.7, rewards='random', start=(0.5, 0.5), goal=(9.5, 9.5))
     assert_same_optimum(solve_fast(game), solve_lp(game))
+
+
+@pytest.mark.parametrize('k', [1, 2])
+def test_the_shipped_city_map_through_the_product_path(k):
+    # The benchmark's 50k-vertex CIT instance, coarsened: the demo map, depot to bank, R = 4 m.
+    grid, meta = demo_map()
+    settings = SampledGameSettings(ambush_radius=meta['ambush_radius'], num_ambushes=k,
+                                   graph_type='grid', graph_spacing=0.8, ambush_spacing=1.5,
+                                   capture='nodes')
+    game = build(grid, settings, start=tuple(meta['start']), goal=tuple(meta['goal'])).game
+    assert game.num_vertices > 1000 and game.num_sites > 300
+    result = solve_fast(game)
+    assert result.method == 'fast'
+    assert_same_optimum(result, solve_lp(game))
 
 
 def test_warm_start_after_closing_a_corridor():

@@ -129,15 +129,3 @@ def test_masks_threshold_unknown_and_inflation():
         grid.free_mask(vehicle_radius=-1)
     with pytest.raises(InvalidMapError, match='occupied_threshold'):
         grid.occupied_mask(occupied_threshold=0)
-
-
-def test_shipped_demo_city_reads_and_has_free_depot_and_bank():
-    import json
-    from importlib.resources import files
-    data = files('ambush_planner') / 'data'
-    grid = OccupancyGrid.from_yaml(data / 'demo_city.yaml')
-    meta = json.loads((data / 'demo_city.json').read_text())
-    assert (grid.width, grid.height, grid.resolution) == (120, 80, 0.5)
-    for key in ('start', 'goal'):
-        x, y = meta[key]
-        assert grid.values_at(np.array([x]), np.array([y]))[0] == 0

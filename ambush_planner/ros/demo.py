@@ -8,12 +8,10 @@ routes' probabilities, draws the distribution to a PNG and leaves the node's MCA
 from __future__ import annotations
 
 import argparse
-import json
 import signal
 import subprocess
 import sys
 import time
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -26,6 +24,7 @@ from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
+from ..demo_map import demo_map
 from ..occupancy import OccupancyGrid
 from .client_warm_up import settle
 from .conversions import occupancy_grid_msg, path_points
@@ -34,14 +33,6 @@ from .domain import DomainLease, local_ros_env
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 NODE = '/ambush_planner'
-
-
-def demo_map() -> tuple[OccupancyGrid, dict]:
-    """The shipped demo occupancy grid and its sidecar (start, goal, names, radius)."""
-    data = resources.files('ambush_planner') / 'data'
-    with resources.as_file(data / 'demo_city.yaml') as yaml_path:
-        grid = OccupancyGrid.from_yaml(yaml_path)
-    return grid, json.loads((data / 'demo_city.json').read_text())
 
 
 def _pose(xy) -> PoseStamped:

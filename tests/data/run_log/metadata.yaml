@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 5843509260
+    nanoseconds: 5954138152
   starting_time:
-    nanoseconds_since_epoch: 1797288867706049441
+    nanoseconds_since_epoch: 1797292436984098778
   message_count: 27
   topics_with_message_count:
   - topic_metadata:
@@ -143,114 +143,114 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-67d9dda3.mcap
+  - 000001_plan_0001-74e9859b.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-eac8b41a.mcap
+  - 000005_plan_0002-112852d9.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
-  - 000008_plan_0003-0d9307ff.mcap
-  - 000009_plan_0004-7e924079.mcap
+  - 000008_plan_0003-bea19f67.mcap
+  - 000009_plan_0004-768b83bd.mcap
   - 000010_dispatch_000004.mcap
-  - 000011_plan_0005-50ade361.mcap
-  - 000012_plan_0006-159c4027.mcap
+  - 000011_plan_0005-419a0011.mcap
+  - 000012_plan_0006-0b0b1268.mcap
   - 000013_plan_route_000003.mcap
   - 000014_dispatch_000005.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288867492606335
+      nanoseconds_since_epoch: 1797292434416739125
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-67d9dda3.mcap
+  - path: 000001_plan_0001-74e9859b.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288867706049441
+      nanoseconds_since_epoch: 1797292436984098778
     duration:
-      nanoseconds: 1026887058
+      nanoseconds: 956368412
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288868635647401
+      nanoseconds_since_epoch: 1797292437841418077
     duration:
-      nanoseconds: 104226724
+      nanoseconds: 107306738
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288869773322662
+      nanoseconds_since_epoch: 1797292438978837034
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288869784755065
+      nanoseconds_since_epoch: 1797292438992480161
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-eac8b41a.mcap
+  - path: 000005_plan_0002-112852d9.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288867706049441
+      nanoseconds_since_epoch: 1797292436984098778
     duration:
-      nanoseconds: 2176910919
+      nanoseconds: 2128156896
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288869794041656
+      nanoseconds_since_epoch: 1797292439004559290
     duration:
-      nanoseconds: 104083263
+      nanoseconds: 115682498
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288869919441139
+      nanoseconds_since_epoch: 1797292439151437295
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000008_plan_0003-0d9307ff.mcap
+  - path: 000008_plan_0003-bea19f67.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288867706049441
+      nanoseconds_since_epoch: 1797292436984098778
     duration:
-      nanoseconds: 2569309299
+      nanoseconds: 2542487522
     message_count: 3
-  - path: 000009_plan_0004-7e924079.mcap
+  - path: 000009_plan_0004-768b83bd.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288867706049441
+      nanoseconds_since_epoch: 1797292436984098778
     duration:
-      nanoseconds: 3663175817
+      nanoseconds: 3655688874
     message_count: 3
   - path: 000010_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288871377379178
+      nanoseconds_since_epoch: 1797292440654676302
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000011_plan_0005-50ade361.mcap
+  - path: 000011_plan_0005-419a0011.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288869930543580
+      nanoseconds_since_epoch: 1797292439164810482
     duration:
-      nanoseconds: 3394319972
+      nanoseconds: 3486690635
     message_count: 3
-  - path: 000012_plan_0006-159c4027.mcap
+  - path: 000012_plan_0006-0b0b1268.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288869930543580
+      nanoseconds_since_epoch: 1797292439164810482
     duration:
-      nanoseconds: 3597461753
+      nanoseconds: 3748616674
     message_count: 3
   - path: 000013_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288873339528155
+      nanoseconds_since_epoch: 1797292442673834909
     duration:
-      nanoseconds: 191920336
+      nanoseconds: 244176542
     message_count: 2
   - path: 000014_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797288873549558701
+      nanoseconds_since_epoch: 1797292442938236930
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797288867492606335'
-    ambush_planner.ended_ns: '1797288873570895758'
+    ambush_planner.started_ns: '1797292434416739125'
+    ambush_planner.ended_ns: '1797292442966825376'
   ros_distro: ''
