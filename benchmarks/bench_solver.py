@@ -16,7 +16,8 @@ memory (``VmHWM``) is its own.
 Replanning closes a corridor on each ``--replan`` instance (default ``large`` and
 ``small-dense``; on ``city`` a wall across the middle street) and times the cold and the
 warm-started fast solve of the new game (the warm start mapped from the old game's plan) and
-the one-shot LP.
+the one-shot LP, and prints the certification floor (:func:`certification_floor`): the part of
+a fast solve that no warm start can save.
 
 Columns: sizes, both solvers' wall times and their ratio, both values, their relative
 difference, the fast solver's certificate gap and both peak memories (MiB).
@@ -39,11 +40,15 @@ import numpy as np
 from ambush_planner.demo_map import demo_map
 from ambush_planner.errors import SolverError, SolverTimeout
 from ambush_planner.fast import FastOptions, WarmStart, solve_fast
+from ambush_planner.fast.master import RestrictedMaster
+from ambush_planner.fast.oracles import ShortestPaths
 from ambush_planner.game import AmbushGame
 from ambush_planner.lp import solve_lp
 from ambush_planner.occupancy import OccupancyGrid
+from ambush_planner.result import GameResult
 from ambush_planner.sampled import SampledGameSettings
 from ambush_planner.sampled.plan import build
+from ambush_planner.solution import finish
 
 SIDE = 10.0                       # m
 RESOLUTION = 0.025                # m per occupancy cell
@@ -149,7 +154,8 @@ def child(method: str, path: str, time_limit: float | None, old: str | None) -> 
             result = solve_fast(game, warm_start=hints)
             out['seconds'] = out['map_seconds'] + result.solve_seconds
             out.update(cold_seconds=cold.solve_seconds, cold_value=cold.value,
-                       cold_method=cold.method, cold_stats=_plain(cold.stats))
+                       cold_method=cold.method, cold_stats=_plain(cold.stats),
+                       floor_seconds=certification_floor(game, cold))
         out.setdefault('seconds', time.perf_counter() - started)
         out.update(value=result.value, gap=result.certificate.gap, method=result.method,
                    stats=_plain(result.stats))
@@ -157,6 +163,19 @@ def child(method: str, path: str, time_limit: float | None, old: str | None) -> 
         out.update(seconds=time.perf_counter() - started, timeout=str(exc))
     out['peak_mib'] = peak_mib()
     print(json.dumps(out))
+
+
+def certification_floor(game: AmbushGame, known: GameResult) -> float:
+    """Seconds any fast solve of ``game`` spends even when handed the optimum ``known``: the
+    solver's Dijkstra graph and empty master, one round of both oracles, and ``finish`` (flow
+    decomposition and certificate). A warm start cannot beat it."""
+    started = time.perf_counter()
+    paths = ShortestPaths(game)
+    RestrictedMaster(game, tolerance=FastOptions().highs_tolerance)
+    game.capture @ known.flow
+    paths.best_reply(game.capture.T @ known.red)
+    finish(game, known.value, known.flow, known.red, method='floor', started=started, stats={})
+    return time.perf_counter() - started
 
 
 def peak_mib() -> float:
@@ -223,6 +242,9 @@ def replan(name: str, tmp: Path, *, k: int, rewards: str, reference_limit: float
           f"({rounds(warm['cold_method'], warm['cold_stats'])}), warm {warm['seconds']:.3f} s "
           f"(mapping {warm['map_seconds']:.3f} s, {rounds(warm['method'], warm['stats'])}): "
           f"{100 * warm['seconds'] / warm['cold_seconds']:.0f}% of cold; {lp}", flush=True)
+    print(f"  certification floor {warm['floor_seconds']:.3f} s "
+          f"({100 * warm['floor_seconds'] / warm['cold_seconds']:.0f}% of cold) + mapping "
+          f"{warm['map_seconds']:.3f} s: what no warm start can save", flush=True)
     print(f"  values: warm {warm['value']:.10f}, cold {warm['cold_value']:.10f}, "
           f"LP {ref.get('value', np.nan):.10f}; warm gap {warm['gap']:.1e}", flush=True)
 
