@@ -12,6 +12,7 @@ memory (``VmHWM``) is its own.
     .venv/bin/python benchmarks/bench_solver.py --instances huge --reference-limit 600
     .venv/bin/python benchmarks/bench_solver.py --instances large --rewards random --k 3
     .venv/bin/python benchmarks/bench_solver.py --instances '' --replan medium-dense
+    .venv/bin/python benchmarks/bench_solver.py --figure docs/images/solver_regimes.png
 
 Replanning closes a corridor on each ``--replan`` instance (default ``large`` and
 ``small-dense``; on ``city`` a wall across the middle street) and times the cold and the
@@ -47,7 +48,8 @@ from ambush_planner.lp import solve_lp
 from ambush_planner.occupancy import OccupancyGrid
 from ambush_planner.result import GameResult
 from ambush_planner.sampled import SampledGameSettings
-from ambush_planner.sampled.plan import build
+from ambush_planner.figures.sampled import save_plans
+from ambush_planner.sampled.plan import build, plan
 from ambush_planner.solution import finish
 
 SIDE = 10.0                       # m
@@ -126,6 +128,23 @@ def build_game(instance: Instance, *, k: int, rewards: str, closed: bool = False
     x0, y0, x1, y1 = grid.bounds
     layer = reward_layer(instance.cells, x1 - x0, y1 - y0) if rewards == 'random' else None
     return build(grid, settings, start=start, goal=goal, rewards=layer).game
+
+
+def regimes_figure(path: Path) -> None:
+    """``small`` and ``small-dense`` solved through :func:`plan` and drawn side by side: the
+    same grid, sites every R / 3.9 (easy) and every R / 13 (hard)."""
+    plans, titles = [], []
+    for name, regime in (('small', 'easy'), ('small-dense', 'hard')):
+        instance = INSTANCES[name]
+        settings = SampledGameSettings(ambush_radius=RADIUS, num_ambushes=1, graph_type='grid',
+                                       graph_spacing=SIDE / instance.cells,
+                                       ambush_spacing=SIDE / instance.sites, capture='nodes')
+        solved = plan(occupancy(), settings, start=START, goal=GOAL, method='fast')
+        plans.append(solved)
+        titles.append(f'{name} ({regime}): value {solved.value:.7f}, RED on {len(solved.red)} '
+                      f'sites, {len(solved.routes)} routes')
+    save_plans(plans, occupancy(), path, columns=2, titles=titles)
+    print(f'wrote {path}')
 
 
 # --- child processes: one solve each, JSON on stdout ----------------------------------------
@@ -263,6 +282,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('--replan', default='large,small-dense',
                         help='comma-separated instances for the corridor-closed replanning case '
                              '("" to skip)')
+    parser.add_argument('--figure', type=Path, metavar='PNG',
+                        help='draw the easy and the hard regime (small, small-dense) and exit')
     parser.add_argument('--child', help=argparse.SUPPRESS)
     parser.add_argument('--old', help=argparse.SUPPRESS)
     parser.add_argument('path', nargs='?', help=argparse.SUPPRESS)
@@ -270,6 +291,9 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.child:
         child(args.child, args.path, args.time_limit, args.old)
+        return 0
+    if args.figure:
+        regimes_figure(args.figure)
         return 0
     print(f'rewards={args.rewards} k={args.k}  (times in s, memory = peak RSS of the '
           'solving process in MiB)')
