@@ -25,6 +25,7 @@ import threading
 import time
 import traceback
 import uuid
+import weakref
 from collections import OrderedDict
 from collections.abc import Mapping
 from concurrent.futures import Future as ThreadFuture
@@ -50,7 +51,9 @@ from ..errors import (AmbushPlannerError, GoalOccupiedError, GoalOutsideMapError
                       SolverTimeout, StartOccupiedError, StartOutsideMapError)
 from ..occupancy import OccupancyGrid
 from ..polygon import PolygonEnvironment
+from ..routes import RouteDistribution as RouteSet
 from ..sampled import SampledPlan, plan
+from ..sampled.plan import PlannedRoute
 from . import conversions, validation
 from .parameters import MAX_AMBUSHES, NodeParameters
 from .run_log import NullRunLog, RunLog
@@ -65,10 +68,10 @@ RELIABLE = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 SERVICE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
                          reliability=ReliabilityPolicy.RELIABLE)
 #: Plans kept for ``~/dispatch`` by id (the oldest are forgotten first), and a bound on their
-#: total graph vertices: a stored plan holds its graph and LP, ~650 bytes per vertex (a
-#: 41,000-vertex plan: 27 MB), so this keeps the store under ~1.3 GB on any map.
+#: total route points: a stored plan holds its routes and its message, ~400 bytes per route
+#: point (mostly the message's PoseStamped objects), so this keeps the store under ~200 MB.
 MAX_STORED_PLANS = 100
-MAX_STORED_VERTICES = 2_000_000
+MAX_STORED_POINTS = 500_000
 #: Waiting service coroutines are re-polled at least this often (s).
 POLL_PERIOD = 0.05
 #: Map updates within this many seconds are coalesced into one replan.
@@ -127,26 +130,47 @@ class PlanInputs:
     reward_message: tuple[object, int] | None = field(default=None, compare=False, repr=False)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class StoredPlan:
+    """A plan kept for dispatch: what dispatch and the run log need — BLUE's routes, the value,
+    the solver's name, the published message — not the solve's graph and LP, which go with the
+    solve result once every request that shared it has its answer (a 50k-vertex plan pickles to
+    ~50 MB, its routes to ~130 kB)."""
+
     plan_id: str
     inputs: PlanInputs
-    plan: SampledPlan
     message: RouteDistribution
+    value: float
+    method: str
+    routes: tuple[PlannedRoute, ...]     # polylines and probabilities, most probable first
+    draws: RouteSet                      # the same routes as the solver's paths: draws use it
+    solved: weakref.ref                  # the SampledPlan it was made from, while it lives
+
+    @classmethod
+    def of(cls, plan_id: str, inputs: PlanInputs, message: RouteDistribution,
+           sampled: SampledPlan) -> StoredPlan:
+        return cls(plan_id=plan_id, inputs=inputs, message=message, value=sampled.value,
+                   method=sampled.result.method, routes=tuple(sampled.routes),
+                   draws=sampled.result.routes, solved=weakref.ref(sampled))
+
+    @property
+    def num_points(self) -> int:
+        """Route points held (the store's size bound)."""
+        return sum(len(route.points) for route in self.routes)
 
 
 def plans_to_forget(plans: Mapping[str, StoredPlan], max_plans: int = MAX_STORED_PLANS,
-                    max_vertices: int = MAX_STORED_VERTICES) -> list[StoredPlan]:
+                    max_points: int = MAX_STORED_POINTS) -> list[StoredPlan]:
     """The oldest of ``plans`` (oldest first) to forget so that at most ``max_plans`` remain
-    with at most ``max_vertices`` graph vertices in all; the newest plan is always kept."""
+    with at most ``max_points`` route points in all; the newest plan is always kept."""
     stored = list(plans.values())
-    total = sum(p.plan.num_vertices for p in stored)
+    total = sum(p.num_points for p in stored)
     forget = []
     for p in stored[:-1]:
-        if len(stored) - len(forget) <= max_plans and total <= max_vertices:
+        if len(stored) - len(forget) <= max_plans and total <= max_points:
             break
         forget.append(p)
-        total -= p.plan.num_vertices
+        total -= p.num_points
     return forget
 
 
@@ -287,7 +311,7 @@ class AmbushPlannerNode(Node):
             return
         stored = self._store(inputs, future.result())
         self.get_logger().info(f'replanned after a map update: plan {stored.plan_id}, '
-                               f'value {stored.plan.value:.6g}')
+                               f'value {stored.value:.6g}')
 
     # --- planning ----------------------------------------------------------------------------
     def _inputs(self, start: tuple[float, float], goal: tuple[float, float], radius: float,
@@ -386,7 +410,7 @@ class AmbushPlannerNode(Node):
             self._plan_counter += 1
             plan_id = f'{self._plan_counter:04d}-{uuid.uuid4().hex[:8]}'
             message.plan_id = plan_id
-            stored = StoredPlan(plan_id=plan_id, inputs=inputs, plan=sampled, message=message)
+            stored = StoredPlan.of(plan_id, inputs, message, sampled)
             self._run_log.plan(stored, self.params.snapshot())    # queued before anyone sees it
             self._plans[plan_id] = stored
             self._by_inputs[inputs] = plan_id
@@ -402,7 +426,7 @@ class AmbushPlannerNode(Node):
     def _stored_for(self, sampled: SampledPlan) -> StoredPlan | None:
         """The stored plan of the solve result ``sampled``, if any (call with the lock held)."""
         for stored in reversed(self._plans.values()):
-            if stored.plan is sampled:
+            if stored.solved() is sampled:
                 return stored
         return None
 
@@ -427,8 +451,8 @@ class AmbushPlannerNode(Node):
             return
         response.error_code = E.NONE
         response.distribution = stored.message
-        self.get_logger().info(f'plan {stored.plan_id}: value {stored.plan.value:.6g}, '
-                               f'{len(stored.plan.routes)} routes')
+        self.get_logger().info(f'plan {stored.plan_id}: value {stored.value:.6g}, '
+                               f'{len(stored.routes)} routes')
 
     def _log_failure(self, what: str) -> None:
         """Log the exception being handled in ``what`` with its traceback; during shutdown
@@ -441,7 +465,7 @@ class AmbushPlannerNode(Node):
     # --- dispatch ------------------------------------------------------------------------------
     def _draw(self, stored: StoredPlan) -> int:
         with self._lock:
-            return stored.plan.result.routes.sample_index(self._draw_rng)
+            return stored.draws.sample_index(self._draw_rng)
 
     def _dispatch(self, plan_id: str, service: str = 'dispatch') -> tuple[StoredPlan, int, Path]:
         with self._lock:
@@ -453,10 +477,10 @@ class AmbushPlannerNode(Node):
         if stored is None:
             raise RequestError(DispatchRoute.Response.UNKNOWN_PLAN,
                                f'unknown plan_id {plan_id!r} (kept: the last {MAX_STORED_PLANS}, '
-                               f'at most {MAX_STORED_VERTICES} graph vertices in all)')
+                               f'at most {MAX_STORED_POINTS} route points in all)')
         with self._lock:                          # the run log numbers the draws in draw order
             index = self._draw(stored)
-            path = conversions.path_msg(stored.plan.routes[index].points, self.map_frame,
+            path = conversions.path_msg(stored.routes[index].points, self.map_frame,
                                         self.get_clock().now().to_msg())
             self._run_log.dispatched(stored, index, path, plan_id, service)
         self._path_pub.publish(path)
@@ -477,7 +501,7 @@ class AmbushPlannerNode(Node):
         await self._until_logged(self._run_log.flushed())
         response.error_code = DispatchRoute.Response.NONE
         response.path = path
-        response.probability = float(stored.plan.routes[index].probability)
+        response.probability = float(stored.routes[index].probability)
         response.plan_id = stored.plan_id
         return response
 

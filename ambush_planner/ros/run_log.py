@@ -148,7 +148,7 @@ class RunLog(NullRunLog):
             self._draws += 1
             info = records.DispatchInfo(
                 draw=self._draws, plan_id=stored.plan_id, requested_plan_id=requested_plan_id,
-                route_index=int(index), probability=float(stored.plan.routes[index].probability),
+                route_index=int(index), probability=float(stored.routes[index].probability),
                 service=service)
         return self._submit(lambda: self._write_dispatch(info, path, now))
 
@@ -214,7 +214,7 @@ class RunLog(NullRunLog):
             reward_version=inputs.reward_version, reward_topic=reward_topic,
             reward_sha256=reward_sha, start=list(inputs.start), goal=list(inputs.goal),
             time_limit=float(inputs.time_limit), settings=dataclasses.asdict(inputs.settings),
-            solver=stored.plan.result.method)
+            solver=stored.method)
         self._writer.write(layout.PLAN, stored.plan_id, messages, {
             layout.PLAN_RECORD: records.encode(info),
             layout.PARAMETERS_RECORD: records.encode_values(parameters)}, now)

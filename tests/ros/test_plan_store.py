@@ -1,13 +1,17 @@
-"""The node's plan store forgets its oldest plans by count and by total graph size."""
+"""The node's plan store: slim plans, the oldest forgotten first by count and by route points."""
+import gc
 from collections import OrderedDict
 from types import SimpleNamespace
 
-from ambush_planner.ros.node import plans_to_forget
+import numpy as np
+
+from ambush_planner.occupancy import OccupancyGrid
+from ambush_planner.ros.node import StoredPlan, plans_to_forget
+from ambush_planner.sampled import SampledGameSettings, plan
 
 
 def store(*sizes: int) -> OrderedDict:
-    return OrderedDict((f'{i:04d}', SimpleNamespace(plan_id=f'{i:04d}',
-                                                    plan=SimpleNamespace(num_vertices=n)))
+    return OrderedDict((f'{i:04d}', SimpleNamespace(plan_id=f'{i:04d}', num_points=n))
                        for i, n in enumerate(sizes))
 
 
@@ -16,17 +20,36 @@ def forgotten(plans, **bounds) -> list[str]:
 
 
 def test_nothing_is_forgotten_within_the_bounds():
-    assert forgotten(store(10, 20, 30), max_plans=3, max_vertices=60) == []
+    assert forgotten(store(10, 20, 30), max_plans=3, max_points=60) == []
 
 
 def test_the_oldest_go_first_by_count():
-    assert forgotten(store(1, 1, 1, 1), max_plans=2, max_vertices=100) == ['0000', '0001']
+    assert forgotten(store(1, 1, 1, 1), max_plans=2, max_points=100) == ['0000', '0001']
 
 
 def test_the_oldest_go_first_by_size():
-    assert forgotten(store(50, 40, 30, 20), max_plans=10, max_vertices=60) == ['0000', '0001']
+    assert forgotten(store(50, 40, 30, 20), max_plans=10, max_points=60) == ['0000', '0001']
 
 
 def test_the_newest_plan_is_kept_even_when_it_alone_is_too_large():
-    assert forgotten(store(5, 500), max_plans=10, max_vertices=100) == ['0000']
-    assert forgotten(store(500), max_plans=10, max_vertices=100) == []
+    assert forgotten(store(5, 500), max_plans=10, max_points=100) == ['0000']
+    assert forgotten(store(500), max_plans=10, max_points=100) == []
+
+
+def test_a_stored_plan_keeps_the_routes_but_not_the_graph_and_lp():
+    data = np.zeros((40, 40), dtype=np.int8)
+    data[10:30, 18:22] = 100                               # a wall in the middle: two ways round
+    grid = OccupancyGrid(data=data, resolution=0.25)
+    sampled = plan(grid, SampledGameSettings(ambush_radius=1.5, graph_spacing=0.5, seed=0),
+                   start=(1.0, 5.0), goal=(9.0, 5.0))
+    message = SimpleNamespace(plan_id='0001')              # the node's RouteDistribution
+    stored = StoredPlan.of('0001', SimpleNamespace(), message, sampled)
+    assert stored.solved() is sampled
+    expected = ([r.probability for r in sampled.routes], sampled.value, sampled.result.method)
+    draws = [sampled.result.routes.sample_index(np.random.default_rng(s)) for s in range(20)]
+    del sampled
+    gc.collect()
+    assert stored.solved() is None                         # the graph and LP are gone
+    assert ([r.probability for r in stored.routes], stored.value, stored.method) == expected
+    assert [stored.draws.sample_index(np.random.default_rng(s)) for s in range(20)] == draws
+    assert stored.num_points == sum(len(r.points) for r in stored.routes) > 0

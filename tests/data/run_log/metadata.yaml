@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 5954138152
+    nanoseconds: 6010506443
   starting_time:
-    nanoseconds_since_epoch: 1797292436984098778
+    nanoseconds_since_epoch: 1797293949899381082
   message_count: 27
   topics_with_message_count:
   - topic_metadata:
@@ -143,114 +143,114 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-74e9859b.mcap
+  - 000001_plan_0001-01f5c12c.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-112852d9.mcap
+  - 000005_plan_0002-93914e2d.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
-  - 000008_plan_0003-bea19f67.mcap
-  - 000009_plan_0004-768b83bd.mcap
+  - 000008_plan_0003-f214487c.mcap
+  - 000009_plan_0004-dc0d5a57.mcap
   - 000010_dispatch_000004.mcap
-  - 000011_plan_0005-419a0011.mcap
-  - 000012_plan_0006-0b0b1268.mcap
+  - 000011_plan_0005-fa6ec6df.mcap
+  - 000012_plan_0006-d242d382.mcap
   - 000013_plan_route_000003.mcap
   - 000014_dispatch_000005.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797292434416739125
+      nanoseconds_since_epoch: 1797293947108683868
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-74e9859b.mcap
+  - path: 000001_plan_0001-01f5c12c.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797292436984098778
+      nanoseconds_since_epoch: 1797293949899381082
     duration:
-      nanoseconds: 956368412
+      nanoseconds: 990374087
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797292437841418077
+      nanoseconds_since_epoch: 1797293950808661553
     duration:
-      nanoseconds: 107306738
+      nanoseconds: 89900227
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797292438978837034
+      nanoseconds_since_epoch: 1797293951934828560
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797292438992480161
+      nanoseconds_since_epoch: 1797293951947898033
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-112852d9.mcap
+  - path: 000005_plan_0002-93914e2d.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797292436984098778
+      nanoseconds_since_epoch: 1797293949899381082
     duration:
-      nanoseconds: 2128156896
+      nanoseconds: 2139885634
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797292439004559290
+      nanoseconds_since_epoch: 1797293951956799718
     duration:
-      nanoseconds: 115682498
+      nanoseconds: 93587553
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797292439151437295
+      nanoseconds_since_epoch: 1797293952074002874
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000008_plan_0003-bea19f67.mcap
+  - path: 000008_plan_0003-f214487c.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797292436984098778
+      nanoseconds_since_epoch: 1797293949899381082
     duration:
-      nanoseconds: 2542487522
+      nanoseconds: 2563403799
     message_count: 3
-  - path: 000009_plan_0004-768b83bd.mcap
+  - path: 000009_plan_0004-dc0d5a57.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797292436984098778
+      nanoseconds_since_epoch: 1797293949899381082
     duration:
-      nanoseconds: 3655688874
+      nanoseconds: 3675765287
     message_count: 3
   - path: 000010_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797292440654676302
+      nanoseconds_since_epoch: 1797293953582008808
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000011_plan_0005-419a0011.mcap
+  - path: 000011_plan_0005-fa6ec6df.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797292439164810482
+      nanoseconds_since_epoch: 1797293952123405147
     duration:
-      nanoseconds: 3486690635
+      nanoseconds: 3491789959
     message_count: 3
-  - path: 000012_plan_0006-0b0b1268.mcap
+  - path: 000012_plan_0006-d242d382.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797292439164810482
+      nanoseconds_since_epoch: 1797293952123405147
     duration:
-      nanoseconds: 3748616674
+      nanoseconds: 3759976034
     message_count: 3
   - path: 000013_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797292442673834909
+      nanoseconds_since_epoch: 1797293955630530560
     duration:
-      nanoseconds: 244176542
+      nanoseconds: 258664346
     message_count: 2
   - path: 000014_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797292442938236930
+      nanoseconds_since_epoch: 1797293955909887525
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797292434416739125'
-    ambush_planner.ended_ns: '1797292442966825376'
+    ambush_planner.started_ns: '1797293947108683868'
+    ambush_planner.ended_ns: '1797293955937613697'
   ros_distro: ''
