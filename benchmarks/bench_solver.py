@@ -111,8 +111,10 @@ def reward_layer(seed: int, width: float = SIDE, height: float = SIDE) -> Occupa
     return OccupancyGrid(data=blocks, resolution=0.5)
 
 
-def build_game(instance: Instance, *, k: int, rewards: str, closed: bool = False) -> AmbushGame:
-    """The instance's game; ``closed``: with :data:`CLOSED_CORRIDOR` / :data:`CLOSED_STREET`."""
+def setup(instance: Instance, *, k: int = 1, closed: bool = False
+          ) -> tuple[OccupancyGrid, SampledGameSettings, tuple, tuple]:
+    """The instance's map, settings, start and goal; ``closed``: with :data:`CLOSED_CORRIDOR`
+    (or :data:`CLOSED_STREET` on the city)."""
     if instance.city is None:
         grid = occupancy(HOLES + ((CLOSED_CORRIDOR,) if closed else ()))
         start, goal, radius = START, GOAL, RADIUS
@@ -125,6 +127,12 @@ def build_game(instance: Instance, *, k: int, rewards: str, closed: bool = False
     settings = SampledGameSettings(ambush_radius=radius, num_ambushes=k, graph_type='grid',
                                    graph_spacing=spacings[0], ambush_spacing=spacings[1],
                                    capture='nodes')
+    return grid, settings, start, goal
+
+
+def build_game(instance: Instance, *, k: int, rewards: str, closed: bool = False) -> AmbushGame:
+    """The instance's game (see :func:`setup`), with a random reward layer if asked."""
+    grid, settings, start, goal = setup(instance, k=k, closed=closed)
     x0, y0, x1, y1 = grid.bounds
     layer = reward_layer(instance.cells, x1 - x0, y1 - y0) if rewards == 'random' else None
     return build(grid, settings, start=start, goal=goal, rewards=layer).game
@@ -135,15 +143,12 @@ def regimes_figure(path: Path) -> None:
     same grid, sites every R / 3.9 (easy) and every R / 13 (hard)."""
     plans, titles = [], []
     for name, regime in (('small', 'easy'), ('small-dense', 'hard')):
-        instance = INSTANCES[name]
-        settings = SampledGameSettings(ambush_radius=RADIUS, num_ambushes=1, graph_type='grid',
-                                       graph_spacing=SIDE / instance.cells,
-                                       ambush_spacing=SIDE / instance.sites, capture='nodes')
-        solved = plan(occupancy(), settings, start=START, goal=GOAL, method='fast')
+        grid, settings, start, goal = setup(INSTANCES[name])
+        solved = plan(grid, settings, start=start, goal=goal, method='fast')
         plans.append(solved)
         titles.append(f'{name} ({regime}): value {solved.value:.7f}, RED on {len(solved.red)} '
                       f'sites, {len(solved.routes)} routes')
-    save_plans(plans, occupancy(), path, columns=2, titles=titles)
+    save_plans(plans, grid, path, columns=2, titles=titles)
     print(f'wrote {path}')
 
 
@@ -278,7 +283,8 @@ def main(argv: list[str] | None = None) -> int:
                         help='time limit (s) of the one-shot LP (e.g. 600 on huge)')
     parser.add_argument('--fast-limit', type=float, default=None,
                         help='time limit (s) of the fast solver; with it, no LP fallback')
-    parser.add_argument('--skip-reference', action='store_true', help='fast solver only (also in the replanning case)')
+    parser.add_argument('--skip-reference', action='store_true',
+                        help='fast solver only (also in the replanning case)')
     parser.add_argument('--replan', default='large,small-dense',
                         help='comma-separated instances for the corridor-closed replanning case '
                              '("" to skip)')
