@@ -24,6 +24,8 @@ from ambush_planner import (
 )
 from ambush_planner.demo_map import demo_map
 from ambush_planner.fast import FastOptions, WarmStart, solve_fast
+from ambush_planner.fast.master import DEVEX_BELOW, PRICING_CHOOSE, PRICING_DEVEX, RestrictedMaster
+from ambush_planner.fast.oracles import ShortestPaths
 from ambush_planner.sampled import SampledGameSettings
 from ambush_planner.sampled.plan import build
 from ambush_planner.solve import METHODS
@@ -158,6 +160,28 @@ def test_parallel_arcs_and_self_loops():
     result = solve_fast(game)
     assert result.value == pytest.approx(0.0, abs=1e-12)      # copy B of 0->1 is free
     assert_same_optimum(result, solve_lp(game))
+
+
+def test_master_prices_short_re_solves_with_devex():
+    game = grid_game(30, 30)
+    master = RestrictedMaster(game, tolerance=1e-10)
+    master.add_arcs(ShortestPaths(game).best_reply(np.zeros(game.num_arcs)).arcs)
+    master.add_sites(np.arange(game.num_sites))
+
+    def pricing() -> int:
+        return master._highs.getOptionValue('simplex_dual_edge_weight_strategy')[1]
+
+    first = master.solve()                       # one path: a short solve
+    assert pricing() == PRICING_CHOOSE and first.simplex_iterations < DEVEX_BELOW
+    master.solve()
+    assert pricing() == PRICING_DEVEX
+    master.add_arcs(np.arange(game.num_arcs))
+    assert master.solve().simplex_iterations >= DEVEX_BELOW        # the whole graph: a long one
+    whole = master.solve()
+    assert pricing() == PRICING_CHOOSE
+    master.reset_basis()
+    assert master.solve().objective == pytest.approx(whole.objective, abs=1e-12)
+    assert pricing() == PRICING_CHOOSE           # a solve from scratch is never short
 
 
 def test_fallback_and_its_absence():

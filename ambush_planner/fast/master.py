@@ -24,6 +24,13 @@ from ..game import AmbushGame
 from .highs import INF, failed, hit_time_limit, is_optimal, new_highs, status_text
 
 
+#: HiGHS's ``simplex_dual_edge_weight_strategy`` values: let HiGHS choose (dual steepest edge,
+#: switching to Devex when it is too costly), and Devex.
+PRICING_CHOOSE, PRICING_DEVEX = -1, 1
+#: Re-solves after one that took fewer simplex iterations than this are priced with Devex.
+DEVEX_BELOW = 300
+
+
 @dataclass(frozen=True)
 class MasterSolution:
     """An optimum of the restricted master, spread back onto the full game's arcs and sites.
@@ -57,6 +64,7 @@ class RestrictedMaster:
         self._sites: list[np.ndarray] = []
         self._num_rows = 0
         self._num_cols = 0
+        self._last_iterations: int | None = None
         self._add_columns(np.array([-INF]), np.array([INF]), np.array([float(game.num_ambushes)]))
 
     # --- what is in the master -----------------------------------------------------------
@@ -147,8 +155,19 @@ class RestrictedMaster:
 
     # --- solving -------------------------------------------------------------------------
     def solve(self, time_limit: float | None = None) -> MasterSolution:
-        """Re-solve from the current basis. Raises SolverTimeout / SolverError."""
+        """Re-solve from the current basis. Raises SolverTimeout / SolverError.
+
+        Pricing: HiGHS's default (dual steepest edge) unless the previous re-solve took fewer
+        than :data:`DEVEX_BELOW` iterations, then Devex. Steepest edge needs fewer iterations
+        but HiGHS recomputes its weights exactly after new rows: ~0.1 s per re-solve on a
+        50k-vertex game even when it then takes five iterations (Devex: ~0.01 s); in the hard
+        regime re-solves take thousands of iterations, and Devex throughout made a replan 3×
+        slower. See the README section *The fast exact solver*.
+        """
         highs = self._highs
+        short = self._last_iterations is not None and self._last_iterations < DEVEX_BELOW
+        highs.setOptionValue('simplex_dual_edge_weight_strategy',
+                             PRICING_DEVEX if short else PRICING_CHOOSE)
         # HiGHS's time limit counts its run time over all calls on this instance.
         limit = INF if time_limit is None else highs.getRunTime() + float(time_limit)
         highs.setOptionValue('time_limit', limit)
@@ -169,6 +188,7 @@ class RestrictedMaster:
         sites = self.sites
         red[sites] = np.clip(-duals[self._site_row[sites]], 0.0, 1.0)
         info = highs.getInfo()
+        self._last_iterations = int(info.simplex_iteration_count)
         return MasterSolution(objective=float(info.objective_function_value), z=float(x[0]),
                               flow=flow, red=red,
                               simplex_iterations=int(info.simplex_iteration_count),
@@ -177,6 +197,7 @@ class RestrictedMaster:
     def reset_basis(self) -> None:
         """Forget the basis: the next :meth:`solve` starts from scratch (a numerical last resort)."""
         self._highs.clearSolver()
+        self._last_iterations = None
 
     # --- HiGHS plumbing ------------------------------------------------------------------
     def _add_columns(self, lower: np.ndarray, upper: np.ndarray, cost: np.ndarray,

@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 6010506443
+    nanoseconds: 4888201005
   starting_time:
-    nanoseconds_since_epoch: 1797293949899381082
+    nanoseconds_since_epoch: 1797295441800988677
   message_count: 27
   topics_with_message_count:
   - topic_metadata:
@@ -143,114 +143,114 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-01f5c12c.mcap
+  - 000001_plan_0001-860a23db.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-93914e2d.mcap
+  - 000005_plan_0002-dc08561a.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
-  - 000008_plan_0003-f214487c.mcap
-  - 000009_plan_0004-dc0d5a57.mcap
+  - 000008_plan_0003-a04507d9.mcap
+  - 000009_plan_0004-2cb1f118.mcap
   - 000010_dispatch_000004.mcap
-  - 000011_plan_0005-fa6ec6df.mcap
-  - 000012_plan_0006-d242d382.mcap
+  - 000011_plan_0005-04623497.mcap
+  - 000012_plan_0006-2b2da460.mcap
   - 000013_plan_route_000003.mcap
   - 000014_dispatch_000005.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797293947108683868
+      nanoseconds_since_epoch: 1797295441644794529
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-01f5c12c.mcap
+  - path: 000001_plan_0001-860a23db.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797293949899381082
+      nanoseconds_since_epoch: 1797295441800988677
     duration:
-      nanoseconds: 990374087
+      nanoseconds: 1104040950
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797293950808661553
+      nanoseconds_since_epoch: 1797295442833726228
     duration:
-      nanoseconds: 89900227
+      nanoseconds: 78902460
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797293951934828560
+      nanoseconds_since_epoch: 1797295443931866894
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797293951947898033
+      nanoseconds_since_epoch: 1797295443939984595
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-93914e2d.mcap
+  - path: 000005_plan_0002-dc08561a.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797293949899381082
+      nanoseconds_since_epoch: 1797295441800988677
     duration:
-      nanoseconds: 2139885634
+      nanoseconds: 2231070562
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797293951956799718
+      nanoseconds_since_epoch: 1797295443949809308
     duration:
-      nanoseconds: 93587553
+      nanoseconds: 92169854
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797293952074002874
+      nanoseconds_since_epoch: 1797295444052710849
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000008_plan_0003-f214487c.mcap
+  - path: 000008_plan_0003-a04507d9.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797293949899381082
+      nanoseconds_since_epoch: 1797295441800988677
     duration:
-      nanoseconds: 2563403799
+      nanoseconds: 2652159004
     message_count: 3
-  - path: 000009_plan_0004-dc0d5a57.mcap
+  - path: 000009_plan_0004-2cb1f118.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797293949899381082
+      nanoseconds_since_epoch: 1797295441800988677
     duration:
-      nanoseconds: 3675765287
+      nanoseconds: 3759630600
     message_count: 3
   - path: 000010_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797293953582008808
+      nanoseconds_since_epoch: 1797295445571780768
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000011_plan_0005-fa6ec6df.mcap
+  - path: 000011_plan_0005-04623497.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797293952123405147
+      nanoseconds_since_epoch: 1797295444059972844
     duration:
-      nanoseconds: 3491789959
+      nanoseconds: 2389207895
     message_count: 3
-  - path: 000012_plan_0006-d242d382.mcap
+  - path: 000012_plan_0006-2b2da460.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797293952123405147
+      nanoseconds_since_epoch: 1797295444059972844
     duration:
-      nanoseconds: 3759976034
+      nanoseconds: 2610276356
     message_count: 3
   - path: 000013_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797293955630530560
+      nanoseconds_since_epoch: 1797295446461674461
     duration:
-      nanoseconds: 258664346
+      nanoseconds: 217591244
     message_count: 2
   - path: 000014_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797293955909887525
+      nanoseconds_since_epoch: 1797295446689189682
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797293947108683868'
-    ambush_planner.ended_ns: '1797293955937613697'
+    ambush_planner.started_ns: '1797295441644794529'
+    ambush_planner.ended_ns: '1797295446707718686'
   ros_distro: ''
