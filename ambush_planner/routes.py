@@ -24,6 +24,20 @@ class Route:
     probability: float
 
 
+def sample_index(probabilities: np.ndarray, rng: np.random.Generator | None = None) -> int:
+    """Index of a route drawn with ``probabilities`` (one per route, summing to ~1).
+
+    ``rng=None`` draws from OS entropy (deployment); pass a seeded Generator in tests and replay.
+    """
+    if len(probabilities) == 0:
+        raise ValueError('cannot sample from an empty route distribution')
+    if rng is None:
+        rng = np.random.default_rng(secrets.randbits(128))
+    cumulative = np.cumsum(probabilities)
+    index = int(np.searchsorted(cumulative / cumulative[-1], rng.random(), side='right'))
+    return min(index, len(probabilities) - 1)
+
+
 @dataclass(frozen=True, eq=False)
 class RouteDistribution:
     """BLUE's mixed strategy as weighted paths, most probable first; probabilities sum to 1."""
@@ -51,17 +65,8 @@ class RouteDistribution:
         return flow
 
     def sample_index(self, rng: np.random.Generator | None = None) -> int:
-        """Index of a route drawn with its probability.
-
-        ``rng=None`` draws from OS entropy (deployment); pass a seeded Generator in tests and replay.
-        """
-        if not self.routes:
-            raise ValueError('cannot sample from an empty route distribution')
-        if rng is None:
-            rng = np.random.default_rng(secrets.randbits(128))
-        cumulative = np.cumsum(self.probabilities)
-        index = int(np.searchsorted(cumulative / cumulative[-1], rng.random(), side='right'))
-        return min(index, len(self.routes) - 1)
+        """Index of a route drawn with its probability (see :func:`sample_index`)."""
+        return sample_index(self.probabilities, rng)
 
     def sample(self, rng: np.random.Generator | None = None) -> Route:
         """A realized path drawn with its probability (see :meth:`sample_index`)."""

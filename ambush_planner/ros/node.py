@@ -51,7 +51,7 @@ from ..errors import (AmbushPlannerError, GoalOccupiedError, GoalOutsideMapError
                       SolverTimeout, StartOccupiedError, StartOutsideMapError)
 from ..occupancy import OccupancyGrid
 from ..polygon import PolygonEnvironment
-from ..routes import RouteDistribution as RouteSet
+from ..routes import sample_index
 from ..sampled import SampledPlan, plan
 from ..sampled.plan import PlannedRoute
 from . import conversions, validation
@@ -143,7 +143,6 @@ class StoredPlan:
     value: float
     method: str
     routes: tuple[PlannedRoute, ...]     # polylines and probabilities, most probable first
-    draws: RouteSet                      # the same routes as the solver's paths: draws use it
     solved: weakref.ref                  # the SampledPlan it was made from, while it lives
 
     @classmethod
@@ -151,7 +150,12 @@ class StoredPlan:
            sampled: SampledPlan) -> StoredPlan:
         return cls(plan_id=plan_id, inputs=inputs, message=message, value=sampled.value,
                    method=sampled.result.method, routes=tuple(sampled.routes),
-                   draws=sampled.result.routes, solved=weakref.ref(sampled))
+                   solved=weakref.ref(sampled))
+
+    def sample_index(self, rng: np.random.Generator | None = None) -> int:
+        """Index of a route drawn with its probability: for the same ``rng``, the same draw as
+        the solve result's ``result.routes.sample_index``."""
+        return sample_index(np.array([route.probability for route in self.routes]), rng)
 
     @property
     def num_points(self) -> int:
@@ -465,7 +469,7 @@ class AmbushPlannerNode(Node):
     # --- dispatch ------------------------------------------------------------------------------
     def _draw(self, stored: StoredPlan) -> int:
         with self._lock:
-            return stored.draws.sample_index(self._draw_rng)
+            return stored.sample_index(self._draw_rng)
 
     def _dispatch(self, plan_id: str, service: str = 'dispatch') -> tuple[StoredPlan, int, Path]:
         with self._lock:

@@ -51,5 +51,5 @@ def test_a_stored_plan_keeps_the_routes_but_not_the_graph_and_lp():
     gc.collect()
     assert stored.solved() is None                         # the graph and LP are gone
     assert ([r.probability for r in stored.routes], stored.value, stored.method) == expected
-    assert [stored.draws.sample_index(np.random.default_rng(s)) for s in range(20)] == draws
+    assert [stored.sample_index(np.random.default_rng(s)) for s in range(20)] == draws
     assert stored.num_points == sum(len(r.points) for r in stored.routes) > 0

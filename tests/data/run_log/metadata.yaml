@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 4888201005
+    nanoseconds: 8268343067
   starting_time:
-    nanoseconds_since_epoch: 1797295441800988677
+    nanoseconds_since_epoch: 1797297173653224774
   message_count: 27
   topics_with_message_count:
   - topic_metadata:
@@ -143,114 +143,114 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-860a23db.mcap
+  - 000001_plan_0001-9042bbf8.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-dc08561a.mcap
+  - 000005_plan_0002-a707d73d.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
-  - 000008_plan_0003-a04507d9.mcap
-  - 000009_plan_0004-2cb1f118.mcap
+  - 000008_plan_0003-fbdcfbc1.mcap
+  - 000009_plan_0004-889404ef.mcap
   - 000010_dispatch_000004.mcap
-  - 000011_plan_0005-04623497.mcap
-  - 000012_plan_0006-2b2da460.mcap
+  - 000011_plan_0005-18ae60d7.mcap
+  - 000012_plan_0006-b59e8162.mcap
   - 000013_plan_route_000003.mcap
   - 000014_dispatch_000005.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797295441644794529
+      nanoseconds_since_epoch: 1797297170980525804
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-860a23db.mcap
+  - path: 000001_plan_0001-9042bbf8.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797295441800988677
+      nanoseconds_since_epoch: 1797297173653224774
     duration:
-      nanoseconds: 1104040950
+      nanoseconds: 1033959924
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797295442833726228
+      nanoseconds_since_epoch: 1797297174529059465
     duration:
-      nanoseconds: 78902460
+      nanoseconds: 162052165
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797295443931866894
+      nanoseconds_since_epoch: 1797297175715066854
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797295443939984595
+      nanoseconds_since_epoch: 1797297175731240549
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-dc08561a.mcap
+  - path: 000005_plan_0002-a707d73d.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797295441800988677
+      nanoseconds_since_epoch: 1797297173653224774
     duration:
-      nanoseconds: 2231070562
+      nanoseconds: 2374221966
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797295443949809308
+      nanoseconds_since_epoch: 1797297175742144525
     duration:
-      nanoseconds: 92169854
+      nanoseconds: 296042881
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797295444052710849
+      nanoseconds_since_epoch: 1797297176057751013
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000008_plan_0003-a04507d9.mcap
+  - path: 000008_plan_0003-fbdcfbc1.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797295441800988677
+      nanoseconds_since_epoch: 1797297173653224774
     duration:
-      nanoseconds: 2652159004
+      nanoseconds: 3066449592
     message_count: 3
-  - path: 000009_plan_0004-2cb1f118.mcap
+  - path: 000009_plan_0004-889404ef.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797295441800988677
+      nanoseconds_since_epoch: 1797297173653224774
     duration:
-      nanoseconds: 3759630600
+      nanoseconds: 4434736657
     message_count: 3
   - path: 000010_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797295445571780768
+      nanoseconds_since_epoch: 1797297178094532711
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000011_plan_0005-04623497.mcap
+  - path: 000011_plan_0005-18ae60d7.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797295444059972844
+      nanoseconds_since_epoch: 1797297176080849505
     duration:
-      nanoseconds: 2389207895
+      nanoseconds: 4788307480
     message_count: 3
-  - path: 000012_plan_0006-2b2da460.mcap
+  - path: 000012_plan_0006-b59e8162.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797295444059972844
+      nanoseconds_since_epoch: 1797297176080849505
     duration:
-      nanoseconds: 2610276356
+      nanoseconds: 5776055032
     message_count: 3
   - path: 000013_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797295446461674461
+      nanoseconds_since_epoch: 1797297180886674286
     duration:
-      nanoseconds: 217591244
+      nanoseconds: 972195633
     message_count: 2
   - path: 000014_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797295446689189682
+      nanoseconds_since_epoch: 1797297181921567841
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797295441644794529'
-    ambush_planner.ended_ns: '1797295446707718686'
+    ambush_planner.started_ns: '1797297170980525804'
+    ambush_planner.ended_ns: '1797297181988979162'
   ros_distro: ''
