@@ -21,6 +21,10 @@ class SolverTimeout(SolverError):
     """The solve exceeded its time limit."""
 
 
+class SolveCancelled(SolverError):
+    """The solve was stopped before it finished (a cancelled or preempted request)."""
+
+
 class InvalidMapError(AmbushPlannerError, ValueError):
     """A map (occupancy grid or polygon environment) is malformed; the message says why."""
 

@@ -27,6 +27,7 @@ import numpy as np
 from ..errors import InvalidGameError, SolverError, SolverTimeout
 from ..game import AmbushGame
 from ..lp import solve_lp
+from ..progress import SOLVER_ROUND, Progress, ProgressCallback
 from ..result import CERTIFICATE_TOLERANCE, GameResult
 from ..solution import finish
 from .master import RestrictedMaster
@@ -80,13 +81,15 @@ class _Fallback(Exception):
 
 def solve_fast(game: AmbushGame, *, time_limit: float | None = None,
                warm_start: WarmStart | None = None,
-               options: FastOptions | None = None) -> GameResult:
+               options: FastOptions | None = None,
+               progress: ProgressCallback | None = None) -> GameResult:
     """Solve ``game`` exactly (the one-shot LP's optimum) by constraint and arc generation.
 
     ``warm_start``: hints for *this* game, usually ``WarmStart.from_previous(game, old_game,
     old_result)`` after a map change; they only choose where the search starts. Raises
     :class:`~ambush_planner.errors.SolverTimeout` past ``time_limit`` seconds and
-    :class:`~ambush_planner.errors.NoPathError` when the sink is unreachable.
+    :class:`~ambush_planner.errors.NoPathError` when the sink is unreachable. ``progress``
+    gets a :data:`~ambush_planner.progress.SOLVER_ROUND` report after every round.
     """
     started = time.perf_counter()
     opts = options or FastOptions()
@@ -94,7 +97,7 @@ def solve_fast(game: AmbushGame, *, time_limit: float | None = None,
         warm_start.check_fits(game)
     deadline = None if time_limit is None else started + float(time_limit)
     try:
-        flow, red, value, stats = _generate(game, opts, warm_start, deadline)
+        flow, red, value, stats = _generate(game, opts, warm_start, deadline, progress)
         result = finish(game, value, flow, red, method=METHOD, started=started, stats=stats)
         if not result.certificate.closes():
             raise _Fallback('the certificate of the restricted master did not close '
@@ -110,7 +113,8 @@ def solve_fast(game: AmbushGame, *, time_limit: float | None = None,
 
 
 def _generate(game: AmbushGame, opts: FastOptions, warm_start: WarmStart | None,
-              deadline: float | None) -> tuple[np.ndarray, np.ndarray, float, dict]:
+              deadline: float | None, progress: ProgressCallback | None = None
+              ) -> tuple[np.ndarray, np.ndarray, float, dict]:
     """The seed and the master/oracle loop; returns BLUE's flow, RED's duals, the value, stats."""
     k = game.num_ambushes
     paths = ShortestPaths(game)
@@ -163,6 +167,10 @@ def _generate(game: AmbushGame, opts: FastOptions, warm_start: WarmStart | None,
                    solution.objective, master.num_arcs, master.num_sites,
                    solution.simplex_iterations, solution.seconds, best_lower, best_upper,
                    overloaded.size)
+        if progress is not None:
+            progress(Progress(SOLVER_ROUND, totals['iterations'], float(best_upper),
+                              float(best_lower), f'{master.num_arcs} arcs, {master.num_sites} '
+                              'site rows in the master'))
         if best_upper - best_lower <= tolerance:
             break
         if totals['iterations'] >= opts.max_rounds:

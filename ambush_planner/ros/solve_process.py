@@ -9,6 +9,11 @@ runs :data:`SOLVER_NICENESS` steps nicer than the node, so that on a busy vehicl
 the node's dispatches and map callbacks get the CPU before a background solve does. A call
 past its deadline kills the child (it cannot be interrupted otherwise) and raises
 :class:`~ambush_planner.errors.SolverTimeout`; the next call starts a fresh child.
+:meth:`SolverProcess.stop`, from any thread, kills the child of a running call, which raises
+:class:`~ambush_planner.errors.SolveCancelled`. A call may pass a ``progress`` callback: the
+function then runs with ``progress=`` a callable that sends each report back over the pipe,
+and the callback gets them in the caller's thread before the result.
+The child's thread name (``/proc/PID/comm``) is the process's ``name``.
 
 Pure Python, no rclpy: the node's :class:`~ambush_planner.ros.solve_worker.SolveWorker`
 thread calls :meth:`SolverProcess.call` and waits on the pipe without the GIL.
@@ -20,22 +25,28 @@ import multiprocessing
 import os
 import signal
 import threading
+import time
 from collections.abc import Callable
 from multiprocessing.connection import Connection
 from typing import Any
 
-from ..errors import SolverError, SolverTimeout
+from ..errors import SolveCancelled, SolverError, SolverTimeout
 
-PR_SET_PDEATHSIG = 1
+PR_SET_PDEATHSIG, PR_SET_NAME = 1, 15
+#: Tags of the child's messages: a progress report, the call's value, its exception.
+PROGRESS, RETURNED, RAISED = 'progress', 'returned', 'raised'
 #: How much lower the solver process's CPU priority is than the node's (``nice`` steps).
 SOLVER_NICENESS = 5
 
 
-def _serve(connection: Connection) -> None:
-    """The child's loop: receive ``(function, args, kwargs)``, send ``(ok, value)``."""
+def _serve(connection: Connection, name: str) -> None:
+    """The child's loop: receive ``(function, args, kwargs, with_progress)``, send
+    ``(PROGRESS, report)`` messages while it runs and then ``(RETURNED | RAISED, value)``."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)          # the parent decides when to stop
     try:                                                  # die with the parent (Linux)
-        ctypes.CDLL('libc.so.6', use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+        libc = ctypes.CDLL('libc.so.6', use_errno=True)
+        libc.prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+        libc.prctl(PR_SET_NAME, ctypes.c_char_p(name.encode()[:15]))
     except (OSError, AttributeError):
         pass
     try:
@@ -44,37 +55,42 @@ def _serve(connection: Connection) -> None:
         pass
     while True:
         try:
-            function, args, kwargs = connection.recv()
+            function, args, kwargs, with_progress = connection.recv()
         except (EOFError, OSError):
             return
+        if with_progress:
+            kwargs = dict(kwargs, progress=lambda report: connection.send((PROGRESS, report)))
         try:
-            reply = (True, function(*args, **kwargs))
+            reply = (RETURNED, function(*args, **kwargs))
         except BaseException as exc:  # noqa: BLE001 - handed back to the caller
-            reply = (False, exc)
+            reply = (RAISED, exc)
         try:
             connection.send(reply)
         except (BrokenPipeError, OSError):
             return
         except Exception as exc:  # noqa: BLE001 - e.g. an unpicklable result
-            connection.send((False, SolverError(f'the solve result could not be returned: {exc}')))
+            connection.send((RAISED, SolverError(f'the solve result could not be returned: {exc}')))
 
 
 class SolverProcess:
-    """One spawned child process running calls one at a time (see the module docstring)."""
+    """One spawned child process running calls one at a time (see the module docstring).
+    ``name``: the child's thread name (at most 15 bytes are kept)."""
 
-    def __init__(self, start: bool = True) -> None:
+    def __init__(self, start: bool = True, name: str = 'ap-solver') -> None:
         self._context = multiprocessing.get_context('spawn')
+        self.name = name
         self._lock = threading.Lock()
         self._process: multiprocessing.process.BaseProcess | None = None
         self._connection: Connection | None = None
+        self._stopped = False            # stop() was called during the running call
         if start:
             self._ensure()
 
     def _ensure(self) -> Connection:
         if self._process is None or not self._process.is_alive():
             parent, child = self._context.Pipe()
-            self._process = self._context.Process(target=_serve, args=(child,),
-                                                  name='ambush-planner-solver', daemon=True)
+            self._process = self._context.Process(target=_serve, args=(child, self.name),
+                                                  name=self.name, daemon=True)
             self._process.start()
             child.close()
             self._connection = parent
@@ -86,24 +102,56 @@ class SolverProcess:
         return self._process.pid if self._process is not None else None
 
     def call(self, function: Callable[..., Any], *args: Any, timeout: float | None = None,
-             **kwargs: Any) -> Any:
-        """``function(*args, **kwargs)`` in the child; its exception is re-raised here."""
+             progress: Callable[[Any], None] | None = None, **kwargs: Any) -> Any:
+        """``function(*args, **kwargs)`` in the child; its exception is re-raised here. With
+        ``progress``, the function gets ``progress=`` a callable whose reports reach
+        ``progress`` here, in this thread, while the call runs."""
         with self._lock:
-            connection = self._ensure()
-            connection.send((function, args, kwargs))
-            if not connection.poll(timeout):
-                self._kill()
-                raise SolverTimeout(f'the solve did not finish within {timeout:g} s and was '
-                                    'stopped')
             try:
-                ok, value = connection.recv()
-            except (EOFError, OSError):
-                code = self._process.exitcode if self._process is not None else None
-                self._kill()
-                raise SolverError(f'the solver process died (exit code {code})') from None
-        if ok:
+                tag, value = self._run(function, args, kwargs, timeout, progress)
+            finally:
+                self._stopped = False
+        if tag == RETURNED:
             return value
         raise value
+
+    def _run(self, function: Callable[..., Any], args: tuple, kwargs: dict,
+             timeout: float | None, progress: Callable[[Any], None] | None) -> tuple[str, Any]:
+        """One call, with the lock held: ``(RETURNED | RAISED, value)``."""
+        connection = self._ensure()
+        deadline = None if timeout is None else time.monotonic() + timeout
+        try:
+            connection.send((function, args, kwargs, progress is not None))
+            while True:
+                left = None if deadline is None else max(0.0, deadline - time.monotonic())
+                if not connection.poll(left):
+                    self._kill()
+                    raise SolverTimeout(f'the solve did not finish within {timeout:g} s and '
+                                        'was stopped')
+                tag, value = connection.recv()
+                if tag != PROGRESS:
+                    return tag, value
+                if progress is not None:
+                    progress(value)
+        except (EOFError, OSError):               # the child died, or stop() killed it
+            code = self._process.exitcode if self._process is not None else None
+            stopped = self._stopped
+            self._kill()
+            if stopped:
+                raise SolveCancelled('the solve was cancelled (its process was stopped)') \
+                    from None
+            raise SolverError(f'the solver process died (exit code {code})') from None
+
+    def stop(self) -> bool:
+        """Kill the child if a call is running (from any thread): that call raises
+        :class:`~ambush_planner.errors.SolveCancelled` and the next call starts a new child.
+        Returns whether a call was running."""
+        process = self._process
+        if not self._lock.locked() or process is None:
+            return False
+        self._stopped = True
+        process.kill()
+        return True
 
     def _kill(self) -> None:
         if self._process is not None:

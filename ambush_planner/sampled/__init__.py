@@ -8,10 +8,10 @@ from .guarantee import Guarantee, continuous_guarantee
 from .plan import (AmbushSite, PlannedRoute, SampledGame, SampledPlan, build, finish_plan, plan,
                    refine_sites)
 from .settings import CAPTURE_RULES, SITE_SAMPLINGS, SampledGameSettings
-from .sites import RewardField, ambush_sites
+from .sites import RewardField, SafeZone, ambush_sites
 from .world import World, make_world
 
 __all__ = ['AmbushSite', 'CAPTURE_RULES', 'Guarantee', 'PlannedRoute', 'RewardField',
-           'SITE_SAMPLINGS', 'SampledGame', 'SampledGameSettings', 'SampledPlan', 'World',
+           'SITE_SAMPLINGS', 'SafeZone', 'SampledGame', 'SampledGameSettings', 'SampledPlan', 'World',
            'ambush_sites', 'build', 'continuous_guarantee', 'finish_plan', 'make_world', 'plan',
            'refine_sites']

@@ -9,6 +9,7 @@ from __future__ import annotations
 import dataclasses
 import time
 from dataclasses import dataclass
+from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
@@ -19,6 +20,7 @@ from ..builders import RoadGraph, add_vertices, build_graph
 from ..errors import InvalidMapError, InvalidSettingsError, SolverTimeout
 from ..game import AmbushGame
 from ..occupancy import OccupancyGrid
+from ..progress import GRAPH_BUILT, SITE_ROUND, SOLVED, Progress, ProgressCallback
 from ..result import Certificate, GameResult
 from ..solve import solve
 from .capture import capture_matrix
@@ -27,7 +29,7 @@ from .guarantee import Guarantee, continuous_guarantee
 from .offsets import offset_points
 from .rounds import add_sites, exposed_points
 from .settings import SampledGameSettings
-from .sites import RewardField, ambush_sites
+from .sites import RewardField, SafeZone, ambush_sites
 from .terminals import GameGraph, attach_terminals
 from .world import Map, World, make_world
 
@@ -135,7 +137,8 @@ class SampledGame:
 
 def build(world: Map, settings: SampledGameSettings, *,
           start: tuple[float, float] | None = None, goal: tuple[float, float] | None = None,
-          rewards: OccupancyGrid | None = None) -> SampledGame:
+          rewards: OccupancyGrid | None = None,
+          start_zones: Sequence[SafeZone] | None = None) -> SampledGame:
     """Everything of :func:`plan` up to the LP: graph, terminals, sites, capture matrix."""
     started = time.perf_counter()
     if not isinstance(settings, SampledGameSettings):
@@ -167,7 +170,7 @@ def build(world: Map, settings: SampledGameSettings, *,
         graph = add_vertices(graph, w.space, points, new_radius=OFFSET_LINK * spacing,
                              link_radius=max(graph.spacing, OFFSET_LINK * spacing))
     gg = attach_terminals(w, graph, start_xy, goal_xy)
-    field = _reward_field(w, settings, rewards, start_xy, goal_xy)
+    field = _reward_field(w, settings, rewards, start_xy, goal_xy, start_zones)
     sites = ambush_sites(w.region, settings.ambush_spacing_m, settings.ambush_sampling, rng,
                          margin)
     if with_sites:
@@ -190,12 +193,18 @@ def build(world: Map, settings: SampledGameSettings, *,
 def plan(world: Map, settings: SampledGameSettings, *,
          start: tuple[float, float] | None = None, goal: tuple[float, float] | None = None,
          rewards: OccupancyGrid | None = None, method: str = 'auto',
-         time_limit: float | None = None) -> SampledPlan:
+         time_limit: float | None = None, start_zones: Sequence[SafeZone] | None = None,
+         progress: ProgressCallback | None = None) -> SampledPlan:
     """Solve the sampled ambush game on ``world`` (a polygon environment or occupancy grid).
 
     ``start``/``goal`` are map-frame positions (m); for a polygon environment ``None`` means
     its source/sink segment. ``rewards`` is an optional reward layer (0..100 -> alpha 0..1).
     ``method`` and ``time_limit`` (s) go to :func:`~ambush_planner.solve.solve`.
+    ``start_zones``: where RED has no reward instead of the start's safe zone (the disc of
+    ``safe_radius`` around the start, or the source segment); a plan from mid-route passes
+    the driven path with radius R. The goal keeps its zone. ``progress`` receives a
+    :class:`~ambush_planner.progress.Progress` per stage (graph built, each fast-solver
+    round, each solved game, each site round).
 
     With site rounds (``settings.site_rounds``; on by default for polygon maps) the LP is
     solved again with RED's sites where BLUE's routes were exposed (:func:`refine_sites`);
@@ -208,8 +217,14 @@ def plan(world: Map, settings: SampledGameSettings, *,
     SolverTimeout (when the first solve exceeds ``time_limit``).
     """
     deadline = None if time_limit is None else time.perf_counter() + ROUNDS_SHARE * time_limit
-    built = build(world, settings, start=start, goal=goal, rewards=rewards)
-    result = finish_plan(built, solve(built.game, method, time_limit=time_limit))
+    built = build(world, settings, start=start, goal=goal, rewards=rewards,
+                  start_zones=start_zones)
+    report = progress or (lambda _: None)
+    report(Progress(GRAPH_BUILT, detail=f'{built.game_graph.graph.num_vertices} vertices, '
+                    f'{built.game_graph.graph.num_edges} edges, {built.game.num_sites} sites'))
+    result = finish_plan(built, solve(built.game, method, time_limit=time_limit,
+                                      progress=progress))
+    report(_solved(result, 0))
     started, rounds = time.perf_counter(), 0
     for _ in range(settings.site_rounds_for(built.world.source is not None)):
         more = refine_sites(built, result)
@@ -218,16 +233,24 @@ def plan(world: Map, settings: SampledGameSettings, *,
         remaining = None if deadline is None else deadline - time.perf_counter()
         if remaining is not None and remaining <= 0:
             break
+        report(Progress(SITE_ROUND, rounds + 1, detail=f'{more.game.num_sites} sites'))
         try:
-            solved = solve(more.game, method, time_limit=remaining)
+            solved = solve(more.game, method, time_limit=remaining, progress=progress)
         except SolverTimeout:
             break                    # the last round's plan stands: it is solved and valid
         built, result = more, finish_plan(more, solved)
         rounds += 1
+        report(_solved(result, rounds))
     if rounds:
         result = dataclasses.replace(result, site_rounds=rounds,
                                      rounds_seconds=time.perf_counter() - started)
     return result
+
+
+def _solved(result: SampledPlan, site_round: int) -> Progress:
+    certificate = result.certificate
+    return Progress(SOLVED, site_round, certificate.upper, certificate.lower,
+                    f'value {result.value:.6g} ({result.result.method})')
 
 
 def refine_sites(built: SampledGame, result: SampledPlan) -> SampledGame | None:
@@ -280,11 +303,15 @@ def _root(world: World, start: np.ndarray | None) -> np.ndarray | None:
 
 
 def _reward_field(world: World, settings: SampledGameSettings, layer: OccupancyGrid | None,
-                  start: np.ndarray | None, goal: np.ndarray | None) -> RewardField:
-    """Rewards with the safe zones: around the start/goal poses, or the source/sink segments."""
+                  start: np.ndarray | None, goal: np.ndarray | None,
+                  start_zones: Sequence[SafeZone] | None = None) -> RewardField:
+    """Rewards with the safe zones: around the start/goal poses, or the source/sink segments;
+    ``start_zones`` replace the start's."""
     safe = []
-    for pose, segment in ((start, world.source), (goal, world.sink)):
-        if pose is not None:
+    for pose, segment, zones in ((start, world.source, start_zones), (goal, world.sink, None)):
+        if zones is not None:
+            safe += [(zone.geometry(), zone.radius) for zone in zones]
+        elif pose is not None:
             safe.append((Point(pose), settings.safe_radius_m(at_pose=True)))
         elif segment is not None:
             safe.append((segment, settings.safe_radius_m(at_pose=False)))

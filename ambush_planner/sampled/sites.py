@@ -4,19 +4,20 @@ Sites cover the whole map, obstacles included: a lattice or uniform random point
 region. The reward of a point is 1 (uniform) or the value of a reward layer (an
 :class:`~ambush_planner.occupancy.OccupancyGrid`-shaped raster: 0..100 scaled to 0..1; unknown
 cells and points off the layer count as 1, the worst case), and 0 within ``safe_radius`` of a
-*safe* geometry (the start and the goal, or the source and sink segments), each with its
-own radius.
+*safe* geometry (the start and the goal, or the source and sink segments, or the
+:class:`SafeZone` polylines a caller gives), each with its own radius.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
 from functools import cached_property
+from typing import NamedTuple
 
 import numpy as np
 import shapely
 from scipy import ndimage
-from shapely.geometry import Polygon, box
+from shapely.geometry import LineString, Point, Polygon, box
 from shapely.geometry.base import BaseGeometry
 
 from ..errors import InvalidSettingsError
@@ -25,6 +26,29 @@ from ..occupancy import OccupancyGrid
 
 #: Largest number of ambush sites (each is one LP row).
 MAX_SITES = 2_000_000
+
+
+class SafeZone(NamedTuple):
+    """Where RED gets no reward: within ``radius`` (m) of the polyline ``points`` (map frame,
+    metres; one point: a disc). Hashable, so plan inputs holding zones compare by value."""
+
+    points: tuple[tuple[float, float], ...]
+    radius: float
+
+    @classmethod
+    def along(cls, points: object, radius: float) -> SafeZone:
+        """A zone from any ``(N, 2)`` array-like of points (N >= 1) and a radius >= 0 (m)."""
+        xy = np.asarray(points, dtype=float).reshape(-1, 2)
+        if xy.shape[0] == 0 or not np.all(np.isfinite(xy)):
+            raise InvalidSettingsError('a safe zone needs at least one finite point')
+        if not (math.isfinite(radius) and radius >= 0):
+            raise InvalidSettingsError(f'a safe zone radius must be >= 0 m, got {radius!r}')
+        return cls(tuple((float(x), float(y)) for x, y in xy), float(radius))
+
+    def geometry(self) -> BaseGeometry:
+        """The polyline (or point) whose ``radius`` neighbourhood is safe."""
+        unique = list(dict.fromkeys(self.points))
+        return Point(unique[0]) if len(unique) == 1 else LineString(self.points)
 
 
 def ambush_sites(region: Polygon, spacing: float, sampling: str,

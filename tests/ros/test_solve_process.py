@@ -2,11 +2,12 @@
 import math
 import operator
 import os
+import threading
 import time
 
 import pytest
 
-from ambush_planner.errors import SolverTimeout
+from ambush_planner.errors import SolveCancelled, SolverTimeout
 from ambush_planner.ros.solve_process import SOLVER_NICENESS, SolverProcess
 
 
@@ -44,3 +45,53 @@ def test_a_call_past_its_deadline_kills_the_child_and_the_next_call_gets_a_new_o
     second = solver.call(os.getpid)
     assert second != first
     assert solver.call(math.sqrt, 9.0) == 3.0
+
+
+def counting(n: int, progress) -> int:
+    """Reports 1..n, then returns n (runs in the child)."""
+    for i in range(1, n + 1):
+        progress(i)
+    return n
+
+
+def test_progress_reports_arrive_before_the_result(solver):
+    seen = []
+    assert solver.call(counting, 5, progress=seen.append) == 5
+    assert seen == [1, 2, 3, 4, 5]
+
+
+def test_stop_kills_a_running_call_which_raises_cancelled(solver):
+    solver.call(os.getpid)                          # the child is up
+    child = solver.pid
+    outcome = []
+    thread = threading.Thread(target=lambda: outcome.append(_run(solver)))
+    thread.start()
+    while not solver.stop():                        # until the call is running
+        time.sleep(0.01)
+    thread.join(10)
+    assert outcome and isinstance(outcome[0], SolveCancelled)
+    assert not os.path.exists(f'/proc/{child}')     # killed and reaped
+    assert solver.call(math.sqrt, 4.0) == 2.0       # a new child serves the next call
+    assert solver.pid != child
+
+
+def test_stop_without_a_running_call_does_nothing(solver):
+    child = solver.call(os.getpid)
+    assert solver.stop() is False
+    assert solver.call(os.getpid) == child
+
+
+def test_the_child_is_named(solver):
+    named = SolverProcess(name='ap-test-lane')
+    try:
+        pid = named.call(os.getpid)
+        assert open(f'/proc/{pid}/comm').read().strip() == 'ap-test-lane'
+    finally:
+        named.close()
+
+
+def _run(solver):
+    try:
+        return solver.call(time.sleep, 30)
+    except SolveCancelled as exc:
+        return exc

@@ -1,0 +1,39 @@
+"""Progress of a long plan, reported while it runs: what a caller shows as feedback.
+
+:func:`~ambush_planner.sampled.plan` and :func:`~ambush_planner.solve.solve` take an optional
+``progress`` callable and call it with a :class:`Progress` at each stage. Reports are
+picklable (they cross the solver process's pipe) and cheap: a callback must return quickly,
+the solve waits for it.
+"""
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import NamedTuple
+
+#: The graph, terminals, ambush sites and capture matrix are built (``detail`` gives sizes).
+GRAPH_BUILT = 'graph_built'
+#: One master/oracle round of the fast solver: the bounds the oracles proved so far.
+SOLVER_ROUND = 'solver_round'
+#: A game (the first one, or a site round's) is solved: ``upper`` and ``lower`` are the
+#: certificate's bounds.
+SOLVED = 'solved'
+#: A site round added sites where the routes were exposed; its game is solved next.
+SITE_ROUND = 'site_round'
+STAGES = (GRAPH_BUILT, SOLVER_ROUND, SOLVED, SITE_ROUND)
+
+
+class Progress(NamedTuple):
+    """One report: ``stage`` (one of :data:`STAGES`), ``round`` (1-based within the stage's
+    loop, 0 when there is none), the bounds on the game value known so far (``nan``: none),
+    and a short human-readable ``detail``."""
+
+    stage: str
+    round: int = 0
+    upper: float = math.nan
+    lower: float = math.nan
+    detail: str = ''
+
+
+#: What receives the reports.
+ProgressCallback = Callable[[Progress], None]
