@@ -8,6 +8,7 @@
   <license>Apache-2.0</license>
 
   <depend>rclpy</depend>
+  <depend>action_msgs</depend>
   <depend>ambush_planner_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>

@@ -3,13 +3,15 @@
 <package format="3">
   <name>ambush_planner_msgs</name>
   <version>0.1.0</version>
-  <description>Messages and services of the ambush_planner route planner: route distributions, ambush sites, polygon maps, PlanRoute and DispatchRoute.</description>
+  <description>Messages and services of the ambush_planner route planner: route distributions, ambush sites, polygon maps, missions; PlanRoute, DispatchRoute, CancelMission and the ComputeRoute action.</description>
   <maintainer email="dev@ambush-planner.invalid">ambush_planner developers</maintainer>
   <license>Apache-2.0</license>
 
   <buildtool_depend>ament_cmake</buildtool_depend>
   <buildtool_depend>rosidl_default_generators</buildtool_depend>
 
+  <depend>action_msgs</depend>
+  <depend>builtin_interfaces</depend>
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>std_msgs</depend>

@@ -1,21 +1,27 @@
-"""``ambush_planner_node``: plans randomized routes on the maps it receives.
+"""``ambush_planner_node``: plans randomized routes on the maps it receives, and drives missions.
 
-Subscribes (reliable, transient local): ``map`` (nav_msgs/OccupancyGrid), ``polygon_map``
-(ambush_planner_msgs/PolygonMap), ``reward_map`` (nav_msgs/OccupancyGrid, 0..100 -> alpha).
-The latest map received, of either kind, is the one planned on.
+Subscribes: ``map`` (nav_msgs/OccupancyGrid), ``polygon_map`` (ambush_planner_msgs/PolygonMap),
+``reward_map`` (nav_msgs/OccupancyGrid, 0..100 -> alpha), all reliable and transient local;
+``vehicle_pose`` (geometry_msgs/PoseWithCovarianceStamped, the ``vehicle_pose_topic``
+parameter) and ``goal_pose`` (geometry_msgs/PoseStamped: a goal starts a mission). The latest
+map received, of either kind, is the one planned on; a map whose content did not change is
+ignored.
 
-Services: ``~/plan_route`` (PlanRoute), ``~/dispatch`` (DispatchRoute), ``~/get_plan``
-(nav_msgs/GetPlan). Publishes ``~/route_distribution`` (transient local), ``~/dispatched_path``
-and ``~/markers``.
+Missions (:mod:`~ambush_planner.ros.mission`) are the only thing that publishes on
+``~/dispatched_path`` (the route the vehicle's controller follows), ``~/route_distribution``
+and ``~/markers`` (the plan it was drawn from) and ``~/mission_state``; ``~/cancel_mission``
+cancels one. Queries — ``~/plan_route``, ``~/get_plan``, ``~/dispatch`` by ``plan_id`` and the
+``~/compute_route`` action (:mod:`~ambush_planner.ros.compute_route`) — store plans and return
+what they drew to their caller, never to the vehicle.
 
-Solves run on one worker thread; service callbacks are coroutines that wait for it without
-holding an executor thread, so dispatches, map updates and parameter changes are served while
-a solve runs. Equal requests share one solve; map-update bursts coalesce into one replan.
+Solves run in child processes, one lane per kind of work (mission, queries, action); callbacks
+are coroutines that wait without holding an executor thread, so dispatches, poses, map updates
+and parameter changes are served while a solve runs. Equal query requests share one solve.
 
 Run log (parameter ``log_dir``; see :mod:`ambush_planner.runlog.layout`): every plan is logged
-before it is published, every realized route before it is published, every ``~/plan_route``
-call before it is answered; ``~/plan_route``, ``~/dispatch`` and ``~/get_plan`` answer only
-once their records are on disk. SIGINT and SIGTERM close the log cleanly.
+before it is published or returned, every realized route before it is published or returned,
+every ``~/plan_route`` call before it is answered, every mission step; the services and the
+action answer only once their records are on disk. SIGINT and SIGTERM close the log cleanly.
 """
 from __future__ import annotations
 
@@ -24,41 +30,42 @@ import secrets
 import threading
 import time
 import traceback
-import uuid
-import weakref
-from collections import OrderedDict
-from collections.abc import Mapping
+from collections.abc import Callable, Hashable
 from concurrent.futures import Future as ThreadFuture
-from dataclasses import dataclass, field
 
 import numpy as np
 import rclpy
+from ambush_planner_msgs.msg import MissionState as MissionStateMsg
 from ambush_planner_msgs.msg import PolygonMap, RouteDistribution
-from ambush_planner_msgs.srv import DispatchRoute, PlanRoute
+from ambush_planner_msgs.srv import CancelMission, DispatchRoute, PlanRoute
+from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped
 from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 from nav_msgs.msg import Path
 from nav_msgs.srv import GetPlan
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy,
+                       qos_profile_sensor_data)
 from rclpy.signals import SignalHandlerOptions
 from rclpy.subscription import RCLError
 from visualization_msgs.msg import MarkerArray
 
-from ..errors import (AmbushPlannerError, GoalOccupiedError, GoalOutsideMapError,
-                      InvalidGameError, InvalidMapError, InvalidSettingsError, NoPathError,
-                      SolverTimeout, StartOccupiedError, StartOutsideMapError)
+from ..errors import AmbushPlannerError, InvalidSettingsError, SolveCancelled
 from ..occupancy import OccupancyGrid
-from ..polygon import PolygonEnvironment
-from ..routes import sample_index
+from ..progress import ProgressCallback
+from ..runlog.messages import map_digest
+from ..runlog.records import MissionInfo
 from ..sampled import SampledPlan, plan
-from ..sampled.plan import PlannedRoute
 from . import conversions, validation
+from .compute_route import NO_VEHICLE_POSE, ComputeRouteServer
+from .mission import Mission, MissionState, route_blocked
 from .parameters import MAX_AMBUSHES, NodeParameters
+from .plan_store import (MAX_STORED_PLANS, MAX_STORED_POINTS, PlanInputs, PlanStore, StoredPlan,
+                         World)
+from .request_error import E, RequestError, error_code_of
 from .run_log import NullRunLog, RunLog
-from .solve_process import SolverProcess
-from .solve_worker import SolveWorker
+from .solve_worker import SolveLane
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -67,15 +74,8 @@ RELIABLE = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 #: responses when many clients call at once; keeping all blocks the response writer instead.
 SERVICE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
                          reliability=ReliabilityPolicy.RELIABLE)
-#: Plans kept for ``~/dispatch`` by id (the oldest are forgotten first), and a bound on their
-#: total route points: a stored plan holds its routes and its message, ~400 bytes per route
-#: point (mostly the message's PoseStamped objects), so this keeps the store under ~200 MB.
-MAX_STORED_PLANS = 100
-MAX_STORED_POINTS = 500_000
-#: Waiting service coroutines are re-polled at least this often (s).
+#: Waiting coroutines are re-polled, and due replans started, at least this often (s).
 POLL_PERIOD = 0.05
-#: Map updates within this many seconds are coalesced into one replan.
-REPLAN_DELAY = 0.25
 #: Extra seconds a request waits beyond ``solver_time_limit`` (queueing, returning the result);
 #: the plan itself (graph, LP, routes) is stopped at ``solver_time_limit``.
 TIMEOUT_SLACK = 5.0
@@ -83,113 +83,17 @@ TIMEOUT_SLACK = 5.0
 NO_MAP_MESSAGE = ('no map received yet: publish a nav_msgs/OccupancyGrid on "map" or an '
                   'ambush_planner_msgs/PolygonMap on "polygon_map"')
 
-E = PlanRoute.Response
-ERROR_CODES: list[tuple[type[Exception], int]] = [
-    (StartOutsideMapError, E.START_OUTSIDE_MAP), (GoalOutsideMapError, E.GOAL_OUTSIDE_MAP),
-    (StartOccupiedError, E.START_OCCUPIED), (GoalOccupiedError, E.GOAL_OCCUPIED),
-    (SolverTimeout, E.TIMEOUT), (NoPathError, E.NO_VALID_PATH),
-    (InvalidSettingsError, E.INVALID_REQUEST), (InvalidMapError, E.INVALID_REQUEST),
-    (InvalidGameError, E.INVALID_REQUEST),
-]
-
-
-class RequestError(Exception):
-    """A request the node answers with ``code`` and a message instead of a plan."""
-
-    def __init__(self, code: int, message: str) -> None:
-        super().__init__(message)
-        self.code = code
-
-
-@dataclass(frozen=True, eq=False)
-class World:
-    """A map the node plans on: ``version`` changes on every accepted update; ``seed`` seeds
-    the graph sampling of every plan on it (drawn from OS entropy unless the parameter is set);
-    ``received_ns``: when it arrived (node clock)."""
-
-    map: OccupancyGrid | PolygonEnvironment
-    version: int
-    seed: int
-    message: object
-    received_ns: int = 0
-
-
-@dataclass(frozen=True)
-class PlanInputs:
-    """Everything a plan depends on; equal inputs share one solve (the maps compare by version)."""
-
-    world_version: int
-    reward_version: int
-    start: tuple[float, float]
-    goal: tuple[float, float]
-    settings: object
-    time_limit: float
-    world: World = field(compare=False, repr=False)
-    rewards: OccupancyGrid | None = field(compare=False, repr=False)
-    #: The reward map's message and when it arrived (ns), for the run log.
-    reward_message: tuple[object, int] | None = field(default=None, compare=False, repr=False)
-
-
-@dataclass(frozen=True, eq=False)
-class StoredPlan:
-    """A plan kept for dispatch: what dispatch and the run log need — BLUE's routes, the value,
-    the solver's name, the published message — not the solve's graph and LP, which go with the
-    solve result once every request that shared it has its answer (a 50k-vertex plan pickles to
-    ~50 MB, its routes to ~130 kB)."""
-
-    plan_id: str
-    inputs: PlanInputs
-    message: RouteDistribution
-    value: float
-    method: str
-    routes: tuple[PlannedRoute, ...]     # polylines and probabilities, most probable first
-    solved: weakref.ref                  # the SampledPlan it was made from, while it lives
-
-    @classmethod
-    def of(cls, plan_id: str, inputs: PlanInputs, message: RouteDistribution,
-           sampled: SampledPlan) -> StoredPlan:
-        return cls(plan_id=plan_id, inputs=inputs, message=message, value=sampled.value,
-                   method=sampled.result.method, routes=tuple(sampled.routes),
-                   solved=weakref.ref(sampled))
-
-    def sample_index(self, rng: np.random.Generator | None = None) -> int:
-        """Index of a route drawn with its probability: for the same ``rng``, the same draw as
-        the solve result's ``result.routes.sample_index``."""
-        return sample_index(np.array([route.probability for route in self.routes]), rng)
-
-    @property
-    def num_points(self) -> int:
-        """Route points held (the store's size bound)."""
-        return sum(len(route.points) for route in self.routes)
-
-
-def plans_to_forget(plans: Mapping[str, StoredPlan], max_plans: int = MAX_STORED_PLANS,
-                    max_points: int = MAX_STORED_POINTS) -> list[StoredPlan]:
-    """The oldest of ``plans`` (oldest first) to forget so that at most ``max_plans`` remain
-    with at most ``max_points`` route points in all; the newest plan is always kept."""
-    stored = list(plans.values())
-    total = sum(p.num_points for p in stored)
-    forget = []
-    for p in stored[:-1]:
-        if len(stored) - len(forget) <= max_plans and total <= max_points:
-            break
-        forget.append(p)
-        total -= p.num_points
-    return forget
-
-
-def error_code_of(exc: BaseException) -> int:
-    for kind, code in ERROR_CODES:
-        if isinstance(exc, kind):
-            return code
-    return E.UNKNOWN
-
-
 class AmbushPlannerNode(Node):
-    """The route-planning service node (see the module docstring)."""
+    """The route-planning node (see the module docstring)."""
 
     def __init__(self, **kwargs) -> None:
         super().__init__('ambush_planner', **kwargs)
+        self._configure()
+        self.get_logger().info('ambush_planner ready: waiting for a map on "map" or "polygon_map"')
+
+    def _configure(self) -> None:
+        """Everything the node is made of, in one place: parameters, state, solver lanes, run
+        log, publishers, subscriptions, services, the action and the timer."""
         self.params = NodeParameters(self)
         self.map_frame: str = self.params['map_frame']
         seed = self.params['seed']
@@ -198,47 +102,54 @@ class AmbushPlannerNode(Node):
         self._world: World | None = None
         self._rewards: OccupancyGrid | None = None
         self._reward_message: tuple[object, int] | None = None
+        self._reward_digest = ''
         self._reward_version = 0
         self._versions = 0
-        self._plans: OrderedDict[str, StoredPlan] = OrderedDict()
-        self._by_inputs: dict[PlanInputs, str] = {}
-        self._latest: str | None = None
-        self._active: tuple[tuple[float, float], tuple[float, float], float, int] | None = None
-        self._plan_counter = 0
+        self._vehicle: tuple[float, float] | None = None
+        self._mission: Mission | None = None
+        self._missions = 0
 
         group = ReentrantCallbackGroup()
         self._wake = self.create_guard_condition(lambda: None, callback_group=group)
-        self._solver = SolverProcess()
-        self._worker = SolveWorker(on_done=self._wake.trigger)
+        self._queries = SolveLane('queries', on_done=self._wake.trigger)
+        self._mission_lane = SolveLane('mission', on_done=self._wake.trigger)
         log_dir = self.params['log_dir']
         self._run_log = RunLog.open(
             self, log_dir, dispatch_seed=seed if seed >= 0 else None,
             parameters=self.params.snapshot(), on_written=self._wake.trigger,
             on_error=self.get_logger().error) if log_dir else NullRunLog()
+        self._plans = PlanStore(on_added=lambda stored: self._run_log.plan(
+            stored, self.params.snapshot()))           # queued before anyone sees the plan
         self._distribution_pub = self.create_publisher(RouteDistribution, '~/route_distribution',
                                                        LATCHED)
         self._path_pub = self.create_publisher(Path, '~/dispatched_path', RELIABLE)
         self._markers_pub = self.create_publisher(MarkerArray, '~/markers', LATCHED)
-        self.create_subscription(OccupancyGridMsg, 'map', self._on_map, LATCHED,
+        self._state_pub = self.create_publisher(MissionStateMsg, '~/mission_state', LATCHED)
+        self._state_pub.publish(MissionStateMsg(state=MissionStateMsg.IDLE))
+        for msg_type, topic, callback in ((OccupancyGridMsg, 'map', self._on_map),
+                                          (PolygonMap, 'polygon_map', self._on_polygon_map),
+                                          (OccupancyGridMsg, 'reward_map', self._on_reward_map)):
+            self.create_subscription(msg_type, topic, callback, LATCHED, callback_group=group)
+        # Best effort, volatile: matches amcl's (reliable, transient local) and any odometry-
+        # style publisher; only the latest pose matters.
+        self.create_subscription(PoseWithCovarianceStamped, self.params['vehicle_pose_topic'],
+                                 self._on_vehicle_pose, qos_profile_sensor_data,
                                  callback_group=group)
-        self.create_subscription(PolygonMap, 'polygon_map', self._on_polygon_map, LATCHED,
+        self.create_subscription(PoseStamped, 'goal_pose', self._on_goal_pose, RELIABLE,
                                  callback_group=group)
-        self.create_subscription(OccupancyGridMsg, 'reward_map', self._on_reward_map, LATCHED,
-                                 callback_group=group)
-        self.create_service(PlanRoute, '~/plan_route', self._on_plan_route, qos_profile=SERVICE_QOS,
-                            callback_group=group)
-        self.create_service(DispatchRoute, '~/dispatch', self._on_dispatch, qos_profile=SERVICE_QOS,
-                            callback_group=group)
-        self.create_service(GetPlan, '~/get_plan', self._on_get_plan, qos_profile=SERVICE_QOS,
-                            callback_group=group)
-        self._replan_timer = self.create_timer(REPLAN_DELAY, self._on_replan_timer,
-                                               callback_group=group)
-        self._replan_timer.cancel()
+        for srv_type, name, callback in ((PlanRoute, '~/plan_route', self._on_plan_route),
+                                         (DispatchRoute, '~/dispatch', self._on_dispatch),
+                                         (GetPlan, '~/get_plan', self._on_get_plan),
+                                         (CancelMission, '~/cancel_mission', self._on_cancel)):
+            self.create_service(srv_type, name, callback, qos_profile=SERVICE_QOS,
+                                callback_group=group)
+        self._action = ComputeRouteServer(self, SolveLane('action', on_done=self._wake.trigger),
+                                          group)
         # Waiting coroutines are polled whenever the executor wakes. A wake-up that arrives while
         # the coroutine is still running in another executor thread (between its check and its
-        # yield) polls nothing, so a steady tick bounds that race to one period.
-        self._tick = self.create_timer(POLL_PERIOD, lambda: None, callback_group=group)
-        self.get_logger().info('ambush_planner ready: waiting for a map on "map" or "polygon_map"')
+        # yield) polls nothing, so a steady tick bounds that race to one period; the tick also
+        # starts replans that the throttle held back.
+        self.create_timer(POLL_PERIOD, self._replan_if_due, callback_group=group)
 
     # --- maps --------------------------------------------------------------------------------
     def _on_map(self, msg: OccupancyGridMsg) -> None:
@@ -255,71 +166,207 @@ class AmbushPlannerNode(Node):
         except AmbushPlannerError as exc:
             self.get_logger().error(f'rejected reward_map: {exc}; keeping the previous one')
             return
+        digest = map_digest(rewards)
         with self._lock:
-            self._rewards = rewards
-            self._reward_message = (msg, received)
+            if digest == self._reward_digest:
+                return                                  # republished, unchanged: nothing to do
+            self._rewards, self._reward_message = rewards, (msg, received)
+            self._reward_digest = digest
             self._reward_version += 1
         self.get_logger().info(f'reward map {rewards.width}x{rewards.height} accepted')
-        self._schedule_replan()
+        self._changed()
 
     def _grid_from(self, msg: OccupancyGridMsg, what: str) -> OccupancyGrid:
         return validation.occupancy_grid_from_msg(msg, map_frame=self.map_frame,
                                                   max_cells=self.params['max_map_cells'], what=what)
 
-    def _accept_map(self, topic: str, msg, convert) -> None:
+    def _accept_map(self, topic: str, msg, convert: Callable[[], object]) -> None:
         received = self._now_ns()
         try:
             world_map = convert()
         except AmbushPlannerError as exc:
             self.get_logger().error(f'rejected {topic}: {exc}; keeping the last good map')
             return
+        digest = map_digest(world_map)
         seed = self.params['seed']
         with self._lock:
+            if self._world is not None and self._world.digest == digest:
+                return                                  # republished, unchanged: nothing to do
             self._versions += 1
             self._world = World(map=world_map, version=self._versions, message=msg,
                                 seed=seed if seed >= 0 else secrets.randbits(31),
-                                received_ns=received)
+                                received_ns=received, digest=digest)
         self.get_logger().info(f'{topic} accepted (version {self._versions})')
-        self._schedule_replan()
+        self._changed()
 
-    def _schedule_replan(self) -> None:
+    # --- missions ------------------------------------------------------------------------------
+    def _on_vehicle_pose(self, msg: PoseWithCovarianceStamped) -> None:
+        x, y = conversions.pose_xy(msg.pose)
+        if msg.header.frame_id != self.map_frame or not (math.isfinite(x) and math.isfinite(y)):
+            self.get_logger().warning(
+                f'vehicle pose ignored: frame {msg.header.frame_id!r} (not {self.map_frame!r}: '
+                'no tf in this stack) or not finite', throttle_duration_sec=5.0)
+            return
         with self._lock:
-            active = self._active is not None
-        if active and self.params['replan_on_map_update']:
-            self._replan_timer.reset()
+            self._vehicle = (x, y)
+            mission = self._mission
+            arrived = mission is not None and mission.active and mission.record((x, y))
+            if arrived:
+                mission.end(MissionState.SUCCEEDED, 'arrived')
+        if arrived:
+            self._report(mission)
 
-    def _on_replan_timer(self) -> None:
-        self._replan_timer.cancel()
+    def _on_goal_pose(self, msg: PoseStamped) -> None:
+        goal = conversions.pose_xy(msg)
         with self._lock:
-            if self._active is None or self._world is None:
+            previous, vehicle = self._mission, self._vehicle
+            self._missions += 1
+            radius = float(self.params['ambush_radius'])
+            mission = Mission(
+                mission_id=f'mission-{self._missions:04d}', goal=goal,
+                origin=vehicle if vehicle is not None else goal, ambush_radius=radius,
+                num_ambushes=int(self.params['num_ambushes']),
+                goal_tolerance=float(self.params['goal_tolerance']),
+                depot_radius=self.params.settings(ambush_radius=radius, num_ambushes=1,
+                                                  seed=None).safe_radius_m(at_pose=True))
+            self._mission = mission
+        if previous is not None and previous.active:
+            previous.end(MissionState.PREEMPTED, f'replaced by {mission.mission_id}')
+            self._report(previous)
+        if msg.header.frame_id != self.map_frame:
+            self._fail(mission, E.TF_ERROR, f'goal is in frame {msg.header.frame_id!r}, not '
+                                            f'{self.map_frame!r} (no tf in this stack)')
+        elif not all(map(math.isfinite, goal)):
+            self._fail(mission, E.INVALID_REQUEST, 'goal position is not finite')
+        elif vehicle is None:
+            self._fail(mission, E.INVALID_REQUEST, 'no vehicle pose received yet on '
+                                                   f'{self.params["vehicle_pose_topic"]!r}')
+        else:
+            self.get_logger().info(f'{mission.mission_id}: to {goal} from {vehicle}')
+            self._report(mission)
+            self._plan_mission(mission, replan=False)
+
+    async def _on_cancel(self, request: CancelMission.Request,
+                         response: CancelMission.Response):
+        with self._lock:
+            mission = self._mission
+            running = mission is not None and mission.active
+            if running:
+                mission.end(MissionState.CANCELED, 'cancelled')
+        if running:
+            await self._until_logged(self._report(mission, stop=True))
+        response.canceled = running
+        response.mission_id = mission.mission_id if mission is not None else ''
+        return response
+
+    def _changed(self) -> None:
+        """A map or the reward map changed: the running mission replans (throttled)."""
+        with self._lock:
+            if self._mission is None or not self._mission.active:
                 return
-            start, goal, radius, k = self._active
-        try:
-            inputs = self._inputs(start, goal, radius, k)
-        except RequestError as exc:
-            self.get_logger().warning(f'replan skipped: {exc}')
-            return
-        if self._planned(inputs) is not None:
-            # Already planned on these maps: the update raced with the request that set the
-            # active one (a map callback and a request run on different threads).
-            return
-        future = self._worker.submit_latest('replan', inputs, self._job(inputs))
-        future.add_done_callback(lambda f: self._on_replan_done(inputs, f))
+            if not self.params['replan_on_map_update']:
+                return
+            self._mission.throttle.changed(time.monotonic())
+        self._replan_if_due()
 
-    def _on_replan_done(self, inputs: PlanInputs, future: ThreadFuture) -> None:
+    def _replan_if_due(self) -> None:
+        with self._lock:
+            mission = self._mission
+            if mission is None or not mission.active or \
+                    not mission.throttle.due(time.monotonic()):
+                return
+        self._plan_mission(mission, replan=True)
+
+    def _plan_mission(self, mission: Mission, replan: bool) -> None:
+        """Plan from the vehicle's latest pose to the mission's goal; the route is published when
+        the plan is done (:meth:`_on_mission_planned`)."""
+        with self._lock:
+            if mission is not self._mission or not mission.active:
+                return
+            mission.throttle.started(time.monotonic())
+            start, zones = mission.position, mission.start_zones() if replan else None
+        try:
+            inputs = self._inputs(start, mission.goal, mission.ambush_radius,
+                                  mission.num_ambushes, start_zones=zones,
+                                  mission_id=mission.mission_id)
+        except RequestError as exc:
+            mission.throttle.finished()
+            self._mission_failed(mission, replan, exc.code, str(exc))
+            return
+        function, kwargs = self._job(inputs)
+        future = self._mission_lane.submit_latest('mission', inputs, *function, **kwargs)
+        future.add_done_callback(lambda f: self._on_mission_planned(mission, inputs, replan, f))
+
+    def _on_mission_planned(self, mission: Mission, inputs: PlanInputs, replan: bool,
+                            future: ThreadFuture) -> None:
+        mission.throttle.finished()
         if future.cancelled():
             return
         exc = future.exception()
         if exc is not None:
-            self.get_logger().warning(f'replan after a map update failed: {exc}')
+            self._mission_failed(mission, replan, error_code_of(exc), str(exc))
             return
         stored = self._store(inputs, future.result())
-        self.get_logger().info(f'replanned after a map update: plan {stored.plan_id}, '
-                               f'value {stored.value:.6g}')
+        with self._lock:
+            if mission is not self._mission or not mission.active:
+                return                                   # ended while planning
+            index, path = self._draw(stored, stored.plan_id, 'mission', mission.mission_id)
+            mission.drive(stored.plan_id, stored.routes[index].points, replan)
+            self._path_pub.publish(path)
+        self.get_logger().info(f'{mission.mission_id}: route of plan {stored.plan_id} '
+                               f'(value {stored.value:.6g}) sent'
+                               + (f', replan {mission.replans}' if replan else ''))
+        self._report(mission)
+        self._replan_if_due()                            # a change may have come meanwhile
+
+    def _mission_failed(self, mission: Mission, replan: bool, code: int, message: str) -> None:
+        """A mission's plan failed. A replan's failure leaves the vehicle on its route unless
+        the current map blocks what is left of it; otherwise the mission fails (and stops)."""
+        with self._lock:
+            world = self._world
+            if mission is not self._mission or not mission.active:
+                return
+            rest = mission.remaining_route()
+            keep = replan and rest is not None and world is not None and not route_blocked(
+                world.map, rest, self.params.settings(ambush_radius=mission.ambush_radius,
+                                                      num_ambushes=1, seed=None))
+        if keep:
+            mission.error_code, mission.message = code, f'replan failed: {message}'
+            self.get_logger().warning(f'{mission.mission_id}: replan failed, the route ahead is '
+                                      f'still free: {message}')
+            self._report(mission, event='REPLAN_FAILED')
+        else:
+            self._fail(mission, code, message)
+
+    def _fail(self, mission: Mission, code: int, message: str) -> None:
+        mission.end(MissionState.FAILED, message, code)
+        self.get_logger().error(f'{mission.mission_id} failed: {message}')
+        self._report(mission, stop=True)
+
+    def _report(self, mission: Mission, stop: bool = False, event: str = '') -> ThreadFuture:
+        """Publish and log the mission's state; ``stop``: also publish an empty path."""
+        stamp = self.get_clock().now()
+        goal = PoseStamped()
+        goal.header.frame_id = self.map_frame
+        goal.pose.position.x, goal.pose.position.y = mission.goal
+        goal.pose.orientation.w = 1.0
+        self._state_pub.publish(MissionStateMsg(
+            header=goal.header, mission_id=mission.mission_id, state=int(mission.state),
+            goal=goal, plan_id=mission.plan_id, replans=mission.replans,
+            error_code=mission.error_code, message=mission.message))
+        logged = self._run_log.mission(MissionInfo(
+            mission_id=mission.mission_id, event=event or mission.state.name,
+            stamp_ns=stamp.nanoseconds, goal=list(mission.goal), position=list(mission.position),
+            plan_id=mission.plan_id, replans=mission.replans, error_code=mission.error_code,
+            message=mission.message, stopped=stop))
+        if stop:
+            self._path_pub.publish(conversions.path_msg(np.zeros((0, 2)), self.map_frame,
+                                                        stamp.to_msg()))
+        return logged
 
     # --- planning ----------------------------------------------------------------------------
     def _inputs(self, start: tuple[float, float], goal: tuple[float, float], radius: float,
-                k: int) -> PlanInputs:
+                k: int, *, start_zones=None, mission_id: str = '') -> PlanInputs:
         with self._lock:
             world, rewards, rewards_version = self._world, self._rewards, self._reward_version
             reward_message = self._reward_message
@@ -332,23 +379,26 @@ class AmbushPlannerNode(Node):
         return PlanInputs(world_version=world.version, reward_version=rewards_version,
                           start=start, goal=goal, settings=settings,
                           time_limit=float(self.params['solver_time_limit']),
+                          start_zones=start_zones, mission_id=mission_id,
                           world=world, rewards=rewards, reward_message=reward_message)
 
-    def _job(self, inputs: PlanInputs):
-        """The solve of ``inputs``, run in the solver process (it never holds our GIL)."""
-        def run() -> SampledPlan:
-            return self._solver.call(plan, inputs.world.map, inputs.settings, start=inputs.start,
-                                     goal=inputs.goal, rewards=inputs.rewards,
-                                     time_limit=inputs.time_limit, timeout=inputs.time_limit)
-        return run
+    @staticmethod
+    def _job(inputs: PlanInputs, progress: ProgressCallback | None = None) -> tuple:
+        """What a lane runs for ``inputs``: ``plan`` and its arguments (in the solver process)."""
+        return (plan, inputs.world.map, inputs.settings), dict(
+            start=inputs.start, goal=inputs.goal, rewards=inputs.rewards,
+            start_zones=inputs.start_zones, time_limit=inputs.time_limit,
+            timeout=inputs.time_limit, **({'progress': progress} if progress else {}))
 
-    def _request_inputs(self, start_pose, goal_pose, radius: float, k: int) -> PlanInputs:
-        """Check a request (before any solve) and resolve its defaults; raises RequestError."""
+    def query_inputs(self, start, goal_pose, radius: float, k: int) -> PlanInputs:
+        """Check a query (before any solve) and resolve its defaults; raises RequestError.
+        ``start`` is a PoseStamped, or None for the vehicle's latest pose."""
         with self._lock:
-            world = self._world
+            world, vehicle = self._world, self._vehicle
         if world is None:
             raise RequestError(E.NO_MAP, NO_MAP_MESSAGE)
-        for name, pose in (('start', start_pose), ('goal', goal_pose)):
+        poses = (('goal', goal_pose),) if start is None else (('start', start), ('goal', goal_pose))
+        for name, pose in poses:
             frame = pose.header.frame_id
             if frame != self.map_frame:
                 raise RequestError(E.TF_ERROR, f'{name} is in frame {frame!r} but the map is in '
@@ -357,6 +407,9 @@ class AmbushPlannerNode(Node):
             x, y = conversions.pose_xy(pose)
             if not (math.isfinite(x) and math.isfinite(y)):
                 raise RequestError(E.INVALID_REQUEST, f'{name} position is not finite')
+        if start is None and vehicle is None:
+            raise RequestError(NO_VEHICLE_POSE, 'no vehicle pose received yet on '
+                                                f'{self.params["vehicle_pose_topic"]!r}')
         if not math.isfinite(radius) or radius < 0:
             raise RequestError(E.INVALID_REQUEST, f'ambush_radius must be > 0 m (0 = the node '
                                                   f'parameter), got {radius}')
@@ -368,97 +421,74 @@ class AmbushPlannerNode(Node):
         if radius > max(x1 - x0, y1 - y0):
             raise RequestError(E.INVALID_REQUEST, f'ambush_radius {radius} m is larger than '
                                                   f'the map ({x1 - x0:.3g} x {y1 - y0:.3g} m)')
-        start, goal = conversions.pose_xy(start_pose), conversions.pose_xy(goal_pose)
-        inputs = self._inputs(start, goal, radius, k)
-        with self._lock:
-            self._active = (start, goal, radius, k)
-        return inputs
+        start_xy = vehicle if start is None else conversions.pose_xy(start)
+        return self._inputs(start_xy, conversions.pose_xy(goal_pose), radius, k)
 
-    async def _solve(self, inputs: PlanInputs) -> StoredPlan:
+    async def solve(self, inputs: PlanInputs, lane: SolveLane | None = None,
+                    key: Hashable | None = None, progress: ProgressCallback | None = None,
+                    stop: Callable[[], bool] = lambda: False) -> StoredPlan:
         """The stored plan for ``inputs`` if there is one (plans are deterministic given their
-        inputs), else submit (or join) its solve and wait without blocking a thread."""
-        stored = self._planned(inputs)
+        inputs), else submit (or join) its solve on ``lane`` (default: the queries') under
+        ``key`` (default: the inputs) and wait without blocking a thread. When ``stop()``
+        becomes true the job is withdrawn or its process stopped (raises SolveCancelled)."""
+        stored = self._plans.planned(inputs)
         if stored is not None:
             return stored
-        thread_future = self._worker.submit(inputs, self._job(inputs))
+        lane = lane or self._queries
+        key = inputs if key is None else key
+        function, kwargs = self._job(inputs, progress)
+        thread_future = lane.submit(key, *function, **kwargs)
         deadline = time.monotonic() + inputs.time_limit + TIMEOUT_SLACK
         while not thread_future.done():
+            if stop():
+                lane.cancel(key)
+                stop = lambda: False                    # noqa: E731 - once; then wait for it
             if time.monotonic() > deadline:
                 raise RequestError(E.TIMEOUT, f'no plan within solver_time_limit = '
                                               f'{inputs.time_limit:g} s')
-            await _next_wakeup()
+            await self.next_wakeup()
+        if thread_future.cancelled():
+            raise SolveCancelled('the solve was cancelled before it started')
         try:
             sampled = thread_future.result()
+        except SolveCancelled:
+            raise
         except AmbushPlannerError as exc:
             raise RequestError(error_code_of(exc), str(exc)) from None
         return self._store(inputs, sampled)
 
-    def _planned(self, inputs: PlanInputs) -> StoredPlan | None:
-        """The stored plan for ``inputs``, if one is kept."""
-        with self._lock:
-            return self._plans.get(self._by_inputs.get(inputs, ''))
-
     def _store(self, inputs: PlanInputs, sampled: SampledPlan) -> StoredPlan:
-        """Store and publish a new plan; requests that shared one solve share one plan. The
-        message is built before taking the lock, which dispatches wait on, once per solve."""
-        with self._lock:
-            shared = self._stored_for(sampled)
+        """Store a new plan (requests that shared one solve share one plan); a mission's plan
+        is also published. The message is built once per solve, outside any lock."""
+        shared = self._plans.solved_from(sampled)
         if shared is not None:
             return shared
         stamp = self.get_clock().now().to_msg()
         message = conversions.route_distribution_msg(sampled, '', self.map_frame, stamp)
-        with self._lock:
-            shared = self._stored_for(sampled)
-            if shared is not None:
-                return shared
-            self._plan_counter += 1
-            plan_id = f'{self._plan_counter:04d}-{uuid.uuid4().hex[:8]}'
-            message.plan_id = plan_id
-            stored = StoredPlan.of(plan_id, inputs, message, sampled)
-            self._run_log.plan(stored, self.params.snapshot())    # queued before anyone sees it
-            self._plans[plan_id] = stored
-            self._by_inputs[inputs] = plan_id
-            for old in plans_to_forget(self._plans):
-                del self._plans[old.plan_id]
-                if self._by_inputs.get(old.inputs) == old.plan_id:
-                    del self._by_inputs[old.inputs]
-            self._latest = plan_id
-        self._distribution_pub.publish(message)
-        self._markers_pub.publish(conversions.markers_msg(sampled, self.map_frame, stamp))
+        stored, new = self._plans.add(inputs, sampled, message)
+        if new and inputs.mission_id:
+            self._distribution_pub.publish(message)
+            self._markers_pub.publish(conversions.markers_msg(sampled, self.map_frame, stamp))
         return stored
-
-    def _stored_for(self, sampled: SampledPlan) -> StoredPlan | None:
-        """The stored plan of the solve result ``sampled``, if any (call with the lock held)."""
-        for stored in reversed(self._plans.values()):
-            if stored.solved() is sampled:
-                return stored
-        return None
 
     async def _on_plan_route(self, request: PlanRoute.Request, response: PlanRoute.Response):
         received = self._now_ns()
-        await self._plan_route(request, response)
-        await self._until_logged(self._run_log.plan_route(request, response, received))
-        return response
-
-    async def _plan_route(self, request: PlanRoute.Request, response: PlanRoute.Response) -> None:
         try:
-            inputs = self._request_inputs(request.start, request.goal, request.ambush_radius,
-                                          int(request.num_ambushes))
-            stored = await self._solve(inputs)
+            stored = await self.solve(self.query_inputs(
+                request.start, request.goal, request.ambush_radius, int(request.num_ambushes)))
+            response.error_code, response.distribution = E.NONE, stored.message
+            self.get_logger().info(f'plan {stored.plan_id}: value {stored.value:.6g}, '
+                                   f'{len(stored.routes)} routes')
         except RequestError as exc:
             response.error_code, response.error_msg = exc.code, str(exc)
             self.get_logger().warning(f'plan_route: {exc}')
-            return
         except Exception as exc:  # noqa: BLE001 - never let a request crash the node
-            self._log_failure('plan_route')
+            self.log_failure('plan_route')
             response.error_code, response.error_msg = E.UNKNOWN, f'internal error: {exc}'
-            return
-        response.error_code = E.NONE
-        response.distribution = stored.message
-        self.get_logger().info(f'plan {stored.plan_id}: value {stored.value:.6g}, '
-                               f'{len(stored.routes)} routes')
+        await self._until_logged(self._run_log.plan_route(request, response, received))
+        return response
 
-    def _log_failure(self, what: str) -> None:
+    def log_failure(self, what: str) -> None:
         """Log the exception being handled in ``what`` with its traceback; during shutdown
         (the context is gone, so publishing fails) only one line: that is not a bug."""
         if self.context.ok():
@@ -466,45 +496,46 @@ class AmbushPlannerNode(Node):
         else:
             self.get_logger().info(f'{what} abandoned: the node is shutting down')
 
-    # --- dispatch ------------------------------------------------------------------------------
-    def _draw(self, stored: StoredPlan) -> int:
+    # --- drawing realizations --------------------------------------------------------------------
+    def _draw(self, stored: StoredPlan, requested: str, service: str,
+              mission_id: str = '') -> tuple[int, Path]:
+        """Draw one route of ``stored`` and log it; the run log numbers draws in draw order."""
         with self._lock:
-            return stored.sample_index(self._draw_rng)
-
-    def _dispatch(self, plan_id: str, service: str = 'dispatch') -> tuple[StoredPlan, int, Path]:
-        with self._lock:
-            if not self._plans:
-                raise RequestError(DispatchRoute.Response.NO_PLAN,
-                                   'no plan yet: call ~/plan_route first')
-            key = plan_id or self._latest
-            stored = self._plans.get(key)
-        if stored is None:
-            raise RequestError(DispatchRoute.Response.UNKNOWN_PLAN,
-                               f'unknown plan_id {plan_id!r} (kept: the last {MAX_STORED_PLANS}, '
-                               f'at most {MAX_STORED_POINTS} route points in all)')
-        with self._lock:                          # the run log numbers the draws in draw order
-            index = self._draw(stored)
+            index = stored.sample_index(self._draw_rng)
             path = conversions.path_msg(stored.routes[index].points, self.map_frame,
                                         self.get_clock().now().to_msg())
-            self._run_log.dispatched(stored, index, path, plan_id, service)
-        self._path_pub.publish(path)
-        return stored, index, path
+            self._run_log.dispatched(stored, index, path, requested, service, mission_id)
+        return index, path
+
+    async def draw_for_caller(self, stored: StoredPlan, service: str) -> Path:
+        """A realization of ``stored`` for the caller of ``service`` (never published), once
+        its record is on disk."""
+        _, path = self._draw(stored, stored.plan_id, service)
+        await self._until_logged(self._run_log.flushed())
+        return path
 
     async def _on_dispatch(self, request: DispatchRoute.Request,
                            response: DispatchRoute.Response):
-        try:
-            stored, index, path = self._dispatch(request.plan_id)
-        except RequestError as exc:
-            response.error_code, response.error_msg = exc.code, str(exc)
+        stored = self._plans.get(request.plan_id)
+        if stored is None:
+            response.error_code = DispatchRoute.Response.NO_PLAN if not len(self._plans) \
+                else DispatchRoute.Response.UNKNOWN_PLAN
+            response.error_msg = (
+                'an empty plan_id names no plan: give the plan_id of a ~/plan_route or '
+                '~/compute_route answer (the vehicle of a mission follows ~/dispatched_path)'
+                if not request.plan_id else
+                f'unknown plan_id {request.plan_id!r} (kept: the last {MAX_STORED_PLANS}, at '
+                f'most {MAX_STORED_POINTS} route points in all)')
             return response
+        try:
+            index, response.path = self._draw(stored, request.plan_id, 'dispatch')
         except Exception as exc:  # noqa: BLE001 - never let a request crash the node
-            self._log_failure('dispatch')
+            self.log_failure('dispatch')
             response.error_code = DispatchRoute.Response.UNKNOWN
             response.error_msg = f'internal error: {exc}'
             return response
         await self._until_logged(self._run_log.flushed())
         response.error_code = DispatchRoute.Response.NONE
-        response.path = path
         response.probability = float(stored.routes[index].probability)
         response.plan_id = stored.plan_id
         return response
@@ -512,20 +543,18 @@ class AmbushPlannerNode(Node):
     async def _on_get_plan(self, request: GetPlan.Request, response: GetPlan.Response):
         """Nav2-style: plan if needed (node parameters), return one realization."""
         try:
-            inputs = self._request_inputs(request.start, request.goal, 0.0, 0)
-            stored = await self._solve(inputs)
-            _, _, response.plan = self._dispatch(stored.plan_id, 'get_plan')
-            await self._until_logged(self._run_log.flushed())
+            stored = await self.solve(self.query_inputs(request.start, request.goal, 0.0, 0))
+            response.plan = await self.draw_for_caller(stored, 'get_plan')
         except RequestError as exc:
             self.get_logger().warning(f'get_plan: {exc}')
             response.plan = Path()
             response.plan.header.frame_id = self.map_frame
         except Exception:  # noqa: BLE001
-            self._log_failure('get_plan')
+            self.log_failure('get_plan')
             response.plan = Path()
         return response
 
-    # --- run log -----------------------------------------------------------------------------
+    # --- waiting -----------------------------------------------------------------------------
     def _now_ns(self) -> int:
         return self.get_clock().now().nanoseconds
 
@@ -533,18 +562,22 @@ class AmbushPlannerNode(Node):
         """Wait, without holding an executor thread, until the run log has written a record
         (every written file triggers ``_wake``); a failed write was reported by the log."""
         while not future.done():
-            await _next_wakeup()
+            await self.next_wakeup()
+
+    def wake(self) -> None:
+        """Wake the waiting coroutines (from any thread)."""
+        self._wake.trigger()
+
+    @staticmethod
+    async def next_wakeup() -> None:
+        """Yield to the executor once; the coroutine resumes at its next wake-up."""
+        await _Yield()
 
     def destroy_node(self) -> None:
-        self._solver.close()                # a running solve is abandoned, its request unanswered
-        self._worker.close(timeout=5.0)
+        for lane in (self._queries, self._mission_lane, self._action.lane):
+            lane.close(timeout=5.0)     # a running solve is abandoned, its request unanswered
         self._run_log.close()
         super().destroy_node()
-
-
-async def _next_wakeup() -> None:
-    """Yield to the executor once; the coroutine resumes at its next wake-up."""
-    await _Yield()
 
 
 class _Yield:

@@ -62,7 +62,13 @@ SPECS: dict[str, Spec] = {
                                1, 100),
     'unknown_is_occupied': Spec(True, 'treat unknown (-1) cells as obstacles'),
     'seed': Spec(-1, 'seed of graph sampling and route draws; -1 = OS entropy', -1, 2**31 - 1),
-    'replan_on_map_update': Spec(True, 'replan the active request when the map changes'),
+    'replan_on_map_update': Spec(True, 'replan the running mission from the vehicle\'s pose when '
+                                       'the map or the reward map changes'),
+    'goal_tolerance': Spec(1.0, 'a mission ends when the vehicle is this close (m) to its goal',
+                           1e-6, BIG),
+    'vehicle_pose_topic': Spec('vehicle_pose', 'topic of the vehicle\'s pose '
+                               '(geometry_msgs/PoseWithCovarianceStamped, map_frame)',
+                               read_only=True),
     'log_dir': Spec('~/.ros/ambush_planner/logs', 'directory of the MCAP run logs; empty = off',
                     read_only=True),
     'solver_time_limit': Spec(60.0, 'seconds a plan may take before TIMEOUT', 1e-3, BIG),

@@ -33,9 +33,10 @@ from ..runlog.messages import map_digest
 from ..runlog.qos import LATCHED, RELIABLE
 from ..runlog.session import SessionWriter, new_session_directory, software_versions
 
+from .plan_store import StoredPlan
+
 if TYPE_CHECKING:
     from ..runlog.qos import Qos
-    from .node import StoredPlan
 
 
 def resolved_topics(node: Node) -> Topics:
@@ -71,7 +72,10 @@ class NullRunLog:
         return self._done()
 
     def dispatched(self, stored: StoredPlan, index: int, path: Any, requested_plan_id: str,
-                   service: str) -> Future:
+                   service: str, mission_id: str = '') -> Future:
+        return self._done()
+
+    def mission(self, info: records.MissionInfo) -> Future:
         return self._done()
 
     def flushed(self) -> Future:
@@ -100,6 +104,7 @@ class RunLog(NullRunLog):
         self._lock = threading.Lock()
         self._draws = 0
         self._exchanges = 0
+        self._missions = 0
         self._closed = False
 
     @property
@@ -140,17 +145,26 @@ class RunLog(NullRunLog):
                                                          sequence))
 
     def dispatched(self, stored: StoredPlan, index: int, path: Any, requested_plan_id: str,
-                   service: str) -> Future:
-        """A realized route about to be published; call it in the order routes are drawn
-        (the node holds its lock), which numbers the draws."""
+                   service: str, mission_id: str = '') -> Future:
+        """A realized route about to be published or returned; call it in the order routes
+        are drawn (the node holds its lock), which numbers the draws."""
         now = self._clock()
         with self._lock:
             self._draws += 1
             info = records.DispatchInfo(
                 draw=self._draws, plan_id=stored.plan_id, requested_plan_id=requested_plan_id,
                 route_index=int(index), probability=float(stored.routes[index].probability),
-                service=service)
+                service=service, mission_id=mission_id)
         return self._submit(lambda: self._write_dispatch(info, path, now))
+
+    def mission(self, info: records.MissionInfo) -> Future:
+        """A step of a mission (see :class:`~ambush_planner.runlog.records.MissionInfo`)."""
+        with self._lock:
+            self._missions += 1
+            sequence = self._missions
+        return self._submit(lambda: self._writer.write(
+            layout.MISSION, f'{info.mission_id}_{sequence:06d}', [],
+            {layout.MISSION_RECORD: records.encode(info)}, info.stamp_ns))
 
     def flushed(self) -> Future:
         """Done once every record queued so far is on disk."""
@@ -214,7 +228,10 @@ class RunLog(NullRunLog):
             reward_version=inputs.reward_version, reward_topic=reward_topic,
             reward_sha256=reward_sha, start=list(inputs.start), goal=list(inputs.goal),
             time_limit=float(inputs.time_limit), settings=dataclasses.asdict(inputs.settings),
-            solver=stored.method)
+            solver=stored.method, mission_id=inputs.mission_id,
+            start_zones=None if inputs.start_zones is None else [
+                {'points': [list(p) for p in zone.points], 'radius': zone.radius}
+                for zone in inputs.start_zones])
         self._writer.write(layout.PLAN, stored.plan_id, messages, {
             layout.PLAN_RECORD: records.encode(info),
             layout.PARAMETERS_RECORD: records.encode_values(parameters)}, now)

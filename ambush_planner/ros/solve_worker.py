@@ -9,6 +9,12 @@ Pure Python (no rclpy), so it is tested on its own. Jobs are ``(key, function)``
   job: a newer submission replaces the older one (bursts of map updates cause one replan).
 
 Jobs run one at a time, in submission order, so at most one solve runs at a time.
+:meth:`SolveWorker.cancel` withdraws a pending job or stops the running one.
+
+A :class:`SolveLane` is one worker thread feeding one
+:class:`~ambush_planner.ros.solve_process.SolverProcess`: the node runs one lane per kind of
+work (the mission, queries, the action), so that an operator's long query never delays the
+vehicle's replan, and stopping an action's solve stops nothing else.
 """
 from __future__ import annotations
 
@@ -17,6 +23,8 @@ from collections import OrderedDict
 from collections.abc import Callable, Hashable
 from concurrent.futures import Future
 from typing import Any
+
+from .solve_process import SolverProcess
 
 
 class SolveWorker:
@@ -52,6 +60,19 @@ class SolveWorker:
                 old_future.cancel()
             self._slots[slot] = key
             return self._enqueue(key, job)
+
+    def cancel(self, key: Hashable, stop_running: Callable[[], object]) -> bool:
+        """Withdraw the pending job ``key`` (its future is cancelled), or call ``stop_running``
+        if it is the running one (which makes it fail); returns whether it was found."""
+        with self._lock:
+            if key in self._pending:
+                _, future = self._pending.pop(key)
+                future.cancel()
+                return True
+            if self._running is not None and self._running[0] == key:
+                stop_running()
+                return True
+            return False
 
     @property
     def busy(self) -> bool:
@@ -105,3 +126,31 @@ class SolveWorker:
                 self._running = None
             if self._on_done is not None:
                 self._on_done()
+
+
+class SolveLane:
+    """One solve worker and its solver process (see the module docstring): ``submit`` and
+    ``submit_latest`` take the key and then what :meth:`SolverProcess.call` takes."""
+
+    def __init__(self, name: str, on_done: Callable[[], None] | None = None) -> None:
+        self.process = SolverProcess(name=f'ap-{name}')
+        self.worker = SolveWorker(on_done=on_done, name=f'solve-{name}')
+
+    def submit(self, key: Hashable, function: Callable[..., Any], *args: Any,
+               **kwargs: Any) -> Future:
+        return self.worker.submit(key, lambda: self.process.call(function, *args, **kwargs))
+
+    def submit_latest(self, slot: str, key: Hashable, function: Callable[..., Any], *args: Any,
+                      **kwargs: Any) -> Future:
+        return self.worker.submit_latest(slot, key,
+                                         lambda: self.process.call(function, *args, **kwargs))
+
+    def cancel(self, key: Hashable) -> bool:
+        """Withdraw job ``key``, or stop its process if it is running (it raises
+        :class:`~ambush_planner.errors.SolveCancelled`; the next job gets a new process)."""
+        return self.worker.cancel(key, self.process.stop)
+
+    def close(self, timeout: float | None = None) -> None:
+        """Stop the process (a running solve is abandoned) and the worker thread."""
+        self.process.close()
+        self.worker.close(timeout)

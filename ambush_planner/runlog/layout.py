@@ -9,8 +9,9 @@ MCAP files, each written completely and then renamed into place (see
 - ``plan``: one plan the node published: the map (and reward map) it was computed on, the
   ``RouteDistribution``, and what :func:`~ambush_planner.sampled.plan` was called with;
 - ``plan_route``: one ``~/plan_route`` call: its request and response as service events;
-- ``dispatch``: one realized route: the published ``nav_msgs/Path`` and which route of which
-  plan it is.
+- ``dispatch``: one realized route: the ``nav_msgs/Path`` (published on ``~/dispatched_path``
+  for a mission, returned to the caller otherwise) and which route of which plan it is;
+- ``mission``: one step of a mission (started, driving, ended, a failed replan).
 
 Every file also carries the session, versions and file records, so each can be read alone.
 Times are nanoseconds of the node's clock (system time unless ``use_sim_time``).
@@ -27,8 +28,9 @@ PARTIAL_SUFFIX = '.part'
 #: rosbag2's bag metadata file, written when the session is closed cleanly.
 BAG_METADATA = 'metadata.yaml'
 
-SESSION, PLAN, PLAN_ROUTE, DISPATCH = 'session', 'plan', 'plan_route', 'dispatch'
-KINDS = (SESSION, PLAN, PLAN_ROUTE, DISPATCH)
+SESSION, PLAN, PLAN_ROUTE, DISPATCH, MISSION = ('session', 'plan', 'plan_route', 'dispatch',
+                                               'mission')
+KINDS = (SESSION, PLAN, PLAN_ROUTE, DISPATCH, MISSION)
 
 OCCUPANCY_GRID = 'nav_msgs/msg/OccupancyGrid'
 POLYGON_MAP = 'ambush_planner_msgs/msg/PolygonMap'
@@ -49,6 +51,7 @@ PARAMETERS_RECORD = 'ambush_planner.parameters'
 PLAN_RECORD = 'ambush_planner.plan'
 DISPATCH_RECORD = 'ambush_planner.dispatch'
 EXCHANGE_RECORD = 'ambush_planner.exchange'
+MISSION_RECORD = 'ambush_planner.mission'
 ROSBAG2_RECORD = 'rosbag2'
 
 

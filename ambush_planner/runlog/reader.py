@@ -21,7 +21,8 @@ from mcap_ros2.decoder import DecoderFactory
 from . import records
 from .errors import UnreadableLogError
 from .layout import (BAG_METADATA, DISPATCH, DISPATCH_RECORD, EXCHANGE_RECORD, FILE_EXTENSION,
-                     FILE_RECORD, FORMAT_VERSION, KINDS, PARAMETERS_RECORD, PARTIAL_SUFFIX, PATH,
+                     FILE_RECORD, FORMAT_VERSION, KINDS, MISSION, MISSION_RECORD,
+                     PARAMETERS_RECORD, PARTIAL_SUFFIX, PATH,
                      PLAN, PLAN_RECORD, PLAN_ROUTE, PLAN_ROUTE_EVENT, REQUEST_RECEIVED,
                      RESPONSE_SENT, ROUTE_DISTRIBUTION, SESSION_RECORD, VERSIONS_RECORD)
 
@@ -125,6 +126,14 @@ class DispatchEntry:
     path: Message
 
 
+@dataclass(frozen=True)
+class MissionEntry:
+    """One step of a mission."""
+
+    file: LogFile
+    info: records.MissionInfo
+
+
 @dataclass
 class RunLog:
     """The contents of a file or a session directory, in file order."""
@@ -134,6 +143,7 @@ class RunLog:
     plans: list[PlanEntry] = field(default_factory=list)
     exchanges: list[ExchangeEntry] = field(default_factory=list)
     dispatches: list[DispatchEntry] = field(default_factory=list)
+    missions: list[MissionEntry] = field(default_factory=list)
     #: ``.part`` files: being written when the node stopped (a crash), not read.
     partial: list[Path] = field(default_factory=list)
     #: Whether the session has ``metadata.yaml`` (closed cleanly); None for a single file.
@@ -236,6 +246,9 @@ def _add(log: RunLog, f: LogFile) -> None:
         log.dispatches.append(DispatchEntry(
             file=f, info=f.record(records.DispatchInfo, DISPATCH_RECORD),
             path=f.only(f.of_type(PATH), 'dispatched Path')))
+    elif f.info.kind == MISSION:
+        log.missions.append(MissionEntry(file=f, info=f.record(records.MissionInfo,
+                                                               MISSION_RECORD)))
 
 
 def iter_messages(log: RunLog) -> Iterable[Message]:

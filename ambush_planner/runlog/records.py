@@ -48,6 +48,10 @@ class PlanInfo:
     :func:`~ambush_planner.runlog.messages.map_digest` of the maps the node planned on.
     ``world_version``/``reward_version`` count accepted maps in the session. ``solver``: the
     method that solved it (``GameResult.method``: ``uniform``, ``fast``, ``lp:highs-ds``, ...).
+    ``start_zones``: the safe zones ``plan()`` had in place of the start's disc, each
+    ``{"points": [[x, y], ...], "radius": r}`` (None: the start's disc); ``mission_id``: the
+    mission the plan was for (``''``: a query). Logs written before these fields read as None
+    and ``''``.
     """
 
     plan_id: str
@@ -63,14 +67,17 @@ class PlanInfo:
     time_limit: float
     settings: dict[str, Any]
     solver: str
+    start_zones: list[dict[str, Any]] | None = None
+    mission_id: str = ''
 
 
 @dataclass(frozen=True)
 class DispatchInfo:
     """One realized route: ``draw`` is its 1-based number among the session's draws (the order
     the node drew them in); ``route_index`` indexes the plan's routes (most probable first);
-    ``requested_plan_id`` is what the caller asked for (``''``: the latest plan); ``service`` is
-    ``dispatch`` or ``get_plan``."""
+    ``requested_plan_id`` is what the caller asked for; ``service`` is ``dispatch``,
+    ``get_plan``, ``compute_route`` (returned to their caller) or ``mission`` (published on
+    ``~/dispatched_path`` for mission ``mission_id``)."""
 
     draw: int
     plan_id: str
@@ -78,6 +85,27 @@ class DispatchInfo:
     route_index: int
     probability: float
     service: str
+    mission_id: str = ''
+
+
+@dataclass(frozen=True)
+class MissionInfo:
+    """A mission's step: ``event`` is the state it entered (``PLANNING``, ``DRIVING``,
+    ``SUCCEEDED``, ``CANCELED``, ``PREEMPTED``, ``FAILED``) or ``REPLAN_FAILED``; ``goal`` and
+    ``position`` (the vehicle's latest) are map-frame metres; ``plan_id`` is the plan of the
+    route the vehicle drives; ``replans`` counts the routes sent after the first; ``stopped``:
+    an empty path was published (the vehicle stops)."""
+
+    mission_id: str
+    event: str
+    stamp_ns: int
+    goal: list[float]
+    position: list[float]
+    plan_id: str
+    replans: int
+    error_code: int
+    message: str
+    stopped: bool
 
 
 @dataclass(frozen=True)
@@ -104,6 +132,8 @@ def decode(cls: type[R], data: dict[str, str], where: str) -> R:
     """A record dataclass from its metadata map; ``where`` names the file in errors."""
     values = {}
     for f in dataclasses.fields(cls):  # type: ignore[arg-type]
+        if f.name not in data and f.default is not dataclasses.MISSING:
+            continue                                  # added since: its default
         if f.name not in data:
             raise UnreadableLogError(f'{where}: record {cls.__name__} lacks {f.name!r} (not a '
                                      'run log of this version of ambush_planner?)')

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import AmbushPlannerError
-from ..sampled import SampledGameSettings, SampledPlan, plan
+from ..sampled import SafeZone, SampledGameSettings, SampledPlan, plan
 from ..solve import METHODS
 from . import messages
 from .layout import POLYGON_MAP
@@ -147,7 +147,9 @@ def resolve(entry: PlanEntry, world: Any, rewards: Any) -> SampledPlan:
     return plan(world, settings_of(entry),
                 start=tuple(info.start) if info.start is not None else None,
                 goal=tuple(info.goal) if info.goal is not None else None,
-                rewards=rewards, method=solve_method(info.solver), time_limit=None)
+                rewards=rewards, method=solve_method(info.solver), time_limit=None,
+                start_zones=None if info.start_zones is None else tuple(
+                    SafeZone.along(zone['points'], zone['radius']) for zone in info.start_zones))
 
 
 @dataclass(frozen=True)

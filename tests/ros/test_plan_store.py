@@ -6,7 +6,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from ambush_planner.occupancy import OccupancyGrid
-from ambush_planner.ros.node import StoredPlan, plans_to_forget
+from ambush_planner.ros.plan_store import StoredPlan, plans_to_forget
 from ambush_planner.sampled import SampledGameSettings, plan
 
 

@@ -1,0 +1,192 @@
+"""Missions over real DDS: the node in its own process, the vehicle and the operator here."""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+from ambush_planner_msgs.msg import MissionState
+from ambush_planner_msgs.srv import CancelMission, DispatchRoute, PlanRoute
+from nav_msgs.srv import GetPlan
+
+from ambush_planner.occupancy import OccupancyGrid
+from ambush_planner.ros.conversions import occupancy_grid_msg, path_points
+
+from .maps import GOAL, RESOLUTION, START, corridor_map, crosses, in_free_space
+from .missions import NODE, PARAMETERS, MapStream, Vehicle
+from .test_node import MapPublisher, plan_request, pose
+
+S = MissionState
+
+
+@pytest.fixture
+def mission(start_node, client):
+    """A node on the three-corridor map and a vehicle at START that was sent to GOAL."""
+    node = start_node(parameters=PARAMETERS)
+    stream = MapStream(client)
+    stream.publish()
+    van = Vehicle(client)
+    van.wait_until_heard(START)
+    van.go_to(GOAL)
+    van.wait_for_paths(1)
+    return node, client, stream, van
+
+
+def close_corridor_of(path: np.ndarray) -> tuple[OccupancyGrid, tuple[float, float, float, float]]:
+    """The corridor map with the corridor that ``path`` takes at x = 8 m closed (x in [7, 9])."""
+    grid = corridor_map()
+    y = path[np.argmin(np.abs(path[:, 0] - 8.0)), 1]
+    y0, y1 = (0.0, 2.5) if y < 2.5 else (4.0, 6.0) if y < 6.0 else (7.5, 10.0)
+    box = (7.0, 9.0, y0, y1)
+    data = np.array(grid.data)
+    data[int(y0 / RESOLUTION):int(y1 / RESOLUTION), int(7 / RESOLUTION):int(9 / RESOLUTION)] = 100
+    return OccupancyGrid(data=data, resolution=grid.resolution, frame_id='map'), box
+
+
+def test_a_goal_starts_a_mission_from_the_vehicle_pose_and_arrival_ends_it(mission):
+    _, client, _, van = mission
+    path = van.paths[0][1]
+    # The plan starts at the vehicle's pose and ends at the goal, in free space.
+    assert np.allclose(path[0], START) and np.allclose(path[-1], GOAL)
+    assert in_free_space(corridor_map(), path)
+    state = van.wait_for_state(S.DRIVING)
+    assert state.mission_id and state.plan_id and state.replans == 0
+    # The route is one of the routes of the plan published for the mission.
+    assert client.spin_until(lambda: any(d.plan_id == state.plan_id for d in van.distributions))
+    d = next(d for d in van.distributions if d.plan_id == state.plan_id)
+    assert any(np.array_equal(path_points(r.path), path) for r in d.routes)
+    assert d.game_value == pytest.approx(1 / 3, abs=1e-7)       # three corridors, from START
+    van.at(GOAL + np.array([0.5, 0.0]))                          # within goal_tolerance (1 m)
+    done = van.wait_for_state(S.SUCCEEDED)
+    assert done.mission_id == state.mission_id
+
+
+def test_a_map_stream_replans_from_the_vehicle_around_a_closure_within_a_second(mission):
+    _, client, stream, van = mission
+    first = van.paths[0][1]
+    closed, box = close_corridor_of(first)
+    assert crosses(first, box)                                   # the closure is ahead of it
+    client.node.create_timer(0.2, stream.publish)                # 5 Hz, unchanged for now
+    position = van.drive_along(first, until_x=4.0)               # short of the buildings
+    client.spin_until(lambda: False, 1.0)                        # the stream runs a while
+    assert len(van.paths) == 1                                   # unchanged maps: no replan
+    stream.grid = closed                                         # the closure, still at 5 Hz
+    client.spin_until(lambda: False, 0.0)
+    closed_at = time.monotonic()
+    stream.publish()
+    after = len(van.paths)
+    assert client.spin_until(lambda: len(van.paths) > after, timeout=30)
+    arrived, new = van.paths[after]
+    # The promise (replan within 1 s of the change): the replan starts at the next tick
+    # (50 ms) as the throttle allows one every 0.25 s and none is running, and a plan on
+    # this coarse map takes ~0.2 s in a warm solver process; 1 s covers a loaded machine.
+    assert arrived - closed_at < 1.0, f'new path {arrived - closed_at:.2f} s after the closure'
+    assert np.linalg.norm(new[0] - position) <= 1.0               # from where the van is
+    assert np.allclose(new[-1], GOAL)
+    client.spin_until(lambda: False, 1.5)                        # more of the stream
+    for _, path in van.paths[after:]:
+        assert not crosses(path, box) and in_free_space(closed, path)
+    assert len(van.paths) >= 2
+    van.wait_for_state(S.DRIVING, replans=len(van.paths) - 1)
+
+
+def test_a_republished_unchanged_map_triggers_nothing(mission, start_node):
+    node, client, stream, van = mission
+    for _ in range(10):                                          # new stamps, same content
+        stream.publish()
+        client.spin_until(lambda: False, 0.1)
+    stream.grid, _ = close_corridor_of(van.paths[0][1])
+    stream.publish()                                             # one real change
+    van.wait_for_paths(2)
+    assert client.spin_until(lambda: 'map accepted (version 2)' in node.output(), 10)
+    assert 'version 3' not in node.output()                      # the ten repeats: nothing
+    van.wait_for_state(S.DRIVING, replans=1)
+
+
+def test_an_operator_query_changes_nothing_the_vehicle_receives(mission):
+    _, client, stream, van = mission
+    state = van.wait_for_state(S.DRIVING)
+    published = len(van.distributions)
+    # An operator's what-if plan (another start, R = 3 m: one route) and a Nav2 get_plan.
+    what_if = client.call(PlanRoute, f'{NODE}/plan_route',
+                          plan_request(start=(1.0, 9.0), goal=(15.0, 1.0), radius=3.0))
+    assert what_if.error_code == PlanRoute.Response.NONE, what_if.error_msg
+    drawn = client.call(DispatchRoute, f'{NODE}/dispatch',
+                        DispatchRoute.Request(plan_id=what_if.distribution.plan_id))
+    assert drawn.error_code == DispatchRoute.Response.NONE
+    got = client.call(GetPlan, f'{NODE}/get_plan', GetPlan.Request(start=pose((1.0, 1.0)),
+                                                                   goal=pose((15.0, 9.0))))
+    assert len(got.plan.poses) >= 2
+    # Nothing reached the vehicle: no path, no distribution, the same mission state.
+    client.spin_until(lambda: False, 0.5)
+    assert len(van.paths) == 1 and len(van.distributions) == published
+    assert van.states[-1].plan_id == state.plan_id
+    # An empty plan_id names no plan: the vehicle's route is not "the latest plan".
+    empty = client.call(DispatchRoute, f'{NODE}/dispatch', DispatchRoute.Request())
+    assert empty.error_code == DispatchRoute.Response.UNKNOWN_PLAN and 'empty' in empty.error_msg
+    # The next replan is the mission's: from the vehicle, to its goal, with its R.
+    stream.grid, _ = close_corridor_of(van.paths[0][1])
+    stream.publish()
+    new = van.wait_for_paths(2)
+    assert np.allclose(new[0], START) and np.allclose(new[-1], GOAL)
+    assert client.spin_until(lambda: len(van.distributions) > published)
+    assert van.distributions[-1].ambush_radius == PARAMETERS['ambush_radius']
+
+
+def test_cancel_stops_the_vehicle_and_a_new_goal_preempts(mission):
+    _, client, _, van = mission
+    first = van.wait_for_state(S.DRIVING)
+    van.go_to((15.0, 9.0))                                       # a new goal: preempts
+    van.wait_for_paths(2)
+    states = {s.mission_id: s.state for s in van.states}
+    assert states[first.mission_id] == S.PREEMPTED
+    second = van.wait_for_state(S.DRIVING)
+    assert second.mission_id != first.mission_id
+    assert np.allclose(van.paths[1][1][-1], (15.0, 9.0))
+    answer = client.call(CancelMission, f'{NODE}/cancel_mission', CancelMission.Request())
+    assert answer.canceled and answer.mission_id == second.mission_id
+    van.wait_for_paths(3)
+    assert len(van.paths[2][1]) == 0                             # an empty path: stop
+    assert van.wait_for_state(S.CANCELED).mission_id == second.mission_id
+    again = client.call(CancelMission, f'{NODE}/cancel_mission', CancelMission.Request())
+    assert not again.canceled
+
+
+def test_a_goal_in_another_frame_or_before_any_pose_fails_with_a_reason(start_node, client):
+    start_node(parameters=PARAMETERS)
+    MapStream(client).publish()
+    van = Vehicle(client)
+    assert client.spin_until(lambda: van.states, 30)
+    van.go_to(GOAL)                                              # no pose yet
+    failed = van.wait_for_state(S.FAILED)
+    assert 'vehicle pose' in failed.message
+    assert failed.error_code == PlanRoute.Response.INVALID_REQUEST
+    van.wait_until_heard(START)
+    van.go_to(GOAL, frame='odom')
+    assert client.spin_until(lambda: van.states[-1].mission_id != failed.mission_id)
+    again = van.wait_for_state(S.FAILED)
+    assert "'odom'" in again.message and again.error_code == PlanRoute.Response.TF_ERROR
+    assert van.paths == [] or all(len(p) == 0 for _, p in van.paths)   # only stops
+
+
+def test_two_namespaced_planners_keep_independent_missions(start_node, client):
+    # One stack per vehicle namespace, one map for both (remapped to the global /map).
+    for ns in ('van1', 'van2'):
+        start_node(parameters=PARAMETERS, args=['--ros-args', '-r', f'__ns:=/{ns}',
+                                                '-r', 'map:=/map'])
+    MapPublisher(client).publish(occupancy_grid_msg(corridor_map()))
+    one = Vehicle(client, '/van1/ambush_planner', '/van1')
+    two = Vehicle(client, '/van2/ambush_planner', '/van2')
+    one.wait_until_heard(START)
+    two.wait_until_heard((1.0, 9.0))
+    one.go_to(GOAL)
+    two.go_to((15.0, 1.0))
+    a, b = one.wait_for_paths(1), two.wait_for_paths(1)
+    assert np.allclose(a[0], START) and np.allclose(a[-1], GOAL)
+    assert np.allclose(b[0], (1.0, 9.0)) and np.allclose(b[-1], (15.0, 1.0))
+    answer = client.call(CancelMission, '/van1/ambush_planner/cancel_mission',
+                         CancelMission.Request())
+    assert answer.canceled
+    one.wait_for_state(S.CANCELED)
+    client.spin_until(lambda: False, 0.5)
+    assert two.states[-1].state == S.DRIVING and len(two.paths) == 1
