@@ -87,15 +87,17 @@ def client_loop(context: Context, index: int, seconds: float, timeout: float, st
         executor.spin_until_future_complete(future, timeout_sec=timeout)
         code = future.result().error_code if future.done() else None
         stats.record(kind, code, time.monotonic() - t0, f'client {index} call {count}')
+        return future.result() if future.done() else None
 
     deadline = time.monotonic() + seconds
     turn = index
     while time.monotonic() < deadline:
         start, goal = REQUESTS[turn % len(REQUESTS)]
         turn += 1
-        call('plan', plan, PlanRoute.Request(start=pose(start), goal=pose(goal)))
+        planned = call('plan', plan, PlanRoute.Request(start=pose(start), goal=pose(goal)))
+        plan_id = planned.distribution.plan_id if planned is not None else 'lost'
         for _ in range(3):
-            call('dispatch', dispatch, DispatchRoute.Request())
+            call('dispatch', dispatch, DispatchRoute.Request(plan_id=plan_id))
     executor.shutdown()
     node.destroy_node()
 

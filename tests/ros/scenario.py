@@ -5,8 +5,10 @@ Regenerate the shipped log (small: keep it under 200 KB) with::
 
     .venv/bin/python -m tests.ros.scenario tests/data/run_log
 
-The run: the three-corridor map and a plan; dispatches; a plan for k = 2 and one dispatch of it
-by id; a reward map (the node replans); a Nav2 ``get_plan``; a polygon map (another replan) and
+The run: the three-corridor map and a plan; dispatches of it by id; a plan for k = 2 and one
+dispatch of it; a Nav2 ``get_plan``; a mission (a vehicle pose, a goal: the node plans and
+publishes a route); the vehicle moves and a reward map arrives (the node replans from the
+vehicle's pose, with the driven path as a safe zone); the mission is cancelled; a polygon map and
 a plan on it, dispatched. The node is stopped with SIGINT.
 """
 from __future__ import annotations
@@ -15,12 +17,13 @@ import argparse
 import shutil
 import signal
 import tempfile
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from ambush_planner_msgs.msg import PolygonMap, RouteDistribution
-from ambush_planner_msgs.srv import DispatchRoute, PlanRoute
+from ambush_planner_msgs.msg import MissionState, PolygonMap, RouteDistribution
+from ambush_planner_msgs.srv import CancelMission, DispatchRoute, PlanRoute
 from nav_msgs.srv import GetPlan
 
 from ambush_planner.environments import paper_example
@@ -30,16 +33,20 @@ from ambush_planner.ros.domain import DomainLease
 
 from .harness import LATCHED, NodeProcess, RosClient
 from .maps import corridor_map
+from .missions import Vehicle
 from .test_node import NODE, PARAMETERS, MapPublisher, plan_request, plan_when_map_arrives, pose
 
+#: A goal in the polygon map's free space, north of the corridor grid (which ends at y = 10 m).
+POLYGON_GOAL = (8.0, 10.5)
 #: The node's parameters in the scenario (PARAMETERS of test_node, with a run log).
 LOGGED = {key: value for key, value in PARAMETERS.items() if key != 'log_dir'}
 
 
 @dataclass
 class Recorded:
-    """What the client saw: the plans ``~/plan_route`` answered, the other plans the node
-    published (replans, get_plan's), and the dispatches (plan id, path points)."""
+    """What the client saw: the plans ``~/plan_route`` answered, the mission's plans the node
+    published, and the realized paths it received (plan id, path points; ``get_plan``'s plan
+    id is not told to its caller: ``''``)."""
 
     answered: list[RouteDistribution] = field(default_factory=list)
     published: list[RouteDistribution] = field(default_factory=list)
@@ -47,6 +54,7 @@ class Recorded:
 
     @property
     def plan_ids(self) -> set[str]:
+        """The plans the client knows by id (all but get_plan's)."""
         return {d.plan_id for d in self.answered + self.published}
 
 
@@ -83,7 +91,7 @@ def run_scenario(client: RosClient, dispatches: int = 3) -> Recorded:
     maps = MapPublisher(client)
     maps.publish(occupancy_grid_msg(corridor_map()))
 
-    def dispatch(plan_id: str = '') -> None:
+    def dispatch(plan_id: str) -> None:
         response = client.call(DispatchRoute, f'{NODE}/dispatch',
                                DispatchRoute.Request(plan_id=plan_id))
         assert response.error_code == DispatchRoute.Response.NONE, response.error_msg
@@ -99,30 +107,50 @@ def run_scenario(client: RosClient, dispatches: int = 3) -> Recorded:
         return response.distribution
 
     def published() -> RouteDistribution:
-        """The next plan the node publishes that no answer has named (a replan, get_plan's)."""
+        """The next plan the node publishes that no answer has named (the mission's)."""
         assert client.spin_until(lambda: any(d.plan_id not in known for d in distributions),
                                  timeout=60), 'the node published no new plan'
         new = next(d for d in distributions if d.plan_id not in known)
         known.add(new.plan_id)
         return new
 
-    planned(plan_request())
+    first = planned(plan_request())
     for _ in range(dispatches):
-        dispatch()
+        dispatch(first.plan_id)
     two = planned(plan_request(radius=1.0, k=2))
     dispatch(two.plan_id)
-    MapPublisher(client, 'reward_map').publish(occupancy_grid_msg(reward_map()))
-    seen.published.append(published())
     path = client.call(GetPlan, f'{NODE}/get_plan',
                        GetPlan.Request(start=pose((1.0, 5.0)), goal=pose((15.0, 5.0))))
     assert path.plan.poses, 'get_plan returned no path'
+    seen.dispatches.append(('', points_of(path.plan)))
+    van = Vehicle(client)
+    van.wait_until_heard((1.0, 5.0))
+    van.go_to((15.0, 5.0))
+    route = van.wait_for_paths(1)
     seen.published.append(published())
-    seen.dispatches.append((seen.published[-1].plan_id, points_of(path.plan)))
+    seen.dispatches.append((seen.published[-1].plan_id, route))
+    van.drive_along(route, until_x=4.0)
+    MapPublisher(client, 'reward_map').publish(occupancy_grid_msg(reward_map()))
+    route = van.wait_for_paths(2)
+    seen.published.append(published())   # the replan from the vehicle's pose
+    seen.dispatches.append((seen.published[-1].plan_id, route))
+    client.call(CancelMission, f'{NODE}/cancel_mission', CancelMission.Request())
+    van.wait_for_state(MissionState.CANCELED)
     env = paper_example()
     MapPublisher(client, 'polygon_map', PolygonMap).publish(polygon_map_msg(env, 'map'))
-    seen.published.append(published())    # the active request, replanned on the polygon map
-    start, goal = polygon_terminals(env)
-    dispatch(planned(plan_request(start=start, goal=goal, radius=1.3)).plan_id)
+    start, _ = polygon_terminals(env)
+    deadline = time.monotonic() + 30
+    while True:    # until the polygon map has reached the node: the goal is off the grid
+        on_polygon = client.call(PlanRoute, f'{NODE}/plan_route', plan_request(
+            start=start, goal=POLYGON_GOAL, radius=1.3))
+        if on_polygon.error_code != PlanRoute.Response.GOAL_OUTSIDE_MAP or \
+                time.monotonic() > deadline:
+            break
+        time.sleep(0.1)
+    assert on_polygon.error_code == PlanRoute.Response.NONE, on_polygon.error_msg
+    seen.answered.append(on_polygon.distribution)
+    known.add(on_polygon.distribution.plan_id)
+    dispatch(on_polygon.distribution.plan_id)
     return seen
 
 

@@ -13,12 +13,15 @@ import numpy as np
 import pytest
 from ambush_planner_msgs.srv import DispatchRoute, PlanRoute
 from nav_msgs.msg import Path as PathMsg
+from nav_msgs.srv import GetPlan
 
 from ambush_planner.ros.conversions import occupancy_grid_msg
 from ambush_planner.ros.domain import local_ros_env
 
 from .maps import corridor_map
-from .test_node import NODE, PARAMETERS, MapPublisher, plan_request, plan_when_map_arrives
+from .missions import Vehicle
+from .test_node import (NODE, PARAMETERS, MapPublisher, plan_request, plan_when_map_arrives,
+                        pose)
 
 ROOT = Path(__file__).resolve().parents[2]
 E = PlanRoute.Response
@@ -115,16 +118,22 @@ def test_a_solve_past_the_time_limit_is_a_timeout(start_node, client):
     assert time.monotonic() - started < 60
 
 
-# --- the realization stays secret until dispatched -------------------------------------------
-def test_no_path_is_published_before_a_dispatch(planner):
+# --- the realization stays with whoever drew it ------------------------------------------------
+def test_queries_never_publish_a_path_only_missions_do(planner):
     _, client, _ = planner
     paths = []
     client.node.create_subscription(PathMsg, f'{NODE}/dispatched_path', paths.append, 10)
-    client.call(PlanRoute, f'{NODE}/plan_route', plan_request(start=(1.0, 1.0)))
+    d = client.call(PlanRoute, f'{NODE}/plan_route', plan_request(start=(1.0, 1.0)))
+    client.call(DispatchRoute, f'{NODE}/dispatch',
+                DispatchRoute.Request(plan_id=d.distribution.plan_id))
+    client.call(GetPlan, f'{NODE}/get_plan', GetPlan.Request(start=pose((1.0, 9.0)),
+                                                             goal=pose((15.0, 5.0))))
     client.spin_until(lambda: False, timeout=2.0)
     assert paths == []
-    client.call(DispatchRoute, f'{NODE}/dispatch', DispatchRoute.Request())
-    assert client.spin_until(lambda: paths, timeout=10)
+    van = Vehicle(client)                       # the same subscription hears a mission's route
+    van.wait_until_heard((1.0, 5.0))
+    van.go_to((15.0, 5.0))
+    assert client.spin_until(lambda: paths, timeout=30)
 
 
 # --- load ----------------------------------------------------------------------------------
@@ -166,7 +175,8 @@ def test_a_client_killed_mid_call_does_not_disturb_the_node(start_node, client, 
     victim.wait()
     response = plan_when_map_arrives(client, plan_request(start=(1.0, 9.0)), timeout=120)
     assert response.error_code == E.NONE, response.error_msg
-    d = client.call(DispatchRoute, f'{NODE}/dispatch', DispatchRoute.Request())
+    d = client.call(DispatchRoute, f'{NODE}/dispatch',
+                    DispatchRoute.Request(plan_id=response.distribution.plan_id))
     assert d.error_code == DispatchRoute.Response.NONE
     assert node.process.poll() is None
 

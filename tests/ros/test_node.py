@@ -5,11 +5,10 @@ import time
 
 import numpy as np
 import pytest
-from ambush_planner_msgs.msg import PolygonMap, RouteDistribution
+from ambush_planner_msgs.msg import PolygonMap
 from ambush_planner_msgs.srv import DispatchRoute, PlanRoute
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
-from nav_msgs.msg import Path
 from nav_msgs.srv import GetPlan
 from rcl_interfaces.srv import SetParameters
 from rclpy.parameter import Parameter
@@ -94,7 +93,8 @@ def test_dispatches_follow_the_distribution_and_stay_in_free_space(planner):
     grid = corridor_map()
     counts = np.zeros(len(routes))
     for _ in range(200):
-        response = client.call(DispatchRoute, f'{NODE}/dispatch', DispatchRoute.Request())
+        response = client.call(DispatchRoute, f'{NODE}/dispatch',
+                               DispatchRoute.Request(plan_id=d.plan_id))
         assert response.error_code == DispatchRoute.Response.NONE, response.error_msg
         assert response.plan_id == d.plan_id
         points = path_points(response.path)
@@ -109,48 +109,30 @@ def test_dispatches_follow_the_distribution_and_stay_in_free_space(planner):
     assert chisquare(counts, expected).pvalue > 1e-3
 
 
-def test_dispatched_path_is_published_with_orientation_along_the_route(planner):
+def test_dispatched_paths_face_along_the_route(planner):
     _, client, _ = planner
-    received = []
-    client.node.create_subscription(Path, f'{NODE}/dispatched_path', received.append, 10)
-    plan_when_map_arrives(client, plan_request())
-    response = client.call(DispatchRoute, f'{NODE}/dispatch', DispatchRoute.Request())
-    assert client.spin_until(lambda: received, timeout=10)
-    path = received[-1]
-    assert np.allclose(path_points(path), path_points(response.path))
+    d = plan_when_map_arrives(client, plan_request()).distribution
+    path = client.call(DispatchRoute, f'{NODE}/dispatch',
+                       DispatchRoute.Request(plan_id=d.plan_id)).path
     p0, p1 = path.poses[0].pose, path.poses[1].pose
     yaw = 2 * np.arctan2(p0.orientation.z, p0.orientation.w)
     step = np.array([p1.position.x - p0.position.x, p1.position.y - p0.position.y])
     assert np.allclose([np.cos(yaw), np.sin(yaw)], step / np.linalg.norm(step), atol=1e-6)
 
 
-def test_a_closed_corridor_triggers_a_new_plan_that_avoids_it(planner):
+def test_a_plan_after_a_closure_avoids_it(planner):
     _, client, maps = planner
-    distributions: list[RouteDistribution] = []
-    client.node.create_subscription(RouteDistribution, f'{NODE}/route_distribution',
-                                    distributions.append, LATCHED)
     first = plan_when_map_arrives(client, plan_request()).distribution
     assert any(crosses(path_points(r.path), ROADBLOCK) for r in first.routes)
     maps.publish(occupancy_grid_msg(corridor_map(closed=True)))
-    assert client.spin_until(lambda: any(d.plan_id != first.plan_id for d in distributions),
-                             timeout=30)
-    new = [d for d in distributions if d.plan_id != first.plan_id][-1]
+    deadline = time.monotonic() + 30
+    new = first
+    while new.plan_id == first.plan_id and time.monotonic() < deadline:   # the map arrives
+        new = client.call(PlanRoute, f'{NODE}/plan_route', plan_request()).distribution
     assert new.game_value == pytest.approx(0.5, abs=1e-7)          # two corridors left
     assert not any(crosses(path_points(r.path), ROADBLOCK) for r in new.routes)
     grid = corridor_map(closed=True)
     assert all(in_free_space(grid, path_points(r.path)) for r in new.routes)
-    dispatched = client.call(DispatchRoute, f'{NODE}/dispatch', DispatchRoute.Request())
-    assert dispatched.plan_id == new.plan_id                         # latest plan
-
-
-def test_a_late_subscriber_gets_the_latest_distribution(planner):
-    _, client, _ = planner
-    first = plan_when_map_arrives(client, plan_request()).distribution
-    late = []
-    client.node.create_subscription(RouteDistribution, f'{NODE}/route_distribution',
-                                    late.append, LATCHED)
-    assert client.spin_until(lambda: late, timeout=10)
-    assert late[-1].plan_id == first.plan_id
 
 
 def test_dispatch_by_plan_id_and_unknown_plan(planner):
@@ -242,7 +224,8 @@ def test_dispatch_is_answered_during_a_long_solve(start_node, client):
     latencies = []
     while not slow.done() and time.monotonic() - started < 300:
         t0 = time.monotonic()
-        response = client.call(DispatchRoute, f'{NODE}/dispatch', DispatchRoute.Request())
+        response = client.call(DispatchRoute, f'{NODE}/dispatch',
+                               DispatchRoute.Request(plan_id=coarse.distribution.plan_id))
         latencies.append(time.monotonic() - t0)
         assert response.error_code == DispatchRoute.Response.NONE
         client.executor.spin_once(timeout_sec=0.05)

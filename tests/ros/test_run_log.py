@@ -69,10 +69,29 @@ def test_the_log_holds_every_plan_and_dispatch_the_client_saw(recorded):
     assert [e.response.distribution.plan_id for e in log.exchanges
             if e.response.error_code == PlanRoute.Response.NONE] == [
         d.plan_id for d in seen.answered]
-    assert [d.info.plan_id for d in log.dispatches] == [plan_id for plan_id, _ in seen.dispatches]
+    # get_plan does not tell its caller the plan's id: the log does
+    assert [d.info.plan_id if d.info.service != 'get_plan' else '' for d in log.dispatches] == [
+        plan_id for plan_id, _ in seen.dispatches]
     for entry, (_, points) in zip(log.dispatches, seen.dispatches):
         assert np.array_equal([[p.pose.position.x, p.pose.position.y]
                                for p in entry.path.value.poses], points)
+
+
+def test_the_log_holds_the_mission_its_routes_and_the_replan_s_safe_zones(recorded):
+    session, seen, _ = recorded
+    log = read_log(session)
+    events = [m.info.event for m in log.missions]
+    assert events == ['PLANNING', 'DRIVING', 'DRIVING', 'CANCELED']
+    assert {m.info.mission_id for m in log.missions} == {log.missions[0].info.mission_id}
+    assert log.missions[-1].info.stopped and log.missions[2].info.replans == 1
+    mission_plans = [p for p in log.plans if p.info.mission_id]
+    assert [p.info.plan_id for p in mission_plans] == [d.plan_id for d in seen.published]
+    first, replan = mission_plans
+    assert first.info.start_zones is None                 # from the depot: its disc
+    depot, driven = replan.info.start_zones               # from mid-route: depot and track
+    assert depot['points'] == [[1.0, 5.0]] and len(driven['points']) > 2
+    assert replan.info.start == driven['points'][-1]      # the track ends where it replans
+    assert [d.info.service for d in log.dispatches if d.info.mission_id] == ['mission'] * 2
 
 
 def test_sigint_leaves_a_complete_log(recorded):
@@ -113,8 +132,10 @@ def test_rosbags_reads_every_message_back_with_its_type(recorded):
 def test_sigterm_leaves_a_complete_log(start_node, client, tmp_path):
     node = logged_node(start_node, tmp_path)
     MapPublisher(client).publish(occupancy_grid_msg(corridor_map()))
-    assert plan_when_map_arrives(client, plan_request()).error_code == PlanRoute.Response.NONE
-    client.call(DispatchRoute, f'{NODE}/dispatch', DispatchRoute.Request())
+    planned = plan_when_map_arrives(client, plan_request())
+    assert planned.error_code == PlanRoute.Response.NONE
+    client.call(DispatchRoute, f'{NODE}/dispatch',
+                DispatchRoute.Request(plan_id=planned.distribution.plan_id))
     assert node.stop(signal.SIGTERM) == 0, node.output()
     session = session_of(tmp_path)
     meta = yaml.safe_load((session / BAG_METADATA).read_text())['rosbag2_bagfile_information']
@@ -129,7 +150,8 @@ def test_sigkill_keeps_every_answered_plan_and_dispatch(start_node, client, tmp_
     MapPublisher(client).publish(occupancy_grid_msg(corridor_map()))
     plans = [plan_when_map_arrives(client, plan_request()).distribution.plan_id,
              plan_when_map_arrives(client, plan_request(k=2)).distribution.plan_id]
-    dispatched = [client.call(DispatchRoute, f'{NODE}/dispatch', DispatchRoute.Request()).plan_id
+    dispatched = [client.call(DispatchRoute, f'{NODE}/dispatch',
+                              DispatchRoute.Request(plan_id=plans[-1])).plan_id
                   for _ in range(3)]
     node.process.kill()                               # at once: no chance to flush anything
     node.process.wait()
