@@ -2,8 +2,12 @@
 
 Starts ``ambush_planner_node`` in its own process on a private ROS domain, publishes the demo
 city district (a depot and a bank, ``ambush_planner/data/demo_city.*``) on ``map``, calls
-``~/plan_route`` once and ``~/dispatch`` a few times over DDS, prints the game value and the
-routes' probabilities, draws the distribution to a PNG and leaves the node's MCAP run log.
+``~/plan_route`` once and ``~/dispatch`` a few times over DDS and prints the game value and the
+routes' probabilities. Then a mission: a simulated van (:class:`SimulatedVan`, driven by this
+client) publishes ``vehicle_pose`` while it follows ``~/dispatched_path`` to the bank; a street
+ahead of it closes mid-route (a new ``map``), the van halts, the node replans from the van's
+position and the van drives the new route. It draws both to PNGs and leaves the node's MCAP run
+log.
 """
 from __future__ import annotations
 
@@ -16,15 +20,17 @@ from pathlib import Path
 
 import numpy as np
 import rclpy
-from ambush_planner_msgs.msg import RouteDistribution
+from ambush_planner_msgs.msg import MissionState
 from ambush_planner_msgs.srv import DispatchRoute, PlanRoute
-from geometry_msgs.msg import PoseStamped
+from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped
 from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
+from nav_msgs.msg import Path as PathMsg
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from ..demo_map import demo_map
+from ..figures.demo import MissionTrace, Site, save_distribution_figure, save_mission_figure
 from ..occupancy import OccupancyGrid
 from .client_warm_up import settle
 from .conversions import occupancy_grid_msg, path_points
@@ -32,7 +38,70 @@ from .domain import DomainLease, local_ros_env
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
+#: The latest state for a late subscriber, and every later one.
+EVERY = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                   durability=DurabilityPolicy.TRANSIENT_LOCAL)
 NODE = '/ambush_planner'
+#: The simulated van: its speed (m/s), how often it publishes its pose (s), where (x, m) the
+#: street ahead closes, and the x range (m) of the closure.
+SPEED, POSE_PERIOD = 4.0, 0.1
+CLOSE_AT_X, CLOSURE_X = 12.0, (28.0, 31.0)
+
+
+class SimulatedVan:
+    """A point vehicle that drives along the last route it was given at ``SPEED`` (no
+    dynamics); ``halted`` stops it where it is."""
+
+    def __init__(self, position) -> None:
+        self.position = np.asarray(position, dtype=float)
+        self.route: np.ndarray | None = None
+        self.halted = False
+        self.trail = [self.position.copy()]
+
+    def follow(self, route: np.ndarray) -> None:
+        self.route, self.halted = (route if len(route) else None), False
+
+    def step(self, dt: float) -> None:
+        """Move ``SPEED * dt`` metres along the route (from its point nearest the van)."""
+        if self.route is None or self.halted:
+            return
+        left = SPEED * dt
+        route = self.route
+        nearest = int(np.argmin(np.linalg.norm(route - self.position, axis=1)))
+        ahead = route[nearest:]
+        if nearest + 1 < len(route) and np.dot(route[nearest + 1] - route[nearest],
+                                                self.position - route[nearest]) > 0:
+            ahead = route[nearest + 1:]          # already past the nearest point
+        for target in ahead:
+            gap = float(np.linalg.norm(target - self.position))
+            if gap >= left:
+                self.position = self.position + (target - self.position) * (left / max(gap, 1e-12))
+                break
+            self.position, left = target.astype(float), left - gap
+        self.trail.append(self.position.copy())
+
+
+def closure_ahead(grid: OccupancyGrid, route: np.ndarray) -> tuple[OccupancyGrid, tuple]:
+    """The demo map with the street that ``route`` takes at x in ``CLOSURE_X`` closed across
+    its whole width; returns the closed map and the closure box (x0, x1, y0, y1)."""
+    x0, x1 = CLOSURE_X
+    middle = route[np.argmin(np.abs(route[:, 0] - (x0 + x1) / 2))]
+    free = grid.free_mask()
+    row, col = grid.world_to_cell(np.array([middle[0]]), np.array([middle[1]]))
+    row, col = int(row[0]), int(col[0])
+    low, high = row, row
+    while low > 0 and free[low - 1, col]:
+        low -= 1
+    while high + 1 < grid.height and free[high + 1, col]:
+        high += 1
+    y0, y1 = grid.origin[1] + low * grid.resolution, grid.origin[1] + (high + 1) * grid.resolution
+    data = np.array(grid.data)
+    c0, c1 = int(round((x0 - grid.origin[0]) / grid.resolution)), \
+        int(round((x1 - grid.origin[0]) / grid.resolution))
+    data[low:high + 1, c0:c1] = 100
+    closed = OccupancyGrid(data=data, resolution=grid.resolution, origin=grid.origin,
+                           frame_id=grid.frame_id)
+    return closed, (x0, x1, y0, y1)
 
 
 def _pose(xy) -> PoseStamped:
@@ -77,51 +146,71 @@ class Client:
         rclpy.try_shutdown(context=self.context)
 
 
-def save_figure(grid: OccupancyGrid, distribution: RouteDistribution, dispatched: list[np.ndarray],
-                meta: dict, path: Path) -> None:
-    """The map, BLUE's routes (width proportional to probability), RED's reach discs (shade
-    proportional to probability) and the dispatched paths."""
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
-    from matplotlib.collections import LineCollection, PatchCollection
-    from matplotlib.patches import Circle
+def drive_mission(client: Client, grid: OccupancyGrid, meta: dict, map_publisher,
+                  timeout: float) -> MissionTrace:
+    """The mission part of the demo (see the module docstring); prints what happens."""
+    node = client.node
+    van = SimulatedVan(meta['start'])
+    paths: list[tuple[float, np.ndarray]] = []
+    states: list[MissionState] = []
+    node.create_subscription(PathMsg, f'{NODE}/dispatched_path',
+                             lambda msg: paths.append((time.monotonic(), path_points(msg))), 10)
+    node.create_subscription(MissionState, f'{NODE}/mission_state', states.append, EVERY)
+    pose_pub = node.create_publisher(PoseWithCovarianceStamped, 'vehicle_pose', 10)
+    goal_pub = node.create_publisher(PoseStamped, 'goal_pose', 10)
 
-    x0, y0, x1, y1 = grid.bounds
-    fig, ax = plt.subplots(figsize=(10, 10 * (y1 - y0) / (x1 - x0) + 0.8))
-    occupied = grid.occupied_mask().astype(float) + 0.45 * (grid.data < 0)
-    ax.imshow(occupied, origin='lower', extent=(x0, x1, y0, y1), cmap='Greys', vmin=0, vmax=1.6)
-    sites = distribution.ambush_strategy
-    if sites:
-        top = max(s.probability for s in sites)
-        discs = [Circle((s.position.x, s.position.y), s.radius) for s in sites]
-        ax.add_collection(PatchCollection(discs, facecolor='red', edgecolor='none',
-                                          alpha=None, array=None,
-                                          color=[(0.85, 0.1, 0.1, 0.05 + 0.45 * s.probability / top)
-                                                 for s in sites]))
-    routes = distribution.routes
-    top = max((r.probability for r in routes), default=1.0)
-    ax.add_collection(LineCollection([path_points(r.path) for r in routes],
-                                     linewidths=[0.4 + 5.0 * r.probability / top for r in routes],
-                                     colors=(0.1, 0.3, 1.0, 0.75), capstyle='round'))
-    for points in dispatched:
-        ax.plot(points[:, 0], points[:, 1], color='orange', lw=1.2, ls='--')
-    for key, marker in (('start', 's'), ('goal', '*')):
-        x, y = meta[key]
-        ax.plot(x, y, marker, color='green', ms=14, mec='k')
-        ax.annotate(meta.get(f'{key}_name', key), (x, y), xytext=(6, 6),
-                    textcoords='offset points', fontsize=11, weight='bold')
-    ax.set_xlim(x0, x1)
-    ax.set_ylim(y0, y1)
-    ax.set_aspect('equal')
-    ax.set_xlabel('x (m)')
-    ax.set_ylabel('y (m)')
-    ax.set_title(f'value {distribution.game_value:.4f} (P[ambushed]), R = '
-                 f'{distribution.ambush_radius:g} m, {len(routes)} routes, '
-                 f'{len(sites)} RED sites; dashed: dispatched')
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    poses_sent = []
+
+    def publish_pose() -> None:
+        van.step(POSE_PERIOD)
+        poses_sent.append(van.position)
+        msg = PoseWithCovarianceStamped()
+        msg.header.frame_id = 'map'
+        msg.header.stamp = node.get_clock().now().to_msg()
+        msg.pose.pose.position.x, msg.pose.pose.position.y = map(float, van.position)
+        msg.pose.pose.orientation.w = 1.0
+        pose_pub.publish(msg)
+
+    node.create_timer(POSE_PERIOD, publish_pose)
+
+    def spin_until(predicate, what: str) -> None:
+        deadline = time.monotonic() + timeout
+        while not predicate():
+            if time.monotonic() > deadline:
+                raise TimeoutError(f'{what} within {timeout:.0f} s')
+            client.executor.spin_once(timeout_sec=0.02)
+
+    spin_until(lambda: goal_pub.get_subscription_count() > 0 and
+               pose_pub.get_subscription_count() > 0, 'the node did not subscribe')
+    spin_until(lambda: len(poses_sent) > 5, 'the van did not publish its pose')
+    print(f'[5/7] mission: a simulated van at the {meta["start_name"]} publishes vehicle_pose '
+          f'every {POSE_PERIOD:g} s; goal_pose = the {meta["goal_name"]}', flush=True)
+    goal_pub.publish(_pose(meta['goal']))
+    spin_until(lambda: paths, 'no route on ~/dispatched_path')
+    first = paths[0][1]
+    van.follow(first)
+    print(f'      route received ({len(first)} poses); the van drives at {SPEED:g} m/s')
+    spin_until(lambda: van.position[0] >= CLOSE_AT_X, 'the van did not drive')
+    closed, box = closure_ahead(grid, first)
+    van.halted = True
+    driven = np.array(van.trail)
+    closed_at = time.monotonic()
+    map_publisher.publish(occupancy_grid_msg(closed, node.get_clock().now().to_msg()))
+    print(f'[6/7] the street ahead closes at x {box[0]:g}-{box[1]:g} m, y {box[2]:g}-{box[3]:g} '
+          f'm (a new map); the van halts at ({van.position[0]:.1f}, {van.position[1]:.1f})',
+          flush=True)
+    spin_until(lambda: len(paths) > 1, 'no new route after the closure')
+    arrived, new = paths[1]
+    print(f'      new route {arrived - closed_at:.2f} s after the closure, starting '
+          f'{np.linalg.norm(new[0] - van.position):.2f} m from the van, around the closure')
+    van.follow(new)
+    mark = len(van.trail)
+    spin_until(lambda: states and states[-1].state == MissionState.SUCCEEDED,
+               'the van did not arrive')
+    print(f'[7/7] arrived at the {meta["goal_name"]}: mission {states[-1].mission_id} '
+          f'succeeded after {states[-1].replans} replan(s)')
+    return MissionTrace(first=first, driven=driven, closure=box, new=new,
+                        after=np.array(van.trail[mark:]).reshape(-1, 2))
 
 
 def run(out: Path, dispatches: int, radius: float | None, timeout: float) -> int:
@@ -134,7 +223,7 @@ def run(out: Path, dispatches: int, radius: float | None, timeout: float) -> int
           f'{meta["start_name"]} {tuple(meta["start"])} -> {meta["goal_name"]} '
           f'{tuple(meta["goal"])}, ambush reach R = {radius:g} m')
     with DomainLease() as lease:
-        print(f'[1/5] starting ambush_planner_node (ROS_DOMAIN_ID={lease.domain_id}, '
+        print(f'[1/7] starting ambush_planner_node (ROS_DOMAIN_ID={lease.domain_id}, '
               'localhost discovery)')
         node_log = open(out / 'node.log', 'w')
         node = subprocess.Popen(
@@ -143,10 +232,10 @@ def run(out: Path, dispatches: int, radius: float | None, timeout: float) -> int
             env=local_ros_env(lease.domain_id), stdout=node_log, stderr=subprocess.STDOUT)
         client = Client(lease.domain_id)
         try:
-            print('[2/5] publishing the demo map on /map (transient local)')
+            print('[2/7] publishing the demo map on /map (transient local)')
             publisher = client.node.create_publisher(OccupancyGridMsg, 'map', LATCHED)
             publisher.publish(occupancy_grid_msg(grid, client.node.get_clock().now().to_msg()))
-            print('[3/5] calling ~/plan_route ...', flush=True)
+            print('[3/7] calling ~/plan_route ...', flush=True)
             started = time.monotonic()
             request = PlanRoute.Request(start=_pose(meta['start']), goal=_pose(meta['goal']))
             while True:
@@ -172,15 +261,27 @@ def run(out: Path, dispatches: int, radius: float | None, timeout: float) -> int
                 length = float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
                 print(f'        route {i + 1:3d}: p = {route.probability:.4f}, {length:6.1f} m')
             print(f'      RED: {len(d.ambush_strategy)} ambush sites with positive probability')
-            print(f'[4/5] dispatching {dispatches} realized paths (drawn from OS entropy):')
+            print(f'[4/7] dispatching {dispatches} realized paths of plan {d.plan_id} '
+                  '(drawn from OS entropy, returned to the caller):')
             dispatched = []
             for _ in range(dispatches):
-                r = client.call(DispatchRoute, f'{NODE}/dispatch', DispatchRoute.Request(), timeout)
+                r = client.call(DispatchRoute, f'{NODE}/dispatch',
+                                DispatchRoute.Request(plan_id=d.plan_id), timeout)
                 points = path_points(r.path)
                 dispatched.append(points)
                 print(f'        path with p = {r.probability:.4f}, {len(points)} poses')
             figure = out / 'distribution.png'
-            save_figure(grid, d, dispatched, meta, figure)
+            save_distribution_figure(
+                grid, [(r.probability, path_points(r.path)) for r in d.routes],
+                [Site(s.position.x, s.position.y, s.radius, s.probability)
+                 for s in d.ambush_strategy], dispatched, meta,
+                f'value {d.game_value:.4f} (P[ambushed]), R = {d.ambush_radius:g} m, '
+                f'{len(d.routes)} routes, {len(d.ambush_strategy)} RED sites; dashed: dispatched',
+                figure)
+            mission_figure = out / 'mission.png'
+            trace = drive_mission(client, grid, meta, publisher, timeout)
+            save_mission_figure(grid, trace, meta, 'A mission: the street ahead closes, the '
+                                'node replans from where the van is', mission_figure)
         finally:
             client.close()
             node.send_signal(signal.SIGINT)
@@ -190,7 +291,7 @@ def run(out: Path, dispatches: int, radius: float | None, timeout: float) -> int
                 node.kill()
             node_log.close()
     logs = sorted(log_dir.rglob('*.mcap')) if log_dir.exists() else []
-    print(f'[5/5] figure: {figure}')
+    print(f'      figures: {figure}, {mission_figure}')
     print(f'      node log: {out / "node.log"}')
     print(f'      MCAP run log: {log_dir} ({len(logs)} files)' if logs else
           f'      MCAP run log: {log_dir} (none written)')

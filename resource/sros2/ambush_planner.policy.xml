@@ -1,10 +1,11 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
   SROS2 access-control policy for a CIT-vehicle stack with ambush_planner (sros2 policy
-  format 0.2.0). Only the vehicle's enclave may call ~/dispatch (and ~/get_plan, which also
-  returns a realization) and read ~/dispatched_path:
-  the realized route stays between the planner and the vehicle. The route distribution
-  (what RED may learn anyway) is readable by the operator console.
+  format 0.2.0). Only the vehicle's enclave may call ~/dispatch (and ~/get_plan and the
+  ~/compute_route action, which also return a realization), read ~/dispatched_path and start
+  or cancel missions (goal_pose, ~/cancel_mission): the realized route stays between the
+  planner and the vehicle. The route distribution and the mission state (what RED may learn
+  anyway) are readable by the operator console.
 
   Turn it into signed permissions for each enclave:
     ros2 security create_keystore keystore
@@ -25,12 +26,15 @@
             <topic>map</topic>
             <topic>polygon_map</topic>
             <topic>reward_map</topic>
+            <topic>vehicle_pose</topic>
+            <topic>goal_pose</topic>
             <topic>parameter_events</topic>
           </topics>
           <topics publish="ALLOW">
             <topic>~/route_distribution</topic>
             <topic>~/dispatched_path</topic>
             <topic>~/markers</topic>
+            <topic>~/mission_state</topic>
             <topic>rosout</topic>
             <topic>parameter_events</topic>
           </topics>
@@ -38,6 +42,7 @@
             <service>~/plan_route</service>
             <service>~/dispatch</service>
             <service>~/get_plan</service>
+            <service>~/cancel_mission</service>
             <service>~/describe_parameters</service>
             <service>~/get_parameter_types</service>
             <service>~/get_parameters</service>
@@ -45,6 +50,9 @@
             <service>~/set_parameters</service>
             <service>~/set_parameters_atomically</service>
           </services>
+          <actions execute="ALLOW">
+            <action>~/compute_route</action>
+          </actions>
         </profile>
       </profiles>
     </enclave>
@@ -56,12 +64,19 @@
             <service>ambush_planner/plan_route</service>
             <service>ambush_planner/dispatch</service>
             <service>ambush_planner/get_plan</service>
+            <service>ambush_planner/cancel_mission</service>
           </services>
+          <actions call="ALLOW">
+            <action>ambush_planner/compute_route</action>
+          </actions>
           <topics subscribe="ALLOW">
             <topic>ambush_planner/dispatched_path</topic>
             <topic>ambush_planner/route_distribution</topic>
+            <topic>ambush_planner/mission_state</topic>
           </topics>
           <topics publish="ALLOW">
+            <topic>vehicle_pose</topic>
+            <topic>goal_pose</topic>
             <topic>rosout</topic>
           </topics>
         </profile>
@@ -79,13 +94,21 @@
           <services request="DENY">
             <service>ambush_planner/dispatch</service>
             <service>ambush_planner/get_plan</service>
+            <service>ambush_planner/cancel_mission</service>
           </services>
+          <actions call="DENY">
+            <action>ambush_planner/compute_route</action>
+          </actions>
           <topics subscribe="ALLOW">
             <topic>ambush_planner/route_distribution</topic>
             <topic>ambush_planner/markers</topic>
+            <topic>ambush_planner/mission_state</topic>
           </topics>
           <topics subscribe="DENY">
             <topic>ambush_planner/dispatched_path</topic>
+          </topics>
+          <topics publish="DENY">
+            <topic>goal_pose</topic>
           </topics>
           <topics publish="ALLOW">
             <topic>rosout</topic>
