@@ -11,6 +11,8 @@ import math
 from collections.abc import Callable
 from typing import NamedTuple
 
+#: The solve left its queue and started (reported by the caller that runs it, not by ``plan``).
+STARTED = 'started'
 #: The graph, terminals, ambush sites and capture matrix are built (``detail`` gives sizes).
 GRAPH_BUILT = 'graph_built'
 #: One master/oracle round of the fast solver: the bounds the oracles proved so far.
@@ -20,7 +22,7 @@ SOLVER_ROUND = 'solver_round'
 SOLVED = 'solved'
 #: A site round added sites where the routes were exposed; its game is solved next.
 SITE_ROUND = 'site_round'
-STAGES = (GRAPH_BUILT, SOLVER_ROUND, SOLVED, SITE_ROUND)
+STAGES = (STARTED, GRAPH_BUILT, SOLVER_ROUND, SOLVED, SITE_ROUND)
 
 
 class Progress(NamedTuple):

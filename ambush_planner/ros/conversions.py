@@ -14,7 +14,8 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
-from ambush_planner_msgs.msg import AmbushSite, PolygonMap, RouteDistribution, WeightedRoute
+from ambush_planner_msgs.msg import (AmbushSite, MissionState, PolygonMap, RouteDistribution,
+                                     WeightedRoute)
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point, Point32, Polygon, Pose, PoseStamped, Quaternion
 from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
@@ -29,14 +30,32 @@ from ..runlog.messages import path_points, pose_xy
 from ..runlog.messages import polygon_environment as polygon_environment_from_msg
 from ..runlog.messages import yaw as yaw_from_quaternion
 from ..sampled import SampledPlan
+from .mission import Mission
 
-__all__ = ['markers_msg', 'occupancy_grid_from_msg', 'occupancy_grid_msg', 'path_msg', 'path_points',
+__all__ = ['markers_msg', 'mission_state_msg', 'occupancy_grid_from_msg', 'occupancy_grid_msg', 'path_msg', 'path_points',
            'polygon_environment_from_msg', 'polygon_map_msg', 'pose_xy', 'quaternion_from_yaw',
            'route_distribution_msg', 'yaw_from_quaternion']
 
 
 def quaternion_from_yaw(yaw: float) -> Quaternion:
     return Quaternion(x=0.0, y=0.0, z=math.sin(yaw / 2.0), w=math.cos(yaw / 2.0))
+
+
+def pose_stamped(xy: Sequence[float], frame_id: str, stamp: Time | None = None) -> PoseStamped:
+    """A pose at ``xy`` (m) facing +x."""
+    pose = PoseStamped(header=Header(frame_id=frame_id, stamp=stamp or Time()))
+    pose.pose.position.x, pose.pose.position.y = float(xy[0]), float(xy[1])
+    pose.pose.orientation.w = 1.0
+    return pose
+
+
+def mission_state_msg(mission: Mission, frame_id: str, stamp: Time | None = None) -> MissionState:
+    """The published state of ``mission``."""
+    goal = pose_stamped(mission.goal, frame_id, stamp)
+    return MissionState(header=goal.header, mission_id=mission.mission_id,
+                        state=int(mission.state), goal=goal, plan_id=mission.plan_id,
+                        replans=mission.replans, error_code=mission.error_code,
+                        message=mission.message)
 
 
 

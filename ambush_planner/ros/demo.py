@@ -33,7 +33,7 @@ from ..demo_map import demo_map
 from ..figures.demo import MissionTrace, Site, save_distribution_figure, save_mission_figure
 from ..occupancy import OccupancyGrid
 from .client_warm_up import settle
-from .conversions import occupancy_grid_msg, path_points
+from .conversions import occupancy_grid_msg, path_points, pose_stamped
 from .domain import DomainLease, local_ros_env
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
@@ -105,11 +105,7 @@ def closure_ahead(grid: OccupancyGrid, route: np.ndarray) -> tuple[OccupancyGrid
 
 
 def _pose(xy) -> PoseStamped:
-    pose = PoseStamped()
-    pose.header.frame_id = 'map'
-    pose.pose.position.x, pose.pose.position.y = map(float, xy)
-    pose.pose.orientation.w = 1.0
-    return pose
+    return pose_stamped(xy, 'map')
 
 
 class Client:

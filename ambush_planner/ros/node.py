@@ -55,15 +55,14 @@ from ..errors import AmbushPlannerError, InvalidSettingsError, SolveCancelled
 from ..occupancy import OccupancyGrid
 from ..progress import ProgressCallback
 from ..runlog.messages import map_digest
-from ..runlog.records import MissionInfo
 from ..sampled import SampledPlan, plan
 from . import conversions, validation
 from .compute_route import NO_VEHICLE_POSE, ComputeRouteServer
 from .mission import Mission, MissionState, route_blocked
-from .parameters import MAX_AMBUSHES, NodeParameters
+from .parameters import NodeParameters
 from .plan_store import (MAX_STORED_PLANS, MAX_STORED_POINTS, PlanInputs, PlanStore, StoredPlan,
                          World)
-from .request_error import E, RequestError, error_code_of
+from .request_error import E, RequestError, check_game, check_pose, error_code_of
 from .run_log import NullRunLog, RunLog
 from .solve_worker import SolveLane
 
@@ -143,8 +142,8 @@ class AmbushPlannerNode(Node):
                                          (CancelMission, '~/cancel_mission', self._on_cancel)):
             self.create_service(srv_type, name, callback, qos_profile=SERVICE_QOS,
                                 callback_group=group)
-        self._action = ComputeRouteServer(self, SolveLane('action', on_done=self._wake.trigger),
-                                          group)
+        self._action = ComputeRouteServer(
+            self, SolveLane('action', on_done=self._wake.trigger, start=False), group)
         # Waiting coroutines are polled whenever the executor wakes. A wake-up that arrives while
         # the coroutine is still running in another executor thread (between its check and its
         # yield) polls nothing, so a steady tick bounds that race to one period; the tick also
@@ -160,43 +159,38 @@ class AmbushPlannerNode(Node):
             msg, map_frame=self.map_frame))
 
     def _on_reward_map(self, msg: OccupancyGridMsg) -> None:
-        received = self._now_ns()
-        try:
-            rewards = self._grid_from(msg, 'reward_map')
-        except AmbushPlannerError as exc:
-            self.get_logger().error(f'rejected reward_map: {exc}; keeping the previous one')
-            return
-        digest = map_digest(rewards)
-        with self._lock:
-            if digest == self._reward_digest:
-                return                                  # republished, unchanged: nothing to do
-            self._rewards, self._reward_message = rewards, (msg, received)
-            self._reward_digest = digest
-            self._reward_version += 1
-        self.get_logger().info(f'reward map {rewards.width}x{rewards.height} accepted')
-        self._changed()
+        self._accept_map('reward_map', msg, lambda: self._grid_from(msg, 'reward_map'))
 
     def _grid_from(self, msg: OccupancyGridMsg, what: str) -> OccupancyGrid:
         return validation.occupancy_grid_from_msg(msg, map_frame=self.map_frame,
                                                   max_cells=self.params['max_map_cells'], what=what)
 
     def _accept_map(self, topic: str, msg, convert: Callable[[], object]) -> None:
+        """Validate a map or reward map; a new content replaces the current one (a new
+        version), a republished one is ignored."""
         received = self._now_ns()
         try:
-            world_map = convert()
+            content = convert()
         except AmbushPlannerError as exc:
-            self.get_logger().error(f'rejected {topic}: {exc}; keeping the last good map')
+            self.get_logger().error(f'rejected {topic}: {exc}; keeping the last good one')
             return
-        digest = map_digest(world_map)
-        seed = self.params['seed']
+        digest, seed = map_digest(content), self.params['seed']
         with self._lock:
-            if self._world is not None and self._world.digest == digest:
-                return                                  # republished, unchanged: nothing to do
-            self._versions += 1
-            self._world = World(map=world_map, version=self._versions, message=msg,
-                                seed=seed if seed >= 0 else secrets.randbits(31),
-                                received_ns=received, digest=digest)
-        self.get_logger().info(f'{topic} accepted (version {self._versions})')
+            if topic == 'reward_map':
+                if digest == self._reward_digest:
+                    return                              # republished, unchanged: nothing to do
+                self._rewards, self._reward_message = content, (msg, received)
+                self._reward_digest, self._reward_version = digest, self._reward_version + 1
+                version = self._reward_version
+            else:
+                if self._world is not None and self._world.digest == digest:
+                    return
+                self._versions += 1
+                self._world = World(map=content, version=self._versions, message=msg,
+                                    seed=seed if seed >= 0 else secrets.randbits(31),
+                                    received_ns=received, digest=digest)
+                version = self._versions
+        self.get_logger().info(f'{topic} accepted (version {version})')
         self._changed()
 
     # --- missions ------------------------------------------------------------------------------
@@ -233,18 +227,17 @@ class AmbushPlannerNode(Node):
         if previous is not None and previous.active:
             previous.end(MissionState.PREEMPTED, f'replaced by {mission.mission_id}')
             self._report(previous)
-        if msg.header.frame_id != self.map_frame:
-            self._fail(mission, E.TF_ERROR, f'goal is in frame {msg.header.frame_id!r}, not '
-                                            f'{self.map_frame!r} (no tf in this stack)')
-        elif not all(map(math.isfinite, goal)):
-            self._fail(mission, E.INVALID_REQUEST, 'goal position is not finite')
-        elif vehicle is None:
-            self._fail(mission, E.INVALID_REQUEST, 'no vehicle pose received yet on '
-                                                   f'{self.params["vehicle_pose_topic"]!r}')
-        else:
-            self.get_logger().info(f'{mission.mission_id}: to {goal} from {vehicle}')
-            self._report(mission)
-            self._plan_mission(mission, replan=False)
+        try:
+            check_pose(msg, 'goal', self.map_frame)
+            if vehicle is None:
+                raise RequestError(E.INVALID_REQUEST, 'no vehicle pose received yet on '
+                                                      f'{self.params["vehicle_pose_topic"]!r}')
+        except RequestError as exc:
+            self._fail(mission, exc.code, str(exc))
+            return
+        self.get_logger().info(f'{mission.mission_id}: to {goal} from {vehicle}')
+        self._report(mission)
+        self._plan_mission(mission, replan=False)
 
     async def _on_cancel(self, request: CancelMission.Request,
                          response: CancelMission.Response):
@@ -346,19 +339,10 @@ class AmbushPlannerNode(Node):
     def _report(self, mission: Mission, stop: bool = False, event: str = '') -> ThreadFuture:
         """Publish and log the mission's state; ``stop``: also publish an empty path."""
         stamp = self.get_clock().now()
-        goal = PoseStamped()
-        goal.header.frame_id = self.map_frame
-        goal.pose.position.x, goal.pose.position.y = mission.goal
-        goal.pose.orientation.w = 1.0
-        self._state_pub.publish(MissionStateMsg(
-            header=goal.header, mission_id=mission.mission_id, state=int(mission.state),
-            goal=goal, plan_id=mission.plan_id, replans=mission.replans,
-            error_code=mission.error_code, message=mission.message))
-        logged = self._run_log.mission(MissionInfo(
-            mission_id=mission.mission_id, event=event or mission.state.name,
-            stamp_ns=stamp.nanoseconds, goal=list(mission.goal), position=list(mission.position),
-            plan_id=mission.plan_id, replans=mission.replans, error_code=mission.error_code,
-            message=mission.message, stopped=stop))
+        self._state_pub.publish(conversions.mission_state_msg(mission, self.map_frame,
+                                                              stamp.to_msg()))
+        logged = self._run_log.mission(mission, event or mission.state.name, stop,
+                                       stamp.nanoseconds)
         if stop:
             self._path_pub.publish(conversions.path_msg(np.zeros((0, 2)), self.map_frame,
                                                         stamp.to_msg()))
@@ -397,32 +381,14 @@ class AmbushPlannerNode(Node):
             world, vehicle = self._world, self._vehicle
         if world is None:
             raise RequestError(E.NO_MAP, NO_MAP_MESSAGE)
-        poses = (('goal', goal_pose),) if start is None else (('start', start), ('goal', goal_pose))
-        for name, pose in poses:
-            frame = pose.header.frame_id
-            if frame != self.map_frame:
-                raise RequestError(E.TF_ERROR, f'{name} is in frame {frame!r} but the map is in '
-                                               f'{self.map_frame!r}; transform it first (no tf '
-                                               'in this stack)')
-            x, y = conversions.pose_xy(pose)
-            if not (math.isfinite(x) and math.isfinite(y)):
-                raise RequestError(E.INVALID_REQUEST, f'{name} position is not finite')
-        if start is None and vehicle is None:
+        goal = check_pose(goal_pose, 'goal', self.map_frame)
+        start_xy = vehicle if start is None else check_pose(start, 'start', self.map_frame)
+        if start_xy is None:
             raise RequestError(NO_VEHICLE_POSE, 'no vehicle pose received yet on '
                                                 f'{self.params["vehicle_pose_topic"]!r}')
-        if not math.isfinite(radius) or radius < 0:
-            raise RequestError(E.INVALID_REQUEST, f'ambush_radius must be > 0 m (0 = the node '
-                                                  f'parameter), got {radius}')
-        radius = radius or float(self.params['ambush_radius'])
-        k = k or int(self.params['num_ambushes'])
-        if k > MAX_AMBUSHES:
-            raise RequestError(E.INVALID_REQUEST, f'num_ambushes = {k} is more than {MAX_AMBUSHES}')
-        x0, y0, x1, y1 = world.map.bounds
-        if radius > max(x1 - x0, y1 - y0):
-            raise RequestError(E.INVALID_REQUEST, f'ambush_radius {radius} m is larger than '
-                                                  f'the map ({x1 - x0:.3g} x {y1 - y0:.3g} m)')
-        start_xy = vehicle if start is None else conversions.pose_xy(start)
-        return self._inputs(start_xy, conversions.pose_xy(goal_pose), radius, k)
+        radius, k = check_game(radius, k, (float(self.params['ambush_radius']),
+                                           int(self.params['num_ambushes'])), world.map.bounds)
+        return self._inputs(start_xy, goal, radius, k)
 
     async def solve(self, inputs: PlanInputs, lane: SolveLane | None = None,
                     key: Hashable | None = None, progress: ProgressCallback | None = None,

@@ -33,6 +33,7 @@ from ..runlog.messages import map_digest
 from ..runlog.qos import LATCHED, RELIABLE
 from ..runlog.session import SessionWriter, new_session_directory, software_versions
 
+from .mission import Mission
 from .plan_store import StoredPlan
 
 if TYPE_CHECKING:
@@ -75,7 +76,7 @@ class NullRunLog:
                    service: str, mission_id: str = '') -> Future:
         return self._done()
 
-    def mission(self, info: records.MissionInfo) -> Future:
+    def mission(self, mission: Mission, event: str, stopped: bool, stamp_ns: int) -> Future:
         return self._done()
 
     def flushed(self) -> Future:
@@ -157,8 +158,14 @@ class RunLog(NullRunLog):
                 service=service, mission_id=mission_id)
         return self._submit(lambda: self._write_dispatch(info, path, now))
 
-    def mission(self, info: records.MissionInfo) -> Future:
-        """A step of a mission (see :class:`~ambush_planner.runlog.records.MissionInfo`)."""
+    def mission(self, mission: Mission, event: str, stopped: bool, stamp_ns: int) -> Future:
+        """A step of ``mission`` (see :class:`~ambush_planner.runlog.records.MissionInfo`):
+        ``event`` names it, ``stopped``: the vehicle was sent an empty path."""
+        info = records.MissionInfo(
+            mission_id=mission.mission_id, event=event, stamp_ns=stamp_ns,
+            goal=list(mission.goal), position=list(mission.position), plan_id=mission.plan_id,
+            replans=mission.replans, error_code=mission.error_code, message=mission.message,
+            stopped=stopped)
         with self._lock:
             self._missions += 1
             sequence = self._missions

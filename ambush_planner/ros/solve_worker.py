@@ -24,6 +24,7 @@ from collections.abc import Callable, Hashable
 from concurrent.futures import Future
 from typing import Any
 
+from ..progress import STARTED, Progress
 from .solve_process import SolverProcess
 
 
@@ -130,20 +131,29 @@ class SolveWorker:
 
 class SolveLane:
     """One solve worker and its solver process (see the module docstring): ``submit`` and
-    ``submit_latest`` take the key and then what :meth:`SolverProcess.call` takes."""
+    ``submit_latest`` take the key and then what :meth:`SolverProcess.call` takes; a
+    ``progress`` callback also gets :data:`~ambush_planner.progress.STARTED` when the job
+    leaves the queue. ``start``: spawn the process now (else at the first job)."""
 
-    def __init__(self, name: str, on_done: Callable[[], None] | None = None) -> None:
-        self.process = SolverProcess(name=f'ap-{name}')
+    def __init__(self, name: str, on_done: Callable[[], None] | None = None,
+                 start: bool = True) -> None:
+        self.process = SolverProcess(start=start, name=f'ap-{name}')
         self.worker = SolveWorker(on_done=on_done, name=f'solve-{name}')
 
     def submit(self, key: Hashable, function: Callable[..., Any], *args: Any,
                **kwargs: Any) -> Future:
-        return self.worker.submit(key, lambda: self.process.call(function, *args, **kwargs))
+        return self.worker.submit(key, self._job(function, args, kwargs))
 
     def submit_latest(self, slot: str, key: Hashable, function: Callable[..., Any], *args: Any,
                       **kwargs: Any) -> Future:
-        return self.worker.submit_latest(slot, key,
-                                         lambda: self.process.call(function, *args, **kwargs))
+        return self.worker.submit_latest(slot, key, self._job(function, args, kwargs))
+
+    def _job(self, function: Callable[..., Any], args: tuple, kwargs: dict) -> Callable[[], Any]:
+        def run() -> Any:
+            if kwargs.get('progress') is not None:
+                kwargs['progress'](Progress(STARTED))
+            return self.process.call(function, *args, **kwargs)
+        return run
 
     def cancel(self, key: Hashable) -> bool:
         """Withdraw job ``key``, or stop its process if it is running (it raises

@@ -10,7 +10,7 @@ from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 from nav_msgs.msg import Path
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
-from ambush_planner.ros.conversions import occupancy_grid_msg, path_points
+from ambush_planner.ros.conversions import occupancy_grid_msg, path_points, pose_stamped
 
 from .harness import LATCHED, RosClient
 from .maps import corridor_map, densify
@@ -22,14 +22,6 @@ EVERY = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
 #: A coarse graph keeps these solves well under a second: three corridors, three routes.
 PARAMETERS = {'ambush_radius': 1.0, 'graph_spacing': 0.5, 'ambush_spacing': 0.5,
               'seed': 12345, 'log_dir': ''}
-
-
-def goal_msg(xy, frame='map') -> PoseStamped:
-    p = PoseStamped()
-    p.header.frame_id = frame
-    p.pose.position.x, p.pose.position.y = map(float, xy)
-    p.pose.orientation.w = 1.0
-    return p
 
 
 class Vehicle:
@@ -70,7 +62,7 @@ class Vehicle:
 
     def go_to(self, xy, frame='map') -> None:
         assert self.client.spin_until(lambda: self._goal.get_subscription_count() > 0, 30)
-        self._goal.publish(goal_msg(xy, frame))
+        self._goal.publish(pose_stamped(xy, frame))
 
     def wait_for_paths(self, count: int, timeout: float = 30.0) -> np.ndarray:
         assert self.client.spin_until(lambda: len(self.paths) >= count, timeout), \

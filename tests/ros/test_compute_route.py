@@ -11,7 +11,7 @@ from ambush_planner_msgs.action import ComputeRoute
 from ambush_planner_msgs.srv import DispatchRoute
 from rclpy.action import ActionClient
 
-from ambush_planner.progress import GRAPH_BUILT, SOLVER_ROUND
+from ambush_planner.progress import GRAPH_BUILT, SOLVER_ROUND, STARTED
 from ambush_planner.ros.conversions import occupancy_grid_msg, path_points
 
 from .maps import GOAL, START, corridor_map
@@ -85,7 +85,7 @@ def test_feedback_arrives_and_the_result_carries_a_path(planner):
     assert any(np.array_equal(path_points(r.path), points) for r in result.distribution.routes)
     assert result.distribution.game_value == pytest.approx(1 / 3, abs=1e-7)
     stages = [f.stage for f in feedback]
-    assert stages[0] == GRAPH_BUILT and 'vertices' in feedback[0].detail
+    assert stages[:2] == [STARTED, GRAPH_BUILT] and 'vertices' in feedback[1].detail
     rounds = [f for f in feedback if f.stage == SOLVER_ROUND]
     assert rounds and all(f.lower_bound <= f.upper_bound + 1e-7 for f in rounds)
     # the last round's bounds bracket the value (the solver stops when they meet)
@@ -116,8 +116,12 @@ def test_cancel_stops_the_solver_process_and_returns_canceled(start_node, client
     goals = Goals(client)
     feedback = []
     handle = goals.send(route_goal(), feedback)
-    # The graph is built in the action's solver process; the LP follows for seconds.
-    assert client.spin_until(lambda: feedback, 120), 'no feedback'
+    # The solve has started in the action's solver process: building the graph alone takes
+    # seconds (about 40 000 vertices), so half a second later it is still running.
+    assert client.spin_until(lambda: feedback, 60), 'no feedback'
+    assert feedback[0].stage == STARTED
+    client.spin_until(lambda: False, 0.5)
+    assert len(feedback) == 1                                     # not built yet: running
     solver = [pid for pid, name in children(node.pid).items() if name == 'ap-action']
     assert len(solver) == 1
     cancelled_at = time.monotonic()
@@ -138,7 +142,7 @@ def test_a_new_goal_preempts_the_running_one(start_node, client):
     goals = Goals(client)
     feedback = []
     first = goals.send(route_goal(), feedback)
-    assert client.spin_until(lambda: feedback, 120), 'no feedback'
+    assert client.spin_until(lambda: feedback, 60), 'no feedback'     # started
     second = goals.send(route_goal(frame='odom'))                 # refused at once, but new
     old = goals.result(first, timeout=10)
     assert old.status == GoalStatus.STATUS_ABORTED

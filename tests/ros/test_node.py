@@ -15,7 +15,8 @@ from rclpy.parameter import Parameter
 from scipy.stats import chisquare
 
 from ambush_planner.environments import paper_example
-from ambush_planner.ros.conversions import occupancy_grid_msg, path_points, polygon_map_msg
+from ambush_planner.ros.conversions import (occupancy_grid_msg, path_points, polygon_map_msg,
+                                            pose_stamped)
 
 from .harness import LATCHED
 from .maps import GOAL, RADIUS, ROADBLOCK, START, corridor_map, crosses, in_free_space
@@ -27,11 +28,7 @@ PARAMETERS = {'ambush_radius': RADIUS, 'graph_spacing': 0.5, 'ambush_spacing': 0
 
 
 def pose(xy, frame='map') -> PoseStamped:
-    p = PoseStamped()
-    p.header.frame_id = frame
-    p.pose.position.x, p.pose.position.y = map(float, xy)
-    p.pose.orientation.w = 1.0
-    return p
+    return pose_stamped(xy, frame)
 
 
 def plan_request(start=START, goal=GOAL, frame='map', radius=0.0, k=0) -> PlanRoute.Request:
