@@ -13,9 +13,14 @@ def test_the_summary_counts_plans_values_and_dispatches(capsys):
     code, out, _ = run_cli(capsys, 'log-info', str(SHIPPED), '--json')
     doc = json.loads(out)
     assert code == 0 and doc['closed_cleanly'] is True and doc['node'] == '/ambush_planner'
-    assert len(doc['plans']) == 6 and doc['dispatches'] == 5
-    assert doc['dispatches_by_service'] == {'dispatch': 4, 'get_plan': 1}
-    assert sum(p['dispatches'] for p in doc['plans']) == 5
+    # The scenario (tests/ros/scenario.py): plans for k = 1 and k = 2, the mission's first plan
+    # and its replan, the polygon plan (get_plan shares the k = 1 plan: the same inputs);
+    # dispatches: two of the first plan, one each of the k = 2 and polygon plans, get_plan's
+    # draw and the mission's two routes.
+    assert len(doc['plans']) == 5 and doc['dispatches'] == 7
+    assert doc['dispatches_by_service'] == {'dispatch': 4, 'get_plan': 1, 'mission': 2}
+    assert sum(p['dispatches'] for p in doc['plans']) == 7
+    assert list(doc['missions'].values()) == [['PLANNING', 'DRIVING', 'DRIVING', 'CANCELED']]
     assert all(0 < p['value'] <= 1 for p in doc['plans'])
     assert doc['dispatch_seed'] == 12345 and doc['parameters']['graph_spacing'] == 0.5
     assert doc['time_span']['seconds'] > 0
@@ -25,7 +30,8 @@ def test_the_summary_counts_plans_values_and_dispatches(capsys):
 def test_the_text_summary_is_readable(capsys):
     code, out, _ = run_cli(capsys, 'log-info', str(SHIPPED))
     assert code == 0
-    assert 'closed cleanly' in out and 'plans: 6' in out and 'dispatches: 5' in out
+    assert 'closed cleanly' in out and 'plans: 5' in out and 'dispatches: 7' in out
+    assert 'missions: 1' in out and 'DRIVING -> CANCELED' in out
     assert 'route draws: seeded (12345)' in out
 
 

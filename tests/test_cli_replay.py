@@ -19,8 +19,9 @@ def test_the_shipped_log_replays_with_zero_mismatches(capsys):
     code, out, _ = run_cli(capsys, 'replay', str(SHIPPED), '--json')
     doc = json.loads(out)
     assert code == 0 and doc['ok'] and doc['mismatches'] == 0
-    assert len(doc['plans']) == 6 and len(doc['plan_route_calls']) >= 3
-    assert len(doc['dispatches']) == 5 and doc['draw_sequence']['ok']
+    # five plans and seven draws (see tests/test_cli_log_info.py), the replan with its safe zones
+    assert len(doc['plans']) == 5 and len(doc['plan_route_calls']) >= 3
+    assert len(doc['dispatches']) == 7 and doc['draw_sequence']['ok']
     for plan in doc['plans']:
         assert plan['replayed_value'] == plan['value']             # bit for bit
 

@@ -89,6 +89,9 @@ def summary(log: RunLog) -> dict[str, Any]:
         'plan_route_errors': {str(code): n for code, n in sorted(errors.items())},
         'dispatches': len(log.dispatches),
         'dispatches_by_service': dict(Counter(d.info.service for d in log.dispatches)),
+        'missions': {mission_id: [m.info.event for m in log.missions
+                                  if m.info.mission_id == mission_id]
+                     for mission_id in dict.fromkeys(m.info.mission_id for m in log.missions)},
     }
 
 
@@ -119,6 +122,9 @@ def print_summary(doc: dict[str, Any]) -> None:
           + (f' (errors: {errors})' if errors else ''))
     by_service = ', '.join(f'{n} via {s}' for s, n in doc['dispatches_by_service'].items())
     print(f'dispatches: {doc["dispatches"]}' + (f' ({by_service})' if by_service else ''))
+    print(f'missions: {len(doc["missions"])}')
+    for mission_id, events in doc['missions'].items():
+        print(f'  {mission_id}: {" -> ".join(events)}')
 
 
 def run(args: argparse.Namespace) -> int:

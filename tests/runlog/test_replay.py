@@ -27,7 +27,7 @@ def failed(report) -> set[tuple[str, str, str]]:
 def test_the_shipped_log_reproduces(shipped_report):
     report = shipped_report
     assert report.ok and report.mismatches == 0, failed(report)
-    assert len(report.plans) == 6 and len(report.dispatches) == 5
+    assert len(report.plans) == 5 and len(report.dispatches) == 7   # see test_cli_log_info
     assert report.draws is not None and report.draws.ok      # seeded: draws redone
     names = {c.name for r in report.plans for c in r.checks}
     assert {'map digest', 'value', 'guaranteed value', 'routes', 'ambush sites'} <= names

@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 8268343067
+    nanoseconds: 7267348185
   starting_time:
-    nanoseconds_since_epoch: 1797297173653224774
+    nanoseconds_since_epoch: 1797369279416531543
   message_count: 27
   topics_with_message_count:
   - topic_metadata:
@@ -50,7 +50,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_37cfa8e853c3d137a45f6cf702b53bdd336fc1a44ccb1f7e082cbe64e6a3374d
-    message_count: 6
+    message_count: 5
   - topic_metadata:
       name: /ambush_planner/plan_route/_service_event
       type: ambush_planner_msgs/srv/PlanRoute_Event
@@ -72,7 +72,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 6
+    message_count: 8
   - topic_metadata:
       name: /ambush_planner/dispatched_path
       type: nav_msgs/msg/Path
@@ -94,7 +94,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_1957a5bb3cee5da65c4e52e52b65a93df227efce4c20f8458b36e73066ca334b
-    message_count: 5
+    message_count: 7
   - topic_metadata:
       name: /reward_map
       type: nav_msgs/msg/OccupancyGrid
@@ -116,7 +116,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_8d348150c12913a31ee0ec170fbf25089e4745d17035792a1ba94d6f0bc0cfc7
-    message_count: 4
+    message_count: 2
   - topic_metadata:
       name: /polygon_map
       type: ambush_planner_msgs/msg/PolygonMap
@@ -138,119 +138,161 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_e0d53fb50e35897aa422ec666952826022d31d37fe02da35a96f3596508c051b
-    message_count: 2
+    message_count: 1
   compression_format: ''
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-9042bbf8.mcap
+  - 000001_plan_0001-2f977530.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-a707d73d.mcap
+  - 000005_plan_0002-814fe353.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
-  - 000008_plan_0003-fbdcfbc1.mcap
-  - 000009_plan_0004-889404ef.mcap
-  - 000010_dispatch_000004.mcap
-  - 000011_plan_0005-18ae60d7.mcap
-  - 000012_plan_0006-b59e8162.mcap
-  - 000013_plan_route_000003.mcap
-  - 000014_dispatch_000005.mcap
+  - 000008_dispatch_000004.mcap
+  - 000009_mission_mission-0001_000001.mcap
+  - 000010_plan_0003-c08b37b7.mcap
+  - 000011_dispatch_000005.mcap
+  - 000012_mission_mission-0001_000002.mcap
+  - 000013_plan_0004-4c34cd6e.mcap
+  - 000014_dispatch_000006.mcap
+  - 000015_mission_mission-0001_000003.mcap
+  - 000016_mission_mission-0001_000004.mcap
+  - 000017_plan_route_000003.mcap
+  - 000018_plan_0005-eae633a8.mcap
+  - 000019_plan_route_000004.mcap
+  - 000020_dispatch_000007.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797297170980525804
+      nanoseconds_since_epoch: 1797369279238161367
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-9042bbf8.mcap
+  - path: 000001_plan_0001-2f977530.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797297173653224774
+      nanoseconds_since_epoch: 1797369279416531543
     duration:
-      nanoseconds: 1033959924
+      nanoseconds: 1027413131
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797297174529059465
+      nanoseconds_since_epoch: 1797369280383892468
     duration:
-      nanoseconds: 162052165
+      nanoseconds: 66510367
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797297175715066854
+      nanoseconds_since_epoch: 1797369281465485941
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797297175731240549
+      nanoseconds_since_epoch: 1797369281478972863
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-a707d73d.mcap
+  - path: 000005_plan_0002-814fe353.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797297173653224774
+      nanoseconds_since_epoch: 1797369279416531543
     duration:
-      nanoseconds: 2374221966
+      nanoseconds: 2153220217
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797297175742144525
+      nanoseconds_since_epoch: 1797369281489432585
     duration:
-      nanoseconds: 296042881
+      nanoseconds: 81245868
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797297176057751013
+      nanoseconds_since_epoch: 1797369281596535305
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000008_plan_0003-fbdcfbc1.mcap
+  - path: 000008_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797297173653224774
-    duration:
-      nanoseconds: 3066449592
-    message_count: 3
-  - path: 000009_plan_0004-889404ef.mcap
-    starting_time:
-      nanoseconds_since_epoch: 1797297173653224774
-    duration:
-      nanoseconds: 4434736657
-    message_count: 3
-  - path: 000010_dispatch_000004.mcap
-    starting_time:
-      nanoseconds_since_epoch: 1797297178094532711
+      nanoseconds_since_epoch: 1797369282610976698
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000011_plan_0005-18ae60d7.mcap
+  - path: 000009_mission_mission-0001_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797297176080849505
+      nanoseconds_since_epoch: 1797369282894565478
     duration:
-      nanoseconds: 4788307480
-    message_count: 3
-  - path: 000012_plan_0006-b59e8162.mcap
+      nanoseconds: 0
+    message_count: 0
+  - path: 000010_plan_0003-c08b37b7.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797297176080849505
+      nanoseconds_since_epoch: 1797369279416531543
     duration:
-      nanoseconds: 5776055032
-    message_count: 3
-  - path: 000013_plan_route_000003.mcap
-    starting_time:
-      nanoseconds_since_epoch: 1797297180886674286
-    duration:
-      nanoseconds: 972195633
+      nanoseconds: 3594753214
     message_count: 2
-  - path: 000014_dispatch_000005.mcap
+  - path: 000011_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797297181921567841
+      nanoseconds_since_epoch: 1797369283022448777
+    duration:
+      nanoseconds: 0
+    message_count: 1
+  - path: 000012_mission_mission-0001_000002.mcap
+    starting_time:
+      nanoseconds_since_epoch: 1797369283023924989
+    duration:
+      nanoseconds: 0
+    message_count: 0
+  - path: 000013_plan_0004-4c34cd6e.mcap
+    starting_time:
+      nanoseconds_since_epoch: 1797369279416531543
+    duration:
+      nanoseconds: 5848914801
+    message_count: 3
+  - path: 000014_dispatch_000006.mcap
+    starting_time:
+      nanoseconds_since_epoch: 1797369285266912131
+    duration:
+      nanoseconds: 0
+    message_count: 1
+  - path: 000015_mission_mission-0001_000003.mcap
+    starting_time:
+      nanoseconds_since_epoch: 1797369285269917115
+    duration:
+      nanoseconds: 0
+    message_count: 0
+  - path: 000016_mission_mission-0001_000004.mcap
+    starting_time:
+      nanoseconds_since_epoch: 1797369286282098555
+    duration:
+      nanoseconds: 0
+    message_count: 0
+  - path: 000017_plan_route_000003.mcap
+    starting_time:
+      nanoseconds_since_epoch: 1797369286300300924
+    duration:
+      nanoseconds: 5200695
+    message_count: 2
+  - path: 000018_plan_0005-eae633a8.mcap
+    starting_time:
+      nanoseconds_since_epoch: 1797369285215981010
+    duration:
+      nanoseconds: 1445088304
+    message_count: 3
+  - path: 000019_plan_route_000004.mcap
+    starting_time:
+      nanoseconds_since_epoch: 1797369286413497004
+    duration:
+      nanoseconds: 254164935
+    message_count: 2
+  - path: 000020_dispatch_000007.mcap
+    starting_time:
+      nanoseconds_since_epoch: 1797369286683879728
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797297170980525804'
-    ambush_planner.ended_ns: '1797297181988979162'
+    ambush_planner.started_ns: '1797369279238161367'
+    ambush_planner.ended_ns: '1797369286725044802'
   ros_distro: ''
