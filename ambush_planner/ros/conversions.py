@@ -32,9 +32,10 @@ from ..runlog.messages import yaw as yaw_from_quaternion
 from ..sampled import SampledPlan
 from .mission import Mission
 
-__all__ = ['markers_msg', 'mission_state_msg', 'occupancy_grid_from_msg', 'occupancy_grid_msg', 'path_msg', 'path_points',
-           'polygon_environment_from_msg', 'polygon_map_msg', 'pose_xy', 'quaternion_from_yaw',
-           'route_distribution_msg', 'yaw_from_quaternion']
+__all__ = ['markers_msg', 'mission_state_msg', 'occupancy_grid_from_msg', 'occupancy_grid_msg',
+           'path_msg', 'path_points', 'polygon_environment_from_msg', 'polygon_map_msg',
+           'pose_stamped', 'pose_xy', 'quaternion_from_yaw', 'route_distribution_msg',
+           'yaw_from_quaternion']
 
 
 def quaternion_from_yaw(yaw: float) -> Quaternion:

@@ -27,7 +27,6 @@ from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 from nav_msgs.msg import Path as PathMsg
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from ..demo_map import demo_map
 from ..figures.demo import MissionTrace, Site, save_distribution_figure, save_mission_figure
@@ -35,12 +34,8 @@ from ..occupancy import OccupancyGrid
 from .client_warm_up import settle
 from .conversions import occupancy_grid_msg, path_points, pose_stamped
 from .domain import DomainLease, local_ros_env
+from .qos import EVERY, LATCHED
 
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
-#: The latest state for a late subscriber, and every later one.
-EVERY = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
-                   durability=DurabilityPolicy.TRANSIENT_LOCAL)
 NODE = '/ambush_planner'
 #: The simulated van: its speed (m/s), how often it publishes its pose (s), where (x, m) the
 #: street ahead closes, and the x range (m) of the closure.

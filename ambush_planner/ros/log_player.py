@@ -24,7 +24,6 @@ from ambush_planner_msgs.srv import PlanRoute
 from rclpy.context import Context
 from rclpy.duration import Duration
 from rclpy.executors import SingleThreadedExecutor
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 
 from ..runlog.definitions import split_type_name
@@ -33,11 +32,10 @@ from ..runlog.layout import PLAN_ROUTE_EVENT, REQUEST_RECEIVED
 from ..runlog.reader import ExchangeEntry, Message, RunLog
 from ..runlog.replay import Outcome, Report, ReplayReport, compare, notes
 from .client_warm_up import refused_plan_request, warm_up
+from .qos import LATCHED
 
 #: Seconds between publishing a map and the next request (the node converts the map).
 MAP_SETTLE = 0.25
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 @dataclass(frozen=True)

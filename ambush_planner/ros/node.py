@@ -15,8 +15,8 @@ cancels one. Queries — ``~/plan_route``, ``~/get_plan``, ``~/dispatch`` by ``p
 what they drew to their caller, never to the vehicle.
 
 Solves run in child processes, one lane per kind of work (mission, queries, action); callbacks
-are coroutines that wait without holding an executor thread, so dispatches, poses, map updates
-and parameter changes are served while a solve runs. Equal query requests share one solve.
+are coroutines that wait without holding an executor thread, so the node serves everything
+else while a solve runs. Equal query requests share one solve.
 
 Run log (parameter ``log_dir``; see :mod:`ambush_planner.runlog.layout`): every plan is logged
 before it is published or returned, every realized route before it is published or returned,
@@ -45,8 +45,7 @@ from nav_msgs.srv import GetPlan
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
-from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy,
-                       qos_profile_sensor_data)
+from rclpy.qos import qos_profile_sensor_data
 from rclpy.signals import SignalHandlerOptions
 from rclpy.subscription import RCLError
 from visualization_msgs.msg import MarkerArray
@@ -62,17 +61,11 @@ from .mission import Mission, MissionState, route_blocked
 from .parameters import NodeParameters
 from .plan_store import (MAX_STORED_PLANS, MAX_STORED_POINTS, PlanInputs, PlanStore, StoredPlan,
                          World)
+from .qos import LATCHED, RELIABLE, SERVICES
 from .request_error import E, RequestError, check_game, check_pose, error_code_of
 from .run_log import NullRunLog, RunLog
 from .solve_worker import SolveLane
 
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
-RELIABLE = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-#: Services keep the last 1000 requests and responses: the default (10) drops requests and
-#: responses when many clients call at once; keeping all blocks the response writer instead.
-SERVICE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
-                         reliability=ReliabilityPolicy.RELIABLE)
 #: Waiting coroutines are re-polled, and due replans started, at least this often (s).
 POLL_PERIOD = 0.05
 #: Extra seconds a request waits beyond ``solver_time_limit`` (queueing, returning the result);
@@ -140,14 +133,13 @@ class AmbushPlannerNode(Node):
                                          (DispatchRoute, '~/dispatch', self._on_dispatch),
                                          (GetPlan, '~/get_plan', self._on_get_plan),
                                          (CancelMission, '~/cancel_mission', self._on_cancel)):
-            self.create_service(srv_type, name, callback, qos_profile=SERVICE_QOS,
+            self.create_service(srv_type, name, callback, qos_profile=SERVICES,
                                 callback_group=group)
         self._action = ComputeRouteServer(
             self, SolveLane('action', on_done=self._wake.trigger, start=False), group)
-        # Waiting coroutines are polled whenever the executor wakes. A wake-up that arrives while
-        # the coroutine is still running in another executor thread (between its check and its
-        # yield) polls nothing, so a steady tick bounds that race to one period; the tick also
-        # starts replans that the throttle held back.
+        # Waiting coroutines are polled whenever the executor wakes; a wake-up that arrives while
+        # one runs in another thread polls nothing, so a steady tick bounds that race to one
+        # period. The tick also starts the replans the throttle held back.
         self.create_timer(POLL_PERIOD, self._replan_if_due, callback_group=group)
 
     # --- maps --------------------------------------------------------------------------------
@@ -283,7 +275,8 @@ class AmbushPlannerNode(Node):
                                   mission.num_ambushes, start_zones=zones,
                                   mission_id=mission.mission_id)
         except RequestError as exc:
-            mission.throttle.finished()
+            with self._lock:
+                mission.throttle.finished()
             self._mission_failed(mission, replan, exc.code, str(exc))
             return
         function, kwargs = self._job(inputs)
@@ -292,7 +285,8 @@ class AmbushPlannerNode(Node):
 
     def _on_mission_planned(self, mission: Mission, inputs: PlanInputs, replan: bool,
                             future: ThreadFuture) -> None:
-        mission.throttle.finished()
+        with self._lock:
+            mission.throttle.finished()
         if future.cancelled():
             return
         exc = future.exception()
@@ -316,13 +310,13 @@ class AmbushPlannerNode(Node):
         """A mission's plan failed. A replan's failure leaves the vehicle on its route unless
         the current map blocks what is left of it; otherwise the mission fails (and stops)."""
         with self._lock:
-            world = self._world
             if mission is not self._mission or not mission.active:
                 return
-            rest = mission.remaining_route()
-            keep = replan and rest is not None and world is not None and not route_blocked(
-                world.map, rest, self.params.settings(ambush_radius=mission.ambush_radius,
-                                                      num_ambushes=1, seed=None))
+            world, rest = self._world, mission.remaining_route()
+        settings = self.params.settings(ambush_radius=mission.ambush_radius, num_ambushes=1,
+                                        seed=None)
+        keep = replan and rest is not None and world is not None and \
+            not route_blocked(world.map, rest, settings)
         if keep:
             mission.error_code, mission.message = code, f'replan failed: {message}'
             self.get_logger().warning(f'{mission.mission_id}: replan failed, the route ahead is '

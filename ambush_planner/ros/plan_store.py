@@ -148,7 +148,8 @@ class PlanStore:
         with self._lock:
             return self._solved_from(sampled)
 
-    def add(self, inputs: PlanInputs, sampled: SampledPlan, message: Any) -> tuple[StoredPlan, bool]:
+    def add(self, inputs: PlanInputs, sampled: SampledPlan,
+            message: Any) -> tuple[StoredPlan, bool]:
         """Keep the plan of ``sampled`` under a new id (set in ``message.plan_id``), or return
         the one already kept for it; the flag says whether it is new."""
         with self._lock:

@@ -12,6 +12,6 @@ from .sites import RewardField, SafeZone, ambush_sites
 from .world import World, make_world
 
 __all__ = ['AmbushSite', 'CAPTURE_RULES', 'Guarantee', 'PlannedRoute', 'RewardField',
-           'SITE_SAMPLINGS', 'SafeZone', 'SampledGame', 'SampledGameSettings', 'SampledPlan', 'World',
-           'ambush_sites', 'build', 'continuous_guarantee', 'finish_plan', 'make_world', 'plan',
-           'refine_sites']
+           'SITE_SAMPLINGS', 'SafeZone', 'SampledGame', 'SampledGameSettings', 'SampledPlan',
+           'World', 'ambush_sites', 'build', 'continuous_guarantee', 'finish_plan', 'make_world',
+           'plan', 'refine_sites']

@@ -11,15 +11,13 @@ from pathlib import Path
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from ambush_planner.ros.client_warm_up import settle
 from ambush_planner.ros.domain import DomainLease, local_ros_env
+from ambush_planner.ros.qos import LATCHED
 
 __all__ = ['DomainLease', 'LATCHED', 'NodeProcess', 'RosClient']
 
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 class NodeProcess:

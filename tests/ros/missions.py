@@ -8,17 +8,14 @@ from ambush_planner_msgs.msg import MissionState, RouteDistribution
 from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped
 from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 from nav_msgs.msg import Path
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from ambush_planner.ros.conversions import occupancy_grid_msg, path_points, pose_stamped
+from ambush_planner.ros.qos import EVERY
 
 from .harness import LATCHED, RosClient
 from .maps import corridor_map, densify
 
 NODE = '/ambush_planner'
-#: The latest state for a late subscriber, and every state after it (depth 10, not 1).
-EVERY = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
-                   durability=DurabilityPolicy.TRANSIENT_LOCAL)
 #: A coarse graph keeps these solves well under a second: three corridors, three routes.
 PARAMETERS = {'ambush_radius': 1.0, 'graph_spacing': 0.5, 'ambush_spacing': 0.5,
               'seed': 12345, 'log_dir': ''}

@@ -11,7 +11,7 @@ from ambush_planner_msgs.action import ComputeRoute
 from ambush_planner_msgs.srv import DispatchRoute
 from rclpy.action import ActionClient
 
-from ambush_planner.progress import GRAPH_BUILT, SOLVER_ROUND, STARTED
+from ambush_planner.progress import GRAPH_BUILT, SOLVED, SOLVER_ROUND, STARTED
 from ambush_planner.ros.conversions import occupancy_grid_msg, path_points
 
 from .maps import GOAL, START, corridor_map
@@ -116,14 +116,17 @@ def test_cancel_stops_the_solver_process_and_returns_canceled(start_node, client
     goals = Goals(client)
     feedback = []
     handle = goals.send(route_goal(), feedback)
-    # The solve has started in the action's solver process: building the graph alone takes
-    # seconds (about 40 000 vertices), so half a second later it is still running.
+    # The solve has started: the action's solver process starts (at its first goal) and
+    # builds a graph of about 40 000 vertices, whose LP then takes seconds more.
     assert client.spin_until(lambda: feedback, 60), 'no feedback'
     assert feedback[0].stage == STARTED
-    client.spin_until(lambda: False, 0.5)
-    assert len(feedback) == 1                                     # not built yet: running
-    solver = [pid for pid, name in children(node.pid).items() if name == 'ap-action']
-    assert len(solver) == 1
+
+    def solver() -> list[int]:
+        return [pid for pid, name in children(node.pid).items() if name == 'ap-action']
+
+    assert client.spin_until(solver, 60), 'no solver process'
+    (pid,) = solver()
+    assert SOLVED not in [f.stage for f in feedback]                # still solving
     cancelled_at = time.monotonic()
     cancel = handle.cancel_goal_async()
     assert client.spin_until(cancel.done, 10)
@@ -133,7 +136,7 @@ def test_cancel_stops_the_solver_process_and_returns_canceled(start_node, client
     assert time.monotonic() - cancelled_at < 1.0
     assert response.status == GoalStatus.STATUS_CANCELED
     assert response.result.error_code == R.CANCELED
-    assert not Path(f'/proc/{solver[0]}').exists()                # stopped and reaped
+    assert not Path(f'/proc/{pid}').exists()                      # stopped and reaped
 
 
 def test_a_new_goal_preempts_the_running_one(start_node, client):
