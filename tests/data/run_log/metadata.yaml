@@ -2,10 +2,10 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 7267348185
+    nanoseconds: 7984694079
   starting_time:
-    nanoseconds_since_epoch: 1797369279416531543
-  message_count: 27
+    nanoseconds_since_epoch: 1797370015310683520
+  message_count: 25
   topics_with_message_count:
   - topic_metadata:
       name: /map
@@ -72,7 +72,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 8
+    message_count: 6
   - topic_metadata:
       name: /ambush_planner/dispatched_path
       type: nav_msgs/msg/Path
@@ -143,156 +143,149 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-2f977530.mcap
+  - 000001_plan_0001-5630fb5e.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-814fe353.mcap
+  - 000005_plan_0002-94c5f6ef.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
   - 000008_dispatch_000004.mcap
   - 000009_mission_mission-0001_000001.mcap
-  - 000010_plan_0003-c08b37b7.mcap
+  - 000010_plan_0003-7f95c7f6.mcap
   - 000011_dispatch_000005.mcap
   - 000012_mission_mission-0001_000002.mcap
-  - 000013_plan_0004-4c34cd6e.mcap
+  - 000013_plan_0004-d04f1485.mcap
   - 000014_dispatch_000006.mcap
   - 000015_mission_mission-0001_000003.mcap
   - 000016_mission_mission-0001_000004.mcap
-  - 000017_plan_route_000003.mcap
-  - 000018_plan_0005-eae633a8.mcap
-  - 000019_plan_route_000004.mcap
-  - 000020_dispatch_000007.mcap
+  - 000017_plan_0005-acf7f4f6.mcap
+  - 000018_plan_route_000003.mcap
+  - 000019_dispatch_000007.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797369279238161367
+      nanoseconds_since_epoch: 1797370014785762690
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-2f977530.mcap
+  - path: 000001_plan_0001-5630fb5e.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797369279416531543
+      nanoseconds_since_epoch: 1797370015310683520
     duration:
-      nanoseconds: 1027413131
+      nanoseconds: 1853983297
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797369280383892468
+      nanoseconds_since_epoch: 1797370016131216222
     duration:
-      nanoseconds: 66510367
+      nanoseconds: 1035793292
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797369281465485941
+      nanoseconds_since_epoch: 1797370018210871159
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797369281478972863
+      nanoseconds_since_epoch: 1797370018222423173
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-814fe353.mcap
+  - path: 000005_plan_0002-94c5f6ef.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797369279416531543
+      nanoseconds_since_epoch: 1797370015310683520
     duration:
-      nanoseconds: 2153220217
+      nanoseconds: 3054765199
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797369281489432585
+      nanoseconds_since_epoch: 1797370018232495342
     duration:
-      nanoseconds: 81245868
+      nanoseconds: 136288464
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797369281596535305
+      nanoseconds_since_epoch: 1797370018377316098
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000008_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797369282610976698
+      nanoseconds_since_epoch: 1797370019385232781
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000009_mission_mission-0001_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797369282894565478
+      nanoseconds_since_epoch: 1797370019691585503
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000010_plan_0003-c08b37b7.mcap
+  - path: 000010_plan_0003-7f95c7f6.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797369279416531543
+      nanoseconds_since_epoch: 1797370015310683520
     duration:
-      nanoseconds: 3594753214
+      nanoseconds: 4446352219
     message_count: 2
   - path: 000011_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797369283022448777
+      nanoseconds_since_epoch: 1797370019759361794
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000012_mission_mission-0001_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797369283023924989
+      nanoseconds_since_epoch: 1797370019760099172
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000013_plan_0004-4c34cd6e.mcap
+  - path: 000013_plan_0004-d04f1485.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797369279416531543
+      nanoseconds_since_epoch: 1797370015310683520
     duration:
-      nanoseconds: 5848914801
+      nanoseconds: 6671282819
     message_count: 3
   - path: 000014_dispatch_000006.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797369285266912131
+      nanoseconds_since_epoch: 1797370021988130503
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000015_mission_mission-0001_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797369285269917115
+      nanoseconds_since_epoch: 1797370021988842510
     duration:
       nanoseconds: 0
     message_count: 0
   - path: 000016_mission_mission-0001_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797369286282098555
+      nanoseconds_since_epoch: 1797370022995241411
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000017_plan_route_000003.mcap
+  - path: 000017_plan_0005-acf7f4f6.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797369286300300924
+      nanoseconds_since_epoch: 1797370021932084617
     duration:
-      nanoseconds: 5200695
-    message_count: 2
-  - path: 000018_plan_0005-eae633a8.mcap
-    starting_time:
-      nanoseconds_since_epoch: 1797369285215981010
-    duration:
-      nanoseconds: 1445088304
+      nanoseconds: 1347699500
     message_count: 3
-  - path: 000019_plan_route_000004.mcap
+  - path: 000018_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797369286413497004
+      nanoseconds_since_epoch: 1797370023009226218
     duration:
-      nanoseconds: 254164935
+      nanoseconds: 271075709
     message_count: 2
-  - path: 000020_dispatch_000007.mcap
+  - path: 000019_dispatch_000007.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797369286683879728
+      nanoseconds_since_epoch: 1797370023295377599
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797369279238161367'
-    ambush_planner.ended_ns: '1797369286725044802'
+    ambush_planner.started_ns: '1797370014785762690'
+    ambush_planner.ended_ns: '1797370023323393683'
   ros_distro: ''
