@@ -32,7 +32,6 @@ from ..runlog.mcap_file import LogMessage
 from ..runlog.messages import map_digest
 from ..runlog.qos import LATCHED, RELIABLE
 from ..runlog.session import SessionWriter, new_session_directory, software_versions
-
 from .mission import Mission
 from .plan_store import StoredPlan
 

@@ -120,6 +120,9 @@ class SolverProcess:
         """One call, with the lock held: ``(RETURNED | RAISED, value)``."""
         connection = self._ensure()
         deadline = None if timeout is None else time.monotonic() + timeout
+        if self._stopped:                          # stopped while the child was starting
+            self._kill()
+            raise SolveCancelled('the solve was cancelled (its process was stopped)')
         try:
             connection.send((function, args, kwargs, progress is not None))
             while True:
@@ -146,11 +149,12 @@ class SolverProcess:
         """Kill the child if a call is running (from any thread): that call raises
         :class:`~ambush_planner.errors.SolveCancelled` and the next call starts a new child.
         Returns whether a call was running."""
-        process = self._process
-        if not self._lock.locked() or process is None:
+        if not self._lock.locked():
             return False
-        self._stopped = True
-        process.kill()
+        self._stopped = True             # seen by the call if its child is still starting
+        process = self._process
+        if process is not None and process.pid is not None:
+            process.kill()
         return True
 
     def _kill(self) -> None:

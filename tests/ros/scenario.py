@@ -17,7 +17,6 @@ import argparse
 import shutil
 import signal
 import tempfile
-import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -25,6 +24,7 @@ import numpy as np
 from ambush_planner_msgs.msg import MissionState, PolygonMap, RouteDistribution
 from ambush_planner_msgs.srv import CancelMission, DispatchRoute, PlanRoute
 from nav_msgs.srv import GetPlan
+from rcl_interfaces.msg import Log
 
 from ambush_planner.environments import paper_example
 from ambush_planner.occupancy import OccupancyGrid
@@ -36,8 +36,6 @@ from .maps import corridor_map
 from .missions import Vehicle
 from .test_node import NODE, PARAMETERS, MapPublisher, plan_request, plan_when_map_arrives, pose
 
-#: A goal in the polygon map's free space, north of the corridor grid (which ends at y = 10 m).
-POLYGON_GOAL = (8.0, 10.5)
 #: The node's parameters in the scenario (PARAMETERS of test_node, with a run log).
 LOGGED = {key: value for key, value in PARAMETERS.items() if key != 'log_dir'}
 
@@ -85,6 +83,8 @@ def polygon_terminals(env) -> tuple[np.ndarray, np.ndarray]:
 def run_scenario(client: RosClient, dispatches: int = 3) -> Recorded:
     """Drive a node that has just started (see the module docstring)."""
     seen = Recorded()
+    logged: list[Log] = []               # the node's log lines: when it accepts a map
+    client.node.create_subscription(Log, '/rosout', logged.append, 100)
     distributions: list[RouteDistribution] = []
     client.node.create_subscription(RouteDistribution, f'{NODE}/route_distribution',
                                     distributions.append, LATCHED)
@@ -138,15 +138,11 @@ def run_scenario(client: RosClient, dispatches: int = 3) -> Recorded:
     van.wait_for_state(MissionState.CANCELED)
     env = paper_example()
     MapPublisher(client, 'polygon_map', PolygonMap).publish(polygon_map_msg(env, 'map'))
-    start, _ = polygon_terminals(env)
-    deadline = time.monotonic() + 30
-    while True:    # until the polygon map has reached the node: the goal is off the grid
-        on_polygon = client.call(PlanRoute, f'{NODE}/plan_route', plan_request(
-            start=start, goal=POLYGON_GOAL, radius=1.3))
-        if on_polygon.error_code != PlanRoute.Response.GOAL_OUTSIDE_MAP or \
-                time.monotonic() > deadline:
-            break
-        time.sleep(0.1)
+    assert client.spin_until(lambda: any('polygon_map accepted' in m.msg for m in logged),
+                             timeout=30), 'the node did not accept the polygon map'
+    start, goal = polygon_terminals(env)
+    on_polygon = client.call(PlanRoute, f'{NODE}/plan_route', plan_request(start=start, goal=goal,
+                                                                          radius=1.3))
     assert on_polygon.error_code == PlanRoute.Response.NONE, on_polygon.error_msg
     seen.answered.append(on_polygon.distribution)
     known.add(on_polygon.distribution.plan_id)

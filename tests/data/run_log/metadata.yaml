@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 7984694079
+    nanoseconds: 7009873556
   starting_time:
-    nanoseconds_since_epoch: 1797370015310683520
+    nanoseconds_since_epoch: 1797370561566135176
   message_count: 25
   topics_with_message_count:
   - topic_metadata:
@@ -143,149 +143,149 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-5630fb5e.mcap
+  - 000001_plan_0001-50ada48b.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-94c5f6ef.mcap
+  - 000005_plan_0002-97c5025e.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
   - 000008_dispatch_000004.mcap
   - 000009_mission_mission-0001_000001.mcap
-  - 000010_plan_0003-7f95c7f6.mcap
+  - 000010_plan_0003-70554e61.mcap
   - 000011_dispatch_000005.mcap
   - 000012_mission_mission-0001_000002.mcap
-  - 000013_plan_0004-d04f1485.mcap
+  - 000013_plan_0004-d33a66d7.mcap
   - 000014_dispatch_000006.mcap
   - 000015_mission_mission-0001_000003.mcap
   - 000016_mission_mission-0001_000004.mcap
-  - 000017_plan_0005-acf7f4f6.mcap
+  - 000017_plan_0005-d69071cd.mcap
   - 000018_plan_route_000003.mcap
   - 000019_dispatch_000007.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370014785762690
+      nanoseconds_since_epoch: 1797370561438168239
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-5630fb5e.mcap
+  - path: 000001_plan_0001-50ada48b.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370015310683520
+      nanoseconds_since_epoch: 1797370561566135176
     duration:
-      nanoseconds: 1853983297
+      nanoseconds: 1004434904
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370016131216222
+      nanoseconds_since_epoch: 1797370562515871171
     duration:
-      nanoseconds: 1035793292
+      nanoseconds: 57746624
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370018210871159
+      nanoseconds_since_epoch: 1797370563591159753
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370018222423173
+      nanoseconds_since_epoch: 1797370563598379540
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-94c5f6ef.mcap
+  - path: 000005_plan_0002-97c5025e.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370015310683520
+      nanoseconds_since_epoch: 1797370561566135176
     duration:
-      nanoseconds: 3054765199
+      nanoseconds: 2093363056
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370018232495342
+      nanoseconds_since_epoch: 1797370563603703965
     duration:
-      nanoseconds: 136288464
+      nanoseconds: 57610917
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370018377316098
+      nanoseconds_since_epoch: 1797370563672532877
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000008_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370019385232781
+      nanoseconds_since_epoch: 1797370564680449627
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000009_mission_mission-0001_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370019691585503
+      nanoseconds_since_epoch: 1797370564962803419
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000010_plan_0003-7f95c7f6.mcap
+  - path: 000010_plan_0003-70554e61.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370015310683520
+      nanoseconds_since_epoch: 1797370561566135176
     duration:
-      nanoseconds: 4446352219
+      nanoseconds: 3460525170
     message_count: 2
   - path: 000011_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370019759361794
+      nanoseconds_since_epoch: 1797370565031040026
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000012_mission_mission-0001_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370019760099172
+      nanoseconds_since_epoch: 1797370565031816583
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000013_plan_0004-d04f1485.mcap
+  - path: 000013_plan_0004-d33a66d7.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370015310683520
+      nanoseconds_since_epoch: 1797370561566135176
     duration:
-      nanoseconds: 6671282819
+      nanoseconds: 5676720896
     message_count: 3
   - path: 000014_dispatch_000006.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370021988130503
+      nanoseconds_since_epoch: 1797370567244268346
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000015_mission_mission-0001_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370021988842510
+      nanoseconds_since_epoch: 1797370567252264427
     duration:
       nanoseconds: 0
     message_count: 0
   - path: 000016_mission_mission-0001_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370022995241411
+      nanoseconds_since_epoch: 1797370568250133698
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000017_plan_0005-acf7f4f6.mcap
+  - path: 000017_plan_0005-d69071cd.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370021932084617
+      nanoseconds_since_epoch: 1797370567182342490
     duration:
-      nanoseconds: 1347699500
+      nanoseconds: 1370322342
     message_count: 3
   - path: 000018_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370023009226218
+      nanoseconds_since_epoch: 1797370568269007320
     duration:
-      nanoseconds: 271075709
+      nanoseconds: 290208668
     message_count: 2
   - path: 000019_dispatch_000007.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370023295377599
+      nanoseconds_since_epoch: 1797370568576008732
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797370014785762690'
-    ambush_planner.ended_ns: '1797370023323393683'
+    ambush_planner.started_ns: '1797370561438168239'
+    ambush_planner.ended_ns: '1797370568605010170'
   ros_distro: ''
