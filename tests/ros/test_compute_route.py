@@ -133,7 +133,9 @@ def test_cancel_stops_the_solver_process_and_returns_canceled(start_node, client
     response = goals.result(handle)
     # Promise: within 1 s. The node sees the request at its next wake-up (at most 50 ms)
     # and kills the process at once; the rest is two DDS round trips on localhost.
-    assert time.monotonic() - cancelled_at < 1.0
+    waited = time.monotonic() - cancelled_at
+    print(f'cancelled and answered after {waited:.3f} s')
+    assert waited < 1.0
     assert response.status == GoalStatus.STATUS_CANCELED
     assert response.result.error_code == R.CANCELED
     assert not Path(f'/proc/{pid}').exists()                      # stopped and reaped

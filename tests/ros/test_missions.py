@@ -8,6 +8,8 @@ import pytest
 from ambush_planner_msgs.msg import MissionState
 from ambush_planner_msgs.srv import CancelMission, DispatchRoute, PlanRoute
 from nav_msgs.srv import GetPlan
+from rcl_interfaces.srv import SetParameters
+from rclpy.parameter import Parameter
 
 from ambush_planner.occupancy import OccupancyGrid
 from ambush_planner.ros.conversions import occupancy_grid_msg, path_points
@@ -77,6 +79,7 @@ def test_a_map_stream_replans_from_the_vehicle_around_a_closure_within_a_second(
     after = len(van.paths)
     assert client.spin_until(lambda: len(van.paths) > after, timeout=30)
     arrived, new = van.paths[after]
+    print(f'new path {arrived - closed_at:.3f} s after the closure')
     # The promise (replan within 1 s of the change): the replan starts at the next tick
     # (50 ms) as the throttle allows one every 0.25 s and none is running, and a plan on
     # this coarse map takes ~0.2 s in a warm solver process; 1 s covers a loaded machine.
@@ -190,3 +193,34 @@ def test_two_namespaced_planners_keep_independent_missions(start_node, client):
     one.wait_for_state(S.CANCELED)
     client.spin_until(lambda: False, 0.5)
     assert two.states[-1].state == S.DRIVING and len(two.paths) == 1
+
+
+def test_a_replan_that_finds_no_route_fails_the_mission_and_stops_the_vehicle(mission):
+    _, client, stream, van = mission
+    grid = corridor_map()
+    data = np.array(grid.data)
+    data[:, int(11.5 / RESOLUTION):int(12 / RESOLUTION)] = 100       # a wall across the map
+    stream.grid = OccupancyGrid(data=data, resolution=grid.resolution, frame_id='map')
+    stream.publish()
+    # No route to the goal, and the route being driven crosses the wall: the vehicle stops.
+    van.wait_for_paths(2)
+    assert len(van.paths[1][1]) == 0
+    failed = van.wait_for_state(S.FAILED)
+    assert failed.error_code == PlanRoute.Response.NO_VALID_PATH, failed.message
+
+
+def test_a_replan_that_fails_keeps_the_vehicle_on_its_route_while_it_is_free(mission):
+    _, client, _, van = mission
+    # Every plan now times out; a reward map (no obstacle) makes the mission replan.
+    request = SetParameters.Request(parameters=[
+        Parameter('solver_time_limit', value=0.001).to_parameter_msg()])
+    assert client.call(SetParameters, f'{NODE}/set_parameters', request).results[0].successful
+    rewards = corridor_map()
+    MapPublisher(client, 'reward_map').publish(occupancy_grid_msg(OccupancyGrid(
+        data=np.full(rewards.data.shape, 50, dtype=np.int8), resolution=rewards.resolution,
+        frame_id='map')))
+    assert client.spin_until(lambda: van.states[-1].error_code == PlanRoute.Response.TIMEOUT)
+    state = van.states[-1]
+    assert state.state == S.DRIVING and 'replan failed' in state.message
+    client.spin_until(lambda: False, 0.5)
+    assert len(van.paths) == 1                                    # the route stands
