@@ -1,4 +1,4 @@
-"""The package builds in an ordinary ROS 2 workspace with colcon, using the README's command."""
+"""The package builds in an ordinary ROS 2 workspace with colcon, using the documented command (docs/node.md)."""
 import os
 import shutil
 import subprocess
@@ -10,7 +10,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 IGNORED = shutil.ignore_patterns('.venv', '.git', 'build', 'install', 'log', '__pycache__',
                                  '.pytest_cache', '.hypothesis', 'out', '*.egg-info')
-#: The README's workspace build command (run from the workspace root).
+#: The workspace build command of docs/node.md (run from the workspace root).
 COLCON_BUILD = ['colcon', 'build', '--base-paths', 'src', 'src/ambush_planner/msg_defs']
 
 
