@@ -20,6 +20,7 @@ from functools import cached_property
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import shapely
 from shapely.geometry import LineString, MultiLineString, Point, Polygon
 from shapely.geometry.polygon import orient
@@ -44,7 +45,8 @@ class PolygonEnvironment:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, 'boundary', orient(Polygon(self.boundary.exterior), 1.0))
-        object.__setattr__(self, 'holes', tuple(orient(Polygon(h.exterior), 1.0) for h in self.holes))
+        holes = shapely.polygons(shapely.get_exterior_ring(np.array(self.holes, dtype=object)))
+        object.__setattr__(self, 'holes', tuple(shapely.orient_polygons(holes)))
         _validate(self)
 
     # --- construction and file format -------------------------------------------------------
@@ -64,7 +66,7 @@ class PolygonEnvironment:
         if len(data['boundary']) + sum(len(h) if isinstance(h, list) else 0 for h in holes) > MAX_VERTICES:
             raise InvalidMapError(f'polygon environment has more than {MAX_VERTICES} vertices')
         return cls(boundary=boundary,
-                   holes=tuple(_ring(h, f'hole {i}') for i, h in enumerate(holes)),
+                   holes=_holes(holes),
                    source=_segment(data['source'], 'source'),
                    sink=_segment(data['sink'], 'sink'))
 
@@ -149,6 +151,30 @@ def _ring(points: Any, name: str) -> Polygon:
     return polygon
 
 
+def _holes(rings: list) -> tuple[Polygon, ...]:
+    """Every hole at once (vectorised); on a defect, the message of :func:`_ring` for it."""
+    if not rings:
+        return ()
+    coords: list = []
+    for i, points in enumerate(rings):
+        if not isinstance(points, list) or len(points) < 3:
+            _ring(points, f'hole {i}')                      # raises with the reason
+        coords.extend(points)
+    try:
+        xy = np.array(coords, dtype=float)
+        valid = xy.ndim == 2 and xy.shape[1] == 2 and bool(np.isfinite(xy).all())
+    except (TypeError, ValueError):
+        valid = False
+    if valid:
+        counts = [len(points) for points in rings]
+        polygons = shapely.polygons(shapely.linearrings(xy, indices=np.repeat(
+            np.arange(len(rings)), counts)))
+        valid = bool((shapely.is_valid(polygons) & (shapely.area(polygons) > 0)).all())
+    if not valid:
+        return tuple(_ring(points, f'hole {i}') for i, points in enumerate(rings))
+    return tuple(polygons)
+
+
 def _segment(points: Any, name: str) -> LineString:
     if not isinstance(points, list) or len(points) != 2:
         raise InvalidMapError(f'{name} must be a segment [[x, y], [x, y]]')
@@ -171,22 +197,32 @@ def _point(p: Any, name: str) -> tuple[float, float]:
 
 
 def _validate(env: PolygonEnvironment) -> None:
-    for name, poly in [('boundary', env.boundary)] + [(f'hole {i}', h) for i, h in enumerate(env.holes)]:
-        if not poly.is_valid or poly.area <= 0:
-            raise InvalidMapError(f'{name} is not a simple polygon ({shapely.is_valid_reason(poly)})')
-    for i, hole in enumerate(env.holes):
-        if not env.boundary.contains(hole):
-            raise InvalidMapError(f'hole {i} is not inside the boundary')
-        for j in range(i):
-            if hole.intersects(env.holes[j]):
-                raise InvalidMapError(f'holes {j} and {i} intersect')
+    """Every check at once over all holes (vectorised, a spatial index for the pairs): a map of
+    tens of thousands of holes validates in well under a second."""
+    rings = np.array([env.boundary, *env.holes], dtype=object)
+    bad = ~shapely.is_valid(rings) | (shapely.area(rings) <= 0)
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        name = 'boundary' if i == 0 else f'hole {i - 1}'
+        raise InvalidMapError(f'{name} is not a simple polygon ({shapely.is_valid_reason(rings[i])})')
+    holes = rings[1:]
+    outside = ~shapely.contains(env.boundary, holes)
+    if outside.any():
+        raise InvalidMapError(f'hole {int(np.flatnonzero(outside)[0])} is not inside the boundary')
+    if holes.size > 1:
+        pairs = shapely.STRtree(holes).query(holes, predicate='intersects')
+        pairs = pairs[:, pairs[0] < pairs[1]]
+        if pairs.size:
+            j, i = (int(v) for v in pairs[:, np.lexsort((pairs[0], pairs[1]))[0]])
+            raise InvalidMapError(f'holes {j} and {i} intersect')
     ring = env._ring_line()
     near_ring = ring.buffer(ON_BOUNDARY_TOLERANCE)
     for name, seg in (('source', env.source), ('sink', env.sink)):
         if not near_ring.contains(seg):
             raise InvalidMapError(f'the {name} segment does not lie on the boundary')
-        for i, hole in enumerate(env.holes):
-            if hole.distance(seg) <= ON_BOUNDARY_TOLERANCE:
-                raise InvalidMapError(f'the {name} segment touches hole {i}')
+        touching = np.flatnonzero(shapely.distance(holes, seg) <= ON_BOUNDARY_TOLERANCE) \
+            if holes.size else []
+        if len(touching):
+            raise InvalidMapError(f'the {name} segment touches hole {int(touching[0])}')
     if env.source.distance(env.sink) <= ON_BOUNDARY_TOLERANCE:
         raise InvalidMapError('the source and sink segments must be disjoint')

@@ -11,7 +11,7 @@ import pytest
 import shapely
 from shapely.geometry import LineString
 
-from ambush_planner.builders import BUILDERS, GraphSpec, build_graph, gamma_star
+from ambush_planner.builders import BUILDERS, GraphSpec, build_graph
 from ambush_planner.environments import corridor_with_hole, paper_example
 from ambush_planner.free_space import GridFreeSpace, PolygonFreeSpace
 from ambush_planner.occupancy import OccupancyGrid
@@ -104,7 +104,12 @@ def test_prm_radius_is_above_the_theorem_bound():
     space = polygon_space()
     graph = build_graph(space, GraphSpec('prm', num_samples=500), np.random.default_rng(0))
     n = graph.num_vertices
-    assert graph.spacing > gamma_star(space.area) * math.sqrt(math.log(n) / n)
+    # Theorem VI.1 in the plane (d = 2, zeta_2 = pi): gamma_PRM > 2 (3/2)^(1/2) (mu / pi)^(1/2),
+    # with mu the free area: the boundary's area minus the holes' (they are disjoint).
+    env = paper_example()
+    mu = env.boundary.area - sum(hole.area for hole in env.holes)
+    bound = 2 * math.sqrt(1.5) * math.sqrt(mu / math.pi) * math.sqrt(math.log(n) / n)
+    assert graph.spacing > bound
     assert graph.edge_lengths().max() <= graph.spacing
 
 

@@ -1,4 +1,7 @@
 """Flow decomposition and drawing realized paths."""
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 from scipy.stats import chisquare
@@ -64,9 +67,21 @@ def test_seeded_sampling_matches_probabilities():
     assert [routes.sample_index(again) for _ in range(50)] == draws[:50].tolist()
 
 
+#: Draws in another process: a process that seeded its draws (a fixed seed anywhere, even a
+#: module-level generator seeded once) repeats the same sequence in every run; OS entropy does not.
+DRAWS_IN_A_FRESH_PROCESS = """
+import numpy as np
+from ambush_planner import decompose_flow
+routes = decompose_flow(4, np.array([0, 0, 1, 2]), np.array([1, 2, 3, 3]), 0, 3,
+                        np.array([0.5, 0.5, 0.5, 0.5]))
+print(''.join(str(routes.sample_index()) for _ in range(64)))
+"""
+
+
 def test_unseeded_sampling_draws_from_os_entropy():
-    tails = np.array([0, 0, 1, 2])
-    heads = np.array([1, 2, 3, 3])
-    routes = decompose_flow(4, tails, heads, 0, 3, np.array([0.5, 0.5, 0.5, 0.5]))
-    draws = {routes.sample_index() for _ in range(200)}
-    assert draws == {0, 1}
+    # Two routes of probability 1/2: 64 draws per process. Two processes agree on all 64 with
+    # probability 2^-64 under OS entropy, and always when the draws are seeded.
+    runs = [subprocess.run([sys.executable, '-c', DRAWS_IN_A_FRESH_PROCESS], check=True,
+                           capture_output=True, text=True).stdout.strip() for _ in range(2)]
+    assert all(len(r) == 64 and set(r) <= {'0', '1'} for r in runs)
+    assert runs[0] != runs[1]

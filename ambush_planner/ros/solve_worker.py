@@ -54,6 +54,12 @@ class SolveWorker:
             return self._enqueue(key, job)
 
     @property
+    def queued(self) -> int:
+        """Jobs waiting to run (the running one not included)."""
+        with self._lock:
+            return len(self._pending)
+
+    @property
     def busy(self) -> bool:
         with self._lock:
             return self._running is not None or bool(self._pending)

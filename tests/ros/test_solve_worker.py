@@ -1,6 +1,5 @@
 """The node's solve worker: one job at a time, shared results, coalesced bursts (no DDS)."""
 import threading
-import time
 
 import pytest
 
@@ -16,9 +15,11 @@ def worker():
     w.close(timeout=5)
 
 
-def blocking_job(gate: threading.Event, value, log: list):
+def blocking_job(gate: threading.Event, value, log: list, started: threading.Event | None = None):
     def job():
         log.append(('start', value))
+        if started is not None:
+            started.set()
         gate.wait(5)
         log.append(('end', value))
         return value
@@ -36,10 +37,12 @@ def test_equal_keys_share_one_solve(worker):
 
 
 def test_jobs_run_one_at_a_time_in_order(worker):
-    gate, log = threading.Event(), []
-    futures = [worker.submit(i, blocking_job(gate, i, log)) for i in range(3)]
-    time.sleep(0.1)
-    assert log == [('start', 0)]
+    gate, log, started = threading.Event(), [], threading.Event()
+    futures = [worker.submit(i, blocking_job(gate, i, log, started if i == 0 else None))
+               for i in range(3)]
+    assert started.wait(5)
+    # Job 0 holds the worker until the gate opens: the other two wait in the queue.
+    assert worker.queued == 2 and log == [('start', 0)]
     gate.set()
     assert [f.result(5) for f in futures] == [0, 1, 2]
     assert log == [(e, i) for i in range(3) for e in ('start', 'end')]
@@ -70,13 +73,18 @@ def test_on_done_is_called_after_each_job(worker):
 
 
 def test_close_cancels_pending_jobs():
-    gate, log = threading.Event(), []
+    gate, log, started = threading.Event(), [], threading.Event()
     w = SolveWorker()
-    running = w.submit('a', blocking_job(gate, 'a', log))
+    running = w.submit('a', blocking_job(gate, 'a', log, started))
     pending = w.submit('b', blocking_job(gate, 'b', log))
-    time.sleep(0.05)
-    threading.Timer(0.2, gate.set).start()
-    w.close(timeout=5)
-    assert pending.cancelled() and running.result(1) == 'a'
+    assert started.wait(5)
+    cancelled = threading.Event()
+    pending.add_done_callback(lambda _: cancelled.set())
+    closing = threading.Thread(target=w.close, kwargs={'timeout': 5})
+    closing.start()                       # close() cancels 'b', then waits for 'a' to finish
+    assert cancelled.wait(5) and pending.cancelled()
+    gate.set()
+    closing.join(5)
+    assert running.result(1) == 'a' and ('start', 'b') not in log
     with pytest.raises(RuntimeError):
         w.submit('c', lambda: 1)
