@@ -37,6 +37,15 @@ def test_colcon_finds_and_builds_both_packages(workspace):
     assert (ws / 'install/ambush_planner_msgs/share/ambush_planner_msgs/srv/PlanRoute.srv').exists()
 
 
+def test_the_parameter_file_and_the_policy_are_installed(workspace):
+    ws, _, _ = workspace
+    share = ws / 'install/ambush_planner/share/ambush_planner'
+    installed = {'config/ambush_planner.yaml': 'config/ambush_planner.yaml',
+                 'sros2/ambush_planner.policy.xml': 'resource/sros2/ambush_planner.policy.xml'}
+    for name, source in installed.items():
+        assert (share / name).read_text() == (ROOT / source).read_text()
+
+
 def test_the_install_space_is_what_python_imports_after_sourcing(workspace):
     ws, env, _ = workspace
     code = ('import ambush_planner, ambush_planner_msgs.srv as s; '

@@ -2,11 +2,20 @@
 
 Lengths are metres. ``0`` for a spacing means "derived from the ambush radius R" (R / 3);
 ``-1`` for ``safe_radius`` means 2 R; ``-1`` for ``seed`` means OS entropy.
+
+:data:`SPECS` is the one source of the parameters: the node declares them from it, and
+``python -m ambush_planner.ros.parameters`` writes the installed parameter file
+``config/ambush_planner.yaml`` and the parameter table of ``docs/node.md`` from it.
+
+A parameter whose default is a float also takes an integer (``ambush_radius: 4`` in a YAML
+file, ``-p ambush_radius:=4``, ``ros2 param set ... 4``): it is declared with dynamic typing
+and checked here, where rclpy would refuse the node's start-up.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
@@ -71,11 +80,16 @@ SPECS: dict[str, Spec] = {
 }
 
 
+def _is_float(spec: Spec) -> bool:
+    return isinstance(spec.default, float)
+
+
 def _descriptor(name: str, spec: Spec) -> ParameterDescriptor:
     description = spec.description
     if spec.choices:
         description += f' (one of: {", ".join(spec.choices)})'
-    d = ParameterDescriptor(name=name, description=description, read_only=spec.read_only)
+    d = ParameterDescriptor(name=name, description=description, read_only=spec.read_only,
+                            dynamic_typing=_is_float(spec))
     if spec.low is not None:
         if isinstance(spec.default, int) and not isinstance(spec.default, bool):
             d.integer_range = [IntegerRange(from_value=int(spec.low), to_value=int(spec.high), step=0)]
@@ -100,7 +114,8 @@ class NodeParameters:
         node.add_on_set_parameters_callback(self._on_set)
 
     def __getitem__(self, name: str) -> Any:
-        return self._node.get_parameter(name).value
+        value = self._node.get_parameter(name).value
+        return float(value) if _is_float(SPECS[name]) else value
 
     def _on_set(self, parameters: list[Parameter]) -> SetParametersResult:
         for p in parameters:
@@ -132,6 +147,12 @@ def check(name: str, value: Any) -> str | None:
     spec = SPECS.get(name)
     if spec is None:
         return None
+    kind = type(spec.default)
+    if _is_float(spec):
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            return f'{value!r} is not a number'
+    elif type(value) is not kind:
+        return f'{value!r} is not of type {kind.__name__}'
     if spec.choices and value not in spec.choices:
         return f'{value!r} is not one of {", ".join(spec.choices)}'
     if isinstance(value, float) and not math.isfinite(value):
@@ -139,3 +160,71 @@ def check(name: str, value: Any) -> str | None:
     if spec.low is not None and not (spec.low <= value <= spec.high):
         return f'{value!r} is outside [{spec.low:g}, {spec.high:g}]'
     return None
+
+
+# --- the parameter file and the documentation, from SPECS -----------------------------------
+#: Where the generated files live, relative to the repository root.
+PARAMETER_FILE = 'config/ambush_planner.yaml'
+PARAMETER_DOC = 'docs/node.md'
+DOC_BEGIN = '<!-- parameter table: generated from ambush_planner/ros/parameters.py -->'
+DOC_END = '<!-- end of the parameter table -->'
+
+
+def parameter_file() -> str:
+    """``config/ambush_planner.yaml``: every parameter with its default, for ``--params-file``
+    (``/**`` matches the node under any name and namespace)."""
+    lines = ['# ambush_planner_node parameters, with their defaults (generated from',
+             '# ambush_planner/ros/parameters.py). Start the node with them:',
+             '#   ros2 run ambush_planner ambush_planner_node --ros-args --params-file \\',
+             '#     $(ros2 pkg prefix ambush_planner)/share/ambush_planner/config/ambush_planner.yaml',
+             '/**:', '  ros__parameters:']
+    for name, spec in SPECS.items():
+        lines.append(f'    # {spec.description}' + (' (read-only)' if spec.read_only else ''))
+        lines.append(f'    {name}: {_yaml_value(spec.default)}')
+    return '\n'.join(lines) + '\n'
+
+
+def _yaml_value(value: Any) -> str:
+    if isinstance(value, bool):
+        return 'true' if value else 'false'
+    if isinstance(value, str):
+        return "'" + value.replace("'", "''") + "'"
+    return repr(value)
+
+
+def parameter_table() -> str:
+    """The Markdown table of ``docs/node.md`` (between :data:`DOC_BEGIN` and :data:`DOC_END`)."""
+    rows = ['| parameter | default | range / choices | read-only | meaning |',
+            '|---|---|---|---|---|']
+    for name, spec in SPECS.items():
+        if spec.choices:
+            allowed = ' \\| '.join(spec.choices)
+        elif spec.low is not None and spec.high is not None and spec.high < BIG:
+            allowed = f'{spec.low:g} … {spec.high:g}'
+        elif spec.low is not None:
+            allowed = f'≥ {spec.low:g}'
+        else:
+            allowed = ''
+        rows.append(f'| `{name}` | `{spec.default!r}` | {allowed} | '
+                    f'{"yes" if spec.read_only else ""} | {spec.description} |')
+    return '\n'.join(rows) + '\n'
+
+
+def with_table(document: str) -> str:
+    """``document`` (docs/node.md) with its parameter table replaced by :func:`parameter_table`."""
+    head, rest = document.split(DOC_BEGIN, 1)
+    _, tail = rest.split(DOC_END, 1)
+    return f'{head}{DOC_BEGIN}\n{parameter_table()}{DOC_END}{tail}'
+
+
+def main() -> None:
+    """Write ``config/ambush_planner.yaml`` and the table of ``docs/node.md`` (run from the
+    repository root)."""
+    Path(PARAMETER_FILE).write_text(parameter_file())
+    doc = Path(PARAMETER_DOC)
+    doc.write_text(with_table(doc.read_text()))
+    print(f'wrote {PARAMETER_FILE} and the table of {PARAMETER_DOC}')
+
+
+if __name__ == '__main__':
+    main()

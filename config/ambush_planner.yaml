@@ -1,0 +1,48 @@
+# ambush_planner_node parameters, with their defaults (generated from
+# ambush_planner/ros/parameters.py). Start the node with them:
+#   ros2 run ambush_planner ambush_planner_node --ros-args --params-file \
+#     $(ros2 pkg prefix ambush_planner)/share/ambush_planner/config/ambush_planner.yaml
+/**:
+  ros__parameters:
+    # RED reach R (m): BLUE is caught passing within R of an ambush
+    ambush_radius: 5.0
+    # k: ambushes RED sets at distinct sites
+    num_ambushes: 1
+    # graph builder: grid (8-connected), prm (PRM*) or rrg (RRG)
+    graph_type: 'grid'
+    # grid step (m); 0 = R / 3
+    graph_spacing: 0.0
+    # PRM*/RRG samples
+    num_samples: 1000
+    # ambush-site lattice step (m); 0 = R / 3
+    ambush_spacing: 0.0
+    # capture rule: segment (faithful) or nodes (the paper's rule)
+    capture: 'segment'
+    # no reward within this distance (m) of start and goal; -1 = 2 R
+    safe_radius: -1.0
+    # RED's sites C_ik on the gaps between obstacles; auto = on for polygon maps, off for occupancy grids
+    gap_sites: 'auto'
+    # graph vertices on the obstacles' offset curves at 2R multiples; auto = on for polygon maps, off for grids
+    offset_vertices: 'auto'
+    # rounds of RED site generation where the routes are exposed; -1 = 16 for polygon maps, 0 for grids
+    site_rounds: -1
+    # grow reach zones by the site spacing / sqrt(2), so that the value bounds an ambush anywhere on the map (k = 1)
+    robust: true
+    # obstacles are inflated by this radius (m)
+    vehicle_radius: 0.0
+    # occupancy value (0..100) from which a cell is an obstacle
+    occupied_threshold: 65
+    # treat unknown (-1) cells as obstacles
+    unknown_is_occupied: true
+    # seed of graph sampling and route draws; -1 = OS entropy
+    seed: -1
+    # replan the active request when the map changes
+    replan_on_map_update: true
+    # directory of the MCAP run logs; empty = off (read-only)
+    log_dir: '~/.ros/ambush_planner/logs'
+    # seconds a plan may take before TIMEOUT
+    solver_time_limit: 60.0
+    # frame of maps, poses and paths (read-only)
+    map_frame: 'map'
+    # maps with more cells are rejected
+    max_map_cells: 16000000
