@@ -165,8 +165,9 @@ class RunLog(NullRunLog):
         self._executor.shutdown(wait=True)
         try:
             self._writer.close(time.time_ns())
-        except OSError as exc:
-            self._on_error(f'run log: cannot write {layout.BAG_METADATA}: {exc}')
+        except RunLogError as exc:
+            self._on_error(f'run log: the session was not closed: {exc} (`ambush-planner '
+                           f'log-info --reindex {self.directory}` writes its metadata later)')
 
     # --- internals -------------------------------------------------------------------------
     def _submit(self, job: Callable[[], object]) -> Future:

@@ -15,3 +15,8 @@ class UnreadableLogError(RunLogError):
 class DefinitionNotFoundError(RunLogError):
     """No ``.msg``/``.srv`` file for a message type in the ament index (the run log cannot
     describe a channel of that type)."""
+
+
+class LogWriteError(RunLogError):
+    """A record could not be written (a full disk, a read-only or vanished directory); the
+    message names the file, the reason and the free space left."""

@@ -21,6 +21,7 @@ from pathlib import Path
 from mcap.reader import make_reader
 
 from . import records
+from .atomic import DIRECTORY_MODE
 from .bag_metadata import write_metadata_yaml
 from .definitions import MessageDefinitions
 from .errors import RunLogError, UnreadableLogError
@@ -70,10 +71,11 @@ def ros_distro() -> str:
 
 
 def new_session_directory(log_dir: str | Path, node_name: str, started_ns: int) -> Path:
-    """Create ``<log_dir>/<node>_<UTC start>_<pid>/`` (``~`` expanded; parents created)."""
+    """Create ``<log_dir>/<node>_<UTC start>_<pid>/`` (``~`` expanded; parents created), readable
+    by its owner only."""
     root = Path(log_dir).expanduser()
     try:
-        root.mkdir(parents=True, exist_ok=True)
+        root.mkdir(parents=True, exist_ok=True, mode=DIRECTORY_MODE)
     except OSError as exc:
         raise RunLogError(f'cannot create the log directory {root}: {exc.strerror} (set the '
                           'log_dir parameter to a writable directory, or to "" to disable '
@@ -83,7 +85,8 @@ def new_session_directory(log_dir: str | Path, node_name: str, started_ns: int) 
     for attempt in range(1, 1000):
         directory = root / (base if attempt == 1 else f'{base}-{attempt}')
         try:
-            directory.mkdir()
+            directory.mkdir(mode=DIRECTORY_MODE)
+            directory.chmod(DIRECTORY_MODE)          # whatever the umask
             return directory
         except FileExistsError:
             continue

@@ -10,13 +10,15 @@ from rosbags.highlevel import AnyReader
 from ambush_planner.ros.conversions import occupancy_grid_msg, path_msg
 from ambush_planner.runlog import LATCHED, RELIABLE, LogMessage, SessionWriter, read_file, reindex
 from ambush_planner.runlog.atomic import atomic_file
-from ambush_planner.runlog.errors import RunLogError, UnreadableLogError
+from ambush_planner.runlog.errors import LogWriteError, RunLogError, UnreadableLogError
 from ambush_planner.runlog.layout import BAG_METADATA, DISPATCH, OCCUPANCY_GRID, PATH, PLAN
 from ambush_planner.runlog.reader import log_paths
 from ambush_planner.runlog.records import SessionInfo
 from ambush_planner.runlog.session import new_session_directory, software_versions
 
+from ..disk import fill, make_room
 from ..ros.maps import corridor_map
+from .helpers import copy_session, run_cli
 
 T0 = 1_700_000_000_000_000_000
 
@@ -175,3 +177,31 @@ def test_the_source_digest_changes_with_the_code(tmp_path):
     assert tree_digest(tmp_path) == before
     (tmp_path / 'pkg' / 'b.py').write_text('')
     assert tree_digest(tmp_path) != before
+
+
+def test_run_logs_are_readable_by_their_owner_only(session):
+    assert session.stat().st_mode & 0o777 == 0o700
+    assert {p.stat().st_mode & 0o777 for p in session.iterdir()} == {0o600}
+
+
+def test_a_full_disk_fails_the_write_with_the_reason_and_leaves_no_part_file(small_disk):
+    directory = new_session_directory(small_disk / 'logs', '/ambush_planner', T0)
+    writer = SessionWriter(directory, SessionInfo('/ambush_planner', T0, 7), software_versions())
+    writer.start({}, T0)
+    fill(small_disk)
+    with pytest.raises(LogWriteError, match=r'No space left on device \(0\.0 MiB free\)'):
+        writer.write(PLAN, 'p1', [messages()[0]], {}, T0 + 1)
+    assert sorted(p.name for p in directory.iterdir()) == ['000000_session.mcap']
+    make_room(small_disk)
+    writer.write(PLAN, 'p1', [messages()[0]], {}, T0 + 1)     # room again: it writes
+    assert read_file(directory / '000001_plan_p1.mcap').info.kind == PLAN
+
+
+def test_reindex_on_a_full_disk_says_so_without_a_traceback(session, small_disk, capsys):
+    copy = copy_session(small_disk / 'log', session)
+    (copy / BAG_METADATA).unlink()
+    fill(small_disk)
+    code, out, err = run_cli(capsys, 'log-info', str(copy), '--reindex')
+    assert code == 2 and out == ''
+    assert err.startswith('ambush-planner log-info: error: cannot write') and 'MiB free' in err
+    assert 'Traceback' not in err and len(err.strip().splitlines()) == 1
