@@ -6,7 +6,6 @@ BLUE's load on vertex ``j`` is ``alpha_j`` times the probability of entering ``j
 """
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Hashable, Mapping
 from pathlib import Path
@@ -15,6 +14,7 @@ import networkx as nx
 import numpy as np
 import scipy.sparse as sp
 
+from .checks import read_json
 from .errors import InvalidGameError, NoPathError
 from .game import AmbushGame
 
@@ -80,12 +80,7 @@ def _reward(node: Hashable, value: object) -> float:
 
 def read_node_link(path: str | Path) -> nx.Graph:
     """Read a networkx node-link JSON file (``"edges"`` or ``"links"``)."""
-    try:
-        data = json.loads(Path(path).read_text())
-    except OSError as exc:
-        raise InvalidGameError(f'cannot read {path}: {exc.strerror}') from None
-    except json.JSONDecodeError as exc:
-        raise InvalidGameError(f'{path} is not valid JSON: {exc}') from None
+    data = read_json(path, InvalidGameError)
     if not isinstance(data, dict) or 'nodes' not in data:
         raise InvalidGameError(f'{path} is not networkx node-link JSON (no "nodes")')
     edges_key = 'edges' if 'edges' in data else 'links'

@@ -26,6 +26,7 @@ from shapely.geometry import LineString, MultiLineString, Point, Polygon
 from shapely.geometry.polygon import orient
 from shapely.ops import linemerge, substring
 
+from .checks import read_json
 from .errors import InvalidMapError
 
 #: Distance (metres) within which a source/sink segment counts as lying on the boundary.
@@ -79,13 +80,7 @@ class PolygonEnvironment:
 
     @classmethod
     def from_json(cls, path: str | Path) -> PolygonEnvironment:
-        try:
-            data = json.loads(Path(path).read_text())
-        except OSError as exc:
-            raise InvalidMapError(f'cannot read {path}: {exc.strerror}') from None
-        except json.JSONDecodeError as exc:
-            raise InvalidMapError(f'{path} is not valid JSON: {exc}') from None
-        return cls.from_dict(data)
+        return cls.from_dict(read_json(path, InvalidMapError))
 
     def to_json(self, path: str | Path) -> None:
         Path(path).write_text(json.dumps(self.to_dict(), indent=1) + '\n')

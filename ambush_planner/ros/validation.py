@@ -23,8 +23,6 @@ from . import conversions
 DEFAULT_MAX_CELLS = 16_000_000
 #: Smallest accepted resolution (m/cell).
 MIN_RESOLUTION = 1e-6
-#: Tolerance on the norm of the origin quaternion.
-UNIT_TOLERANCE = 1e-3
 
 
 def check_frame(frame_id: str, expected: str | None, what: str) -> None:
@@ -37,18 +35,10 @@ def check_frame(frame_id: str, expected: str | None, what: str) -> None:
 
 def check_origin(origin: Pose) -> float:
     """The yaw (rad) of a map origin, which must be finite, planar and a unit quaternion."""
-    p, q = origin.position, origin.orientation
+    p = origin.position
     if not all(math.isfinite(v) for v in (p.x, p.y, p.z)):
         raise InvalidMapError(f'map origin position is not finite: ({p.x}, {p.y}, {p.z})')
-    values = (q.x, q.y, q.z, q.w)
-    if not all(math.isfinite(v) for v in values):
-        raise InvalidMapError(f'map origin orientation is not finite: {values}')
-    norm = math.sqrt(sum(v * v for v in values))
-    if abs(norm - 1.0) > UNIT_TOLERANCE:
-        raise InvalidMapError(f'map origin orientation is not a unit quaternion (norm {norm:.6g})')
-    if abs(q.x) > UNIT_TOLERANCE or abs(q.y) > UNIT_TOLERANCE:
-        raise InvalidMapError('map origin is tilted (roll or pitch): only a yaw is supported')
-    return conversions.yaw_from_quaternion(q)
+    return conversions.yaw_from_quaternion(origin.orientation, 'map origin orientation')
 
 
 def occupancy_grid_from_msg(msg: OccupancyGridMsg, *, map_frame: str | None = None,

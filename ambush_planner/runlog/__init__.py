@@ -7,7 +7,8 @@ Pure Python (``mcap``, ``mcap_ros2``, PyYAML; no rclpy): the node writes through
 from .definitions import MessageDefinitions
 from .errors import DefinitionNotFoundError, RunLogError, UnreadableLogError
 from .layout import Topics
-from .mcap_file import FileSummary, LogMessage
+from .bag_metadata import FileSummary
+from .mcap_file import LogMessage
 from .qos import LATCHED, RELIABLE, Qos
 from .reader import DispatchEntry, ExchangeEntry, LogFile, PlanEntry, RunLog, read_file, read_log
 from .session import SessionWriter, new_session_directory, reindex, software_versions

@@ -9,17 +9,40 @@ information, custom data and ROS distribution.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from .atomic import atomic_file
 from .layout import BAG_METADATA
-from .qos import dump_yaml
-
-if TYPE_CHECKING:
-    from .mcap_file import FileSummary, TopicSummary
+from .qos import Qos, dump_yaml
 
 VERSION = 9
+
+
+@dataclass(frozen=True)
+class TopicSummary:
+    """A topic of a file as the bag metadata lists it."""
+
+    name: str
+    type: str
+    qos: tuple[Qos, ...]
+    type_hash: str
+    message_count: int
+
+
+@dataclass(frozen=True)
+class FileSummary:
+    """A file as the bag metadata lists it: path, topics, first log time and duration (ns)."""
+
+    path: Path
+    topics: tuple[TopicSummary, ...]
+    starting_time_ns: int
+    duration_ns: int
+
+    @property
+    def message_count(self) -> int:
+        return sum(t.message_count for t in self.topics)
 
 
 def _topic(topic: TopicSummary, count: int, with_service_hashes: bool) -> dict[str, Any]:

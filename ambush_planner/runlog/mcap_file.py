@@ -18,8 +18,9 @@ from pathlib import Path
 from mcap.writer import CompressionType, Writer
 
 from . import bag_metadata
-from .definitions import MessageDefinitions
 from .atomic import atomic_file
+from .bag_metadata import FileSummary, TopicSummary
+from .definitions import MessageDefinitions
 from .layout import ROSBAG2_RECORD
 from .qos import Qos, profiles_yaml
 
@@ -37,31 +38,6 @@ class LogMessage:
     data: bytes
     log_time_ns: int
     publish_time_ns: int
-
-
-@dataclass(frozen=True)
-class TopicSummary:
-    """A topic of a file as the bag metadata lists it."""
-
-    name: str
-    type: str
-    qos: tuple[Qos, ...]
-    type_hash: str
-    message_count: int
-
-
-@dataclass(frozen=True)
-class FileSummary:
-    """What :func:`write_mcap` wrote: path, topics, first log time and duration (ns)."""
-
-    path: Path
-    topics: tuple[TopicSummary, ...]
-    starting_time_ns: int
-    duration_ns: int
-
-    @property
-    def message_count(self) -> int:
-        return sum(t.message_count for t in self.topics)
 
 
 def summarize(path: Path, messages: Sequence[LogMessage], definitions: MessageDefinitions,

@@ -19,14 +19,21 @@ from ..occupancy import OccupancyGrid
 from ..polygon import PolygonEnvironment
 
 
-def yaw(q: Any) -> float:
-    """Yaw (rad) of a finite unit quaternion."""
+#: Tolerance on the norm of a unit quaternion and on its roll/pitch components.
+UNIT_TOLERANCE = 1e-3
+
+
+def yaw(q: Any, what: str = 'orientation') -> float:
+    """Yaw (rad) of a planar unit quaternion; InvalidMapError names ``what`` when it is not
+    finite, not of unit norm, or tilted (roll or pitch)."""
     values = (q.x, q.y, q.z, q.w)
     if not all(math.isfinite(v) for v in values):
-        raise InvalidMapError(f'orientation quaternion is not finite: {values}')
+        raise InvalidMapError(f'{what} is not finite: {values}')
     norm = math.sqrt(sum(v * v for v in values))
-    if abs(norm - 1.0) > 1e-3:
-        raise InvalidMapError(f'orientation quaternion is not a unit quaternion (norm {norm:.6g})')
+    if abs(norm - 1.0) > UNIT_TOLERANCE:
+        raise InvalidMapError(f'{what} is not a unit quaternion (norm {norm:.6g})')
+    if abs(q.x) > UNIT_TOLERANCE or abs(q.y) > UNIT_TOLERANCE:
+        raise InvalidMapError(f'{what} is tilted (roll or pitch): only a yaw is supported')
     return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
 
@@ -36,7 +43,7 @@ def occupancy_grid(msg: Any) -> OccupancyGrid:
     data = np.asarray(msg.data, dtype=np.int8)
     return OccupancyGrid.from_flat(info.width, info.height, info.resolution,
                                    (info.origin.position.x, info.origin.position.y,
-                                    yaw(info.origin.orientation)), data,
+                                    yaw(info.origin.orientation, 'map origin orientation')), data,
                                    frame_id=msg.header.frame_id)
 
 

@@ -22,12 +22,12 @@ from mcap.reader import make_reader
 
 from . import records
 from .atomic import DIRECTORY_MODE
-from .bag_metadata import write_metadata_yaml
+from .bag_metadata import FileSummary, TopicSummary, write_metadata_yaml
 from .definitions import MessageDefinitions
 from .errors import RunLogError, UnreadableLogError
 from .layout import (FILE_EXTENSION, FILE_RECORD, FORMAT_VERSION, SESSION, SESSION_RECORD,
                      VERSIONS_RECORD, file_name)
-from .mcap_file import FileSummary, LogMessage, TopicSummary, write_mcap
+from .mcap_file import LogMessage, write_mcap
 from .qos import parse_profiles
 from .reader import read_file
 
