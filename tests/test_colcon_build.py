@@ -1,4 +1,4 @@
-"""The package builds in an ordinary ROS 2 workspace with colcon, using the README's command."""
+"""The package builds in an ordinary ROS 2 workspace with colcon, using the documented command (docs/node.md)."""
 import os
 import shutil
 import subprocess
@@ -10,7 +10,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 IGNORED = shutil.ignore_patterns('.venv', '.git', 'build', 'install', 'log', '__pycache__',
                                  '.pytest_cache', '.hypothesis', 'out', '*.egg-info')
-#: The README's workspace build command (run from the workspace root).
+#: The workspace build command of docs/node.md (run from the workspace root).
 COLCON_BUILD = ['colcon', 'build', '--base-paths', 'src', 'src/ambush_planner/msg_defs']
 
 
@@ -35,6 +35,15 @@ def test_colcon_finds_and_builds_both_packages(workspace):
     assert (ws / 'install/ambush_planner/lib/ambush_planner/ambush_planner_node').exists()
     assert (ws / 'install/ambush_planner/share/ament_index/resource_index/packages/ambush_planner').exists()
     assert (ws / 'install/ambush_planner_msgs/share/ambush_planner_msgs/srv/PlanRoute.srv').exists()
+
+
+def test_the_parameter_file_and_the_policy_are_installed(workspace):
+    ws, _, _ = workspace
+    share = ws / 'install/ambush_planner/share/ambush_planner'
+    installed = {'config/ambush_planner.yaml': 'config/ambush_planner.yaml',
+                 'sros2/ambush_planner.policy.xml': 'resource/sros2/ambush_planner.policy.xml'}
+    for name, source in installed.items():
+        assert (share / name).read_text() == (ROOT / source).read_text()
 
 
 def test_the_install_space_is_what_python_imports_after_sourcing(workspace):

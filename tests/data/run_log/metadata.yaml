@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 7009873556
+    nanoseconds: 7200776837
   starting_time:
-    nanoseconds_since_epoch: 1797370561566135176
+    nanoseconds_since_epoch: 1797371830367896241
   message_count: 25
   topics_with_message_count:
   - topic_metadata:
@@ -143,149 +143,149 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-50ada48b.mcap
+  - 000001_plan_0001-26584a14.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-97c5025e.mcap
+  - 000005_plan_0002-b38d2c5b.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
   - 000008_dispatch_000004.mcap
   - 000009_mission_mission-0001_000001.mcap
-  - 000010_plan_0003-70554e61.mcap
+  - 000010_plan_0003-2f1f9ec3.mcap
   - 000011_dispatch_000005.mcap
   - 000012_mission_mission-0001_000002.mcap
-  - 000013_plan_0004-d33a66d7.mcap
+  - 000013_plan_0004-7a156906.mcap
   - 000014_dispatch_000006.mcap
   - 000015_mission_mission-0001_000003.mcap
   - 000016_mission_mission-0001_000004.mcap
-  - 000017_plan_0005-d69071cd.mcap
+  - 000017_plan_0005-e7e5e108.mcap
   - 000018_plan_route_000003.mcap
   - 000019_dispatch_000007.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370561438168239
+      nanoseconds_since_epoch: 1797371827774082538
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-50ada48b.mcap
+  - path: 000001_plan_0001-26584a14.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370561566135176
+      nanoseconds_since_epoch: 1797371830367896241
     duration:
-      nanoseconds: 1004434904
+      nanoseconds: 1021955575
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370562515871171
+      nanoseconds_since_epoch: 1797371831306094958
     duration:
-      nanoseconds: 57746624
+      nanoseconds: 87792550
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370563591159753
+      nanoseconds_since_epoch: 1797371832424190640
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370563598379540
+      nanoseconds_since_epoch: 1797371832434790808
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-97c5025e.mcap
+  - path: 000005_plan_0002-b38d2c5b.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370561566135176
+      nanoseconds_since_epoch: 1797371830367896241
     duration:
-      nanoseconds: 2093363056
+      nanoseconds: 2142921556
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370563603703965
+      nanoseconds_since_epoch: 1797371832441887512
     duration:
-      nanoseconds: 57610917
+      nanoseconds: 74493564
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370563672532877
+      nanoseconds_since_epoch: 1797371832534035529
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000008_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370564680449627
+      nanoseconds_since_epoch: 1797371833546055429
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000009_mission_mission-0001_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370564962803419
+      nanoseconds_since_epoch: 1797371833838439561
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000010_plan_0003-70554e61.mcap
+  - path: 000010_plan_0003-2f1f9ec3.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370561566135176
+      nanoseconds_since_epoch: 1797371830367896241
     duration:
-      nanoseconds: 3460525170
+      nanoseconds: 3542727305
     message_count: 2
   - path: 000011_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370565031040026
+      nanoseconds_since_epoch: 1797371833922472455
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000012_mission_mission-0001_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370565031816583
+      nanoseconds_since_epoch: 1797371833926320320
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000013_plan_0004-d33a66d7.mcap
+  - path: 000013_plan_0004-7a156906.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370561566135176
+      nanoseconds_since_epoch: 1797371830367896241
     duration:
-      nanoseconds: 5676720896
+      nanoseconds: 5871852568
     message_count: 3
   - path: 000014_dispatch_000006.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370567244268346
+      nanoseconds_since_epoch: 1797371836248427936
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000015_mission_mission-0001_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370567252264427
+      nanoseconds_since_epoch: 1797371836249552699
     duration:
       nanoseconds: 0
     message_count: 0
   - path: 000016_mission_mission-0001_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370568250133698
+      nanoseconds_since_epoch: 1797371837262242704
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000017_plan_0005-d69071cd.mcap
+  - path: 000017_plan_0005-e7e5e108.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370567182342490
+      nanoseconds_since_epoch: 1797371836166966780
     duration:
-      nanoseconds: 1370322342
+      nanoseconds: 1380941046
     message_count: 3
   - path: 000018_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370568269007320
+      nanoseconds_since_epoch: 1797371837293573303
     duration:
-      nanoseconds: 290208668
+      nanoseconds: 257568808
     message_count: 2
   - path: 000019_dispatch_000007.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797370568576008732
+      nanoseconds_since_epoch: 1797371837568673078
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797370561438168239'
-    ambush_planner.ended_ns: '1797370568605010170'
+    ambush_planner.started_ns: '1797371827774082538'
+    ambush_planner.ended_ns: '1797371837615220481'
   ros_distro: ''
