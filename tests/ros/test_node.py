@@ -204,7 +204,9 @@ def test_polygon_map_is_planned_on(start_node, client):
 
 
 def test_dispatch_is_answered_during_a_long_solve(start_node, client):
-    start_node(parameters=PARAMETERS)
+    # The long solve takes 10-20 s alone; on a loaded machine, niced, it may pass the default
+    # 60 s limit, which is not what this test is about.
+    start_node(parameters=dict(PARAMETERS, solver_time_limit=240.0))
     MapPublisher(client).publish(occupancy_grid_msg(corridor_map(scale=2)))
     coarse = plan_when_map_arrives(client, plan_request())          # a plan to dispatch from
     assert coarse.error_code == PlanRoute.Response.NONE, coarse.error_msg
