@@ -12,7 +12,9 @@
   <depend>action_msgs</depend>
   <depend>ambush_planner_msgs</depend>
   <depend>builtin_interfaces</depend>
+  <depend>diagnostic_msgs</depend>
   <depend>geometry_msgs</depend>
+  <depend>lifecycle_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>rcl_interfaces</depend>
   <depend>std_msgs</depend>

@@ -50,3 +50,5 @@
     map_frame: 'map'
     # maps with more cells are rejected
     max_map_cells: 16000000
+    # configure and activate at start-up (false: wait for a lifecycle manager) (read-only)
+    autostart: true

@@ -53,6 +53,9 @@ class ComputeRouteServer:
         self._lock = threading.Lock()
         self._current: ServerGoalHandle | None = None
         self._preempted: set[bytes] = set()
+        self._executing = 0                     # goals whose execute coroutine runs
+        self._idle = threading.Event()          # set while none does
+        self._idle.set()
         self._server = ActionServer(
             node, ComputeRoute, '~/compute_route', execute_callback=self._execute,
             goal_callback=lambda goal: GoalResponse.ACCEPT,
@@ -68,13 +71,36 @@ class ComputeRouteServer:
         goal_handle.execute()
         self._node.wake()
 
+    def destroy(self, timeout: float = 2.0) -> None:
+        """Stop serving: the running goal's solve is stopped (the goal ends CANCELED), then the
+        server is destroyed; waits up to ``timeout`` s for the goal to end."""
+        with self._lock:
+            current = self._current
+            if current is not None and current.is_active:
+                self._preempted.add(bytes(current.goal_id.uuid))   # its solve stops
+        self._node.wake()
+        self._idle.wait(timeout)
+        self._server.destroy()
+
     def _stopping(self, goal_handle: ServerGoalHandle) -> bool:
         with self._lock:
             return goal_handle.is_cancel_requested or \
                 bytes(goal_handle.goal_id.uuid) in self._preempted
 
     async def _execute(self, goal_handle: ServerGoalHandle) -> Any:
-        node, goal = self._node, goal_handle.request
+        with self._lock:
+            self._executing += 1
+            self._idle.clear()
+        try:
+            return await self._run(goal_handle, goal_handle.request)
+        finally:
+            with self._lock:
+                self._executing -= 1
+                if not self._executing:
+                    self._idle.set()
+
+    async def _run(self, goal_handle: ServerGoalHandle, goal: Any) -> Any:
+        node = self._node
         started = time.monotonic()
         result = ComputeRoute.Result()
         reports: deque[Progress] = deque()

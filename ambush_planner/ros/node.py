@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import math
 import secrets
+import sys
 import threading
 import time
 import traceback
@@ -44,19 +45,24 @@ from nav_msgs.msg import Path
 from nav_msgs.srv import GetPlan
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
-from rclpy.node import Node
+from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.qos import qos_profile_sensor_data
+from rclpy.service import Service
 from rclpy.signals import SignalHandlerOptions
-from rclpy.subscription import RCLError
+from rclpy.subscription import RCLError, Subscription
+from rclpy.timer import Timer
 from visualization_msgs.msg import MarkerArray
 
-from ..errors import AmbushPlannerError, InvalidSettingsError, SolveCancelled
+from ..errors import AmbushPlannerError, InvalidSettingsError, SolveCancelled, SolverTimeout
 from ..occupancy import OccupancyGrid
 from ..progress import ProgressCallback
+from ..runlog.errors import RunLogError
 from ..runlog.messages import map_digest
 from ..sampled import SampledPlan, plan
 from . import conversions, validation
 from .compute_route import NO_VEHICLE_POSE, ComputeRouteServer
+from .diagnostics import Diagnostics
+from .health import Health
 from .mission import Mission, MissionState, route_blocked
 from .parameters import NodeParameters
 from .plan_store import (MAX_STORED_PLANS, MAX_STORED_POINTS, PlanInputs, PlanStore, StoredPlan,
@@ -68,6 +74,8 @@ from .solve_worker import SolveLane
 
 #: Waiting coroutines are re-polled, and due replans started, at least this often (s).
 POLL_PERIOD = 0.05
+#: Threads of the node's executor.
+EXECUTOR_THREADS = 8
 #: Extra seconds a request waits beyond ``solver_time_limit`` (queueing, returning the result);
 #: the plan itself (graph, LP, routes) is stopped at ``solver_time_limit``.
 TIMEOUT_SLACK = 5.0
@@ -75,18 +83,81 @@ TIMEOUT_SLACK = 5.0
 NO_MAP_MESSAGE = ('no map received yet: publish a nav_msgs/OccupancyGrid on "map" or an '
                   'ambush_planner_msgs/PolygonMap on "polygon_map"')
 
-class AmbushPlannerNode(Node):
-    """The route-planning node (see the module docstring)."""
+class AmbushPlannerNode(LifecycleNode):
+    """The route-planning node (see the module docstring): a lifecycle node.
+
+    - *configure*: check the parameters, open the run log, start the solver processes, create
+      the publishers and ``/diagnostics``;
+    - *activate*: subscribe to the maps, the vehicle's pose and goals; serve the services and
+      the action;
+    - *deactivate*: stop serving (a running mission is cancelled and the vehicle told to stop;
+      stored plans are kept);
+    - *cleanup*: stop the solver processes, close the run log, forget plans and maps;
+    - *shutdown*: whatever of the above is needed from the current state.
+
+    A transition that cannot be completed fails with a message in the node's log and leaves
+    the node as it was. With the ``autostart`` parameter (default true) :func:`main` configures
+    and activates the node itself, as Nav2's lifecycle manager does for a stack.
+    """
 
     def __init__(self, **kwargs) -> None:
         super().__init__('ambush_planner', **kwargs)
-        self._configure()
-        self.get_logger().info('ambush_planner ready: waiting for a map on "map" or "polygon_map"')
+        self.params = NodeParameters(self)              # declared now, checked at configure
+        self.health = Health()
+        self._configured = False
+        self._serving: list = []                        # subscriptions, services, timer
+        self._action: ComputeRouteServer | None = None
+        self._diagnostics: Diagnostics | None = None
+
+    # --- lifecycle -----------------------------------------------------------------------------
+    def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
+        problems = self.params.problems()
+        if problems:
+            self.get_logger().error('cannot configure: ' + '; '.join(problems))
+            return TransitionCallbackReturn.FAILURE
+        try:
+            self._configure()
+        except RunLogError as exc:
+            self.get_logger().error(f'cannot configure: {exc}')
+            self._teardown()
+            return TransitionCallbackReturn.FAILURE
+        self.get_logger().info('configured')
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self._serve()
+        result = super().on_activate(state)             # the lifecycle publishers
+        self._state_pub.publish(MissionStateMsg(state=MissionStateMsg.IDLE))
+        self.get_logger().info('active: waiting for a map on "map" or "polygon_map"')
+        return result
+
+    def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self._stop_serving()
+        self.get_logger().info('inactive: not serving (plans are kept)')
+        return super().on_deactivate(state)
+
+    def on_cleanup(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self._teardown()
+        self.get_logger().info('cleaned up')
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_shutdown(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self._stop_serving()
+        self._teardown()
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_error(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self.get_logger().error('a transition failed: cleaning up')
+        self._stop_serving()
+        self._teardown()
+        return TransitionCallbackReturn.SUCCESS
+
+    @property
+    def active(self) -> bool:
+        return bool(self._serving)
 
     def _configure(self) -> None:
-        """Everything the node is made of, in one place: parameters, state, solver lanes, run
-        log, publishers, subscriptions, services, the action and the timer."""
-        self.params = NodeParameters(self)
+        """State, solver lanes, run log, plan store, publishers and diagnostics."""
         self.map_frame: str = self.params['map_frame']
         seed = self.params['seed']
         self._draw_rng = np.random.default_rng(seed) if seed >= 0 else None
@@ -100,47 +171,107 @@ class AmbushPlannerNode(Node):
         self._vehicle: tuple[float, float] | None = None
         self._mission: Mission | None = None
         self._missions = 0
-
-        group = ReentrantCallbackGroup()
-        self._wake = self.create_guard_condition(lambda: None, callback_group=group)
-        self._queries = SolveLane('queries', on_done=self._wake.trigger)
-        self._mission_lane = SolveLane('mission', on_done=self._wake.trigger)
+        self.health = Health(log_enabled=bool(self.params['log_dir']), seed=seed)
+        if seed >= 0:
+            self.get_logger().warning(f'route draws are seeded ({seed}): they are predictable; '
+                                      'set seed to -1 (OS entropy) for deployment')
+        self._group = ReentrantCallbackGroup()
+        self._wake = self.create_guard_condition(lambda: None, callback_group=self._group)
         log_dir = self.params['log_dir']
         self._run_log = RunLog.open(
             self, log_dir, dispatch_seed=seed if seed >= 0 else None,
             parameters=self.params.snapshot(), on_written=self._wake.trigger,
             on_error=self.get_logger().error) if log_dir else NullRunLog()
+        self._queries = SolveLane('queries', on_done=self._wake.trigger)
+        self._mission_lane = SolveLane('mission', on_done=self._wake.trigger)
+        self._action_lane = SolveLane('action', on_done=self._wake.trigger, start=False)
         self._plans = PlanStore(on_added=lambda stored: self._run_log.plan(
             stored, self.params.snapshot()))           # queued before anyone sees the plan
-        self._distribution_pub = self.create_publisher(RouteDistribution, '~/route_distribution',
-                                                       LATCHED)
-        self._path_pub = self.create_publisher(Path, '~/dispatched_path', RELIABLE)
-        self._markers_pub = self.create_publisher(MarkerArray, '~/markers', LATCHED)
-        self._state_pub = self.create_publisher(MissionStateMsg, '~/mission_state', LATCHED)
-        self._state_pub.publish(MissionStateMsg(state=MissionStateMsg.IDLE))
-        for msg_type, topic, callback in ((OccupancyGridMsg, 'map', self._on_map),
-                                          (PolygonMap, 'polygon_map', self._on_polygon_map),
-                                          (OccupancyGridMsg, 'reward_map', self._on_reward_map)):
-            self.create_subscription(msg_type, topic, callback, LATCHED, callback_group=group)
+        self._distribution_pub = self.create_lifecycle_publisher(
+            RouteDistribution, '~/route_distribution', LATCHED)
+        self._path_pub = self.create_lifecycle_publisher(Path, '~/dispatched_path', RELIABLE)
+        self._markers_pub = self.create_lifecycle_publisher(MarkerArray, '~/markers', LATCHED)
+        self._state_pub = self.create_lifecycle_publisher(MissionStateMsg, '~/mission_state',
+                                                          LATCHED)
+        self._diagnostics = Diagnostics(self, self.health, lambda: self.active,
+                                        self._refresh_health, self._group)
+        self._configured = True
+
+    def _serve(self) -> None:
+        """Subscriptions, services, the action and the tick: what *activate* starts."""
+        group = self._group
+        serving = [self.create_subscription(msg_type, topic, callback, LATCHED,
+                                            callback_group=group)
+                   for msg_type, topic, callback in (
+                       (OccupancyGridMsg, 'map', self._on_map),
+                       (PolygonMap, 'polygon_map', self._on_polygon_map),
+                       (OccupancyGridMsg, 'reward_map', self._on_reward_map))]
         # Best effort, volatile: matches amcl's (reliable, transient local) and any odometry-
         # style publisher; only the latest pose matters.
-        self.create_subscription(PoseWithCovarianceStamped, self.params['vehicle_pose_topic'],
-                                 self._on_vehicle_pose, qos_profile_sensor_data,
-                                 callback_group=group)
-        self.create_subscription(PoseStamped, 'goal_pose', self._on_goal_pose, RELIABLE,
-                                 callback_group=group)
-        for srv_type, name, callback in ((PlanRoute, '~/plan_route', self._on_plan_route),
-                                         (DispatchRoute, '~/dispatch', self._on_dispatch),
-                                         (GetPlan, '~/get_plan', self._on_get_plan),
-                                         (CancelMission, '~/cancel_mission', self._on_cancel)):
-            self.create_service(srv_type, name, callback, qos_profile=SERVICES,
-                                callback_group=group)
-        self._action = ComputeRouteServer(
-            self, SolveLane('action', on_done=self._wake.trigger, start=False), group)
+        serving.append(self.create_subscription(
+            PoseWithCovarianceStamped, self.params['vehicle_pose_topic'], self._on_vehicle_pose,
+            qos_profile_sensor_data, callback_group=group))
+        serving.append(self.create_subscription(PoseStamped, 'goal_pose', self._on_goal_pose,
+                                                RELIABLE, callback_group=group))
+        serving += [self.create_service(srv_type, name, callback, qos_profile=SERVICES,
+                                        callback_group=group)
+                    for srv_type, name, callback in (
+                        (PlanRoute, '~/plan_route', self._on_plan_route),
+                        (DispatchRoute, '~/dispatch', self._on_dispatch),
+                        (GetPlan, '~/get_plan', self._on_get_plan),
+                        (CancelMission, '~/cancel_mission', self._on_cancel))]
         # Waiting coroutines are polled whenever the executor wakes; a wake-up that arrives while
         # one runs in another thread polls nothing, so a steady tick bounds that race to one
         # period. The tick also starts the replans the throttle held back.
-        self.create_timer(POLL_PERIOD, self._replan_if_due, callback_group=group)
+        serving.append(self.create_timer(POLL_PERIOD, self._replan_if_due, callback_group=group))
+        self._action = ComputeRouteServer(self, self._action_lane, group)
+        self._serving = serving
+
+    def _stop_serving(self) -> None:
+        """What *deactivate* stops: a running mission is cancelled (the vehicle is sent an empty
+        path while the publishers still publish), then nothing is served."""
+        if not self._serving:
+            return
+        with self._lock:
+            mission = self._mission
+            running = mission is not None and mission.active
+            if running:
+                mission.end(MissionState.CANCELED, 'the planner was deactivated')
+        if running:
+            self._report(mission, stop=True).result(timeout=5.0)
+        if self._action is not None:
+            self._action.destroy()
+            self._action = None
+        for entity in self._serving:
+            destroy = {Subscription: self.destroy_subscription, Service: self.destroy_service,
+                       Timer: self.destroy_timer}[type(entity)]
+            destroy(entity)
+        self._serving = []
+
+    def _teardown(self) -> None:
+        """What *cleanup* undoes: solver processes, run log, plans, maps, publishers."""
+        if not getattr(self, '_configured', False):
+            return
+        self._configured = False
+        for lane in (self._queries, self._mission_lane, self._action_lane):
+            lane.close(timeout=5.0)     # a running solve is abandoned, its request unanswered
+        self._run_log.close()
+        if self._diagnostics is not None:
+            self._diagnostics.destroy()
+            self._diagnostics = None
+        for publisher in (self._distribution_pub, self._path_pub, self._markers_pub,
+                          self._state_pub):
+            self.destroy_lifecycle_publisher(publisher)
+        self.destroy_guard_condition(self._wake)
+        self._plans = PlanStore()
+        self._world = self._mission = None
+
+    def _refresh_health(self) -> None:
+        """What the health record reads just before a report: queues, the run log's state."""
+        self.health.queued = {'queries': self._queries.queued,
+                              'mission': self._mission_lane.queued,
+                              'action': self._action_lane.queued}
+        self.health.note_log(self._run_log.error, self._run_log.free_space())
 
     # --- maps --------------------------------------------------------------------------------
     def _on_map(self, msg: OccupancyGridMsg) -> None:
@@ -165,6 +296,7 @@ class AmbushPlannerNode(Node):
             content = convert()
         except AmbushPlannerError as exc:
             self.get_logger().error(f'rejected {topic}: {exc}; keeping the last good one')
+            self.health.note_rejected(f'{topic}: {exc}')
             return
         digest, seed = map_digest(content), self.params['seed']
         with self._lock:
@@ -183,6 +315,14 @@ class AmbushPlannerNode(Node):
                                     received_ns=received, digest=digest)
                 version = self._versions
         self.get_logger().info(f'{topic} accepted (version {version})')
+        if topic == 'reward_map':
+            all_zero = bool((content.data == 0).all())
+            self.health.note_rewards(all_zero)
+            if all_zero:
+                self.get_logger().warning('the reward map is zero everywhere: RED gains nothing '
+                                          'anywhere, so every plan has value 0 and one route')
+        else:
+            self.health.note_map(topic, _size_of(content), time.monotonic())
         self._changed()
 
     # --- missions ------------------------------------------------------------------------------
@@ -291,6 +431,7 @@ class AmbushPlannerNode(Node):
             return
         exc = future.exception()
         if exc is not None:
+            self.health.note_solve_failed(isinstance(exc, SolverTimeout), str(exc))
             self._mission_failed(mission, replan, error_code_of(exc), str(exc))
             return
         stored = self._store(inputs, future.result())
@@ -333,6 +474,8 @@ class AmbushPlannerNode(Node):
     def _report(self, mission: Mission, stop: bool = False, event: str = '') -> ThreadFuture:
         """Publish and log the mission's state; ``stop``: also publish an empty path."""
         stamp = self.get_clock().now()
+        self.health.note_mission(mission.mission_id, mission.state.name, mission.message,
+                                 mission.replans)
         self._state_pub.publish(conversions.mission_state_msg(mission, self.map_frame,
                                                               stamp.to_msg()))
         logged = self._run_log.mission(mission, event or mission.state.name, stop,
@@ -414,6 +557,7 @@ class AmbushPlannerNode(Node):
         except SolveCancelled:
             raise
         except AmbushPlannerError as exc:
+            self.health.note_solve_failed(isinstance(exc, SolverTimeout), str(exc))
             raise RequestError(error_code_of(exc), str(exc)) from None
         return self._store(inputs, sampled)
 
@@ -426,6 +570,9 @@ class AmbushPlannerNode(Node):
         stamp = self.get_clock().now().to_msg()
         message = conversions.route_distribution_msg(sampled, '', self.map_frame, stamp)
         stored, new = self._plans.add(inputs, sampled, message)
+        if new:
+            self.health.note_plan(sampled.build_seconds + sampled.solve_seconds
+                                  + sampled.rounds_seconds)
         if new and inputs.mission_id:
             self._distribution_pub.publish(message)
             self._markers_pub.publish(conversions.markers_msg(sampled, self.map_frame, stamp))
@@ -534,10 +681,16 @@ class AmbushPlannerNode(Node):
         await _Yield()
 
     def destroy_node(self) -> None:
-        for lane in (self._queries, self._mission_lane, self._action.lane):
-            lane.close(timeout=5.0)     # a running solve is abandoned, its request unanswered
-        self._run_log.close()
+        self._stop_serving()
+        self._teardown()
         super().destroy_node()
+
+
+def _size_of(world_map: OccupancyGrid | object) -> str:
+    """A map's size for the health record: cells and resolution, or holes."""
+    if isinstance(world_map, OccupancyGrid):
+        return f'{world_map.width} x {world_map.height} cells of {world_map.resolution:g} m'
+    return f'{len(getattr(world_map, "holes", ()))} holes'
 
 
 class _Yield:
@@ -550,10 +703,14 @@ def main(args: list[str] | None = None) -> None:
     # the run log (queued files written, then metadata.yaml).
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.ALL)
     node = AmbushPlannerNode()
-    executor = MultiThreadedExecutor(num_threads=4)
+    executor = MultiThreadedExecutor(num_threads=EXECUTOR_THREADS)
     executor.add_node(node)
+    code = 0
     try:
-        executor.spin()
+        if node.params['autostart'] and not autostart(node):
+            code = 1
+        else:
+            executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except RCLError:
@@ -563,8 +720,22 @@ def main(args: list[str] | None = None) -> None:
             raise
     finally:
         executor.shutdown()
+        node.on_shutdown(None)                  # the context may be gone: no state machine
         node.destroy_node()
         rclpy.try_shutdown()
+    if code:
+        sys.exit(code)
+
+
+def autostart(node: AmbushPlannerNode) -> bool:
+    """Configure and activate ``node`` (the ``autostart`` parameter); False, with the reason in
+    the node's log, when a transition fails."""
+    for name, transition in (('configure', node.trigger_configure),
+                             ('activate', node.trigger_activate)):
+        if transition() != TransitionCallbackReturn.SUCCESS:
+            node.get_logger().fatal(f'autostart: {name} failed (see above); exiting')
+            return False
+    return True
 
 
 if __name__ == '__main__':

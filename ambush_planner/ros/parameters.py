@@ -20,6 +20,7 @@ from typing import Any
 
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
                                 SetParametersResult)
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
@@ -83,6 +84,8 @@ SPECS: dict[str, Spec] = {
     'solver_time_limit': Spec(60.0, 'seconds a plan may take before TIMEOUT', 1e-3, BIG),
     'map_frame': Spec('map', 'frame of maps, poses and paths', read_only=True),
     'max_map_cells': Spec(16_000_000, 'maps with more cells are rejected', 1, 2**31 - 1),
+    'autostart': Spec(True, 'configure and activate at start-up (false: wait for a lifecycle '
+                            'manager)', read_only=True),
 }
 
 
@@ -108,16 +111,34 @@ def _descriptor(name: str, spec: Spec) -> ParameterDescriptor:
 
 
 class NodeParameters:
-    """Declares the parameters on ``node`` and checks every change before it is accepted."""
+    """Declares the parameters on ``node`` and checks every change before it is accepted.
+
+    A start-up value rclpy itself refuses (out of its declared range, of the wrong type) is not
+    fatal here: the parameter keeps its default and :meth:`problems` reports the value, so that
+    the node's *configure* fails with the reason instead of the process with a traceback.
+    """
 
     def __init__(self, node: Node) -> None:
         self._node = node
+        self._refused: list[str] = []
         for name, spec in SPECS.items():
-            node.declare_parameter(name, spec.default, _descriptor(name, spec))
-            problem = check(name, node.get_parameter(name).value)
-            if problem:
-                raise ValueError(f'parameter {name}: {problem}')
+            try:
+                node.declare_parameter(name, spec.default, _descriptor(name, spec))
+            except (InvalidParameterTypeException, InvalidParameterValueException) as exc:
+                self._refused.append(f'parameter {name}: {exc}')
+                node.declare_parameter(name, spec.default, _descriptor(name, spec),
+                                       ignore_override=True)
         node.add_on_set_parameters_callback(self._on_set)
+
+    def problems(self) -> list[str]:
+        """Why the parameters cannot be used, if they cannot (start-up values refused or out
+        of range)."""
+        out = list(self._refused)
+        for name in SPECS:
+            problem = check(name, self._node.get_parameter(name).value)
+            if problem:
+                out.append(f'parameter {name}: {problem}')
+        return out
 
     def __getitem__(self, name: str) -> Any:
         value = self._node.get_parameter(name).value

@@ -26,6 +26,7 @@ from rclpy.serialization import serialize_message
 
 from ..polygon import PolygonEnvironment
 from ..runlog import layout, records
+from ..runlog.atomic import free_space
 from ..runlog.errors import RunLogError
 from ..runlog.layout import Topics
 from ..runlog.mcap_file import LogMessage
@@ -58,6 +59,13 @@ class NullRunLog:
     """What the node uses when ``log_dir`` is empty: every record is "written" at once."""
 
     directory = None
+    #: Why the last record failed ('' when the last one was written).
+    error = ''
+
+    @staticmethod
+    def free_space() -> int | None:
+        """Bytes free in the log directory (None: no log, or unknown)."""
+        return None
 
     @staticmethod
     def _done() -> Future:
@@ -106,10 +114,14 @@ class RunLog(NullRunLog):
         self._exchanges = 0
         self._missions = 0
         self._closed = False
+        self.error = ''
 
     @property
     def directory(self):
         return self._writer.directory
+
+    def free_space(self) -> int | None:
+        return free_space(self._writer.directory)
 
     @classmethod
     def open(cls, node: Node, log_dir: str, *, dispatch_seed: int | None,
@@ -203,7 +215,10 @@ class RunLog(NullRunLog):
     def _done(self, future: Future) -> None:
         exc = future.exception()
         if exc is not None:
+            self.error = str(exc)
             self._on_error(f'run log: a record was not written: {type(exc).__name__}: {exc}')
+        else:
+            self.error = ''
         try:
             self._on_written()
         except Exception:  # noqa: BLE001 - a wake-up after rclpy shut down: nobody waits

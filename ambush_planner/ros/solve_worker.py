@@ -161,6 +161,11 @@ class SolveLane:
             return self.process.call(function, *args, **kwargs)
         return run
 
+    @property
+    def queued(self) -> int:
+        """Jobs waiting in this lane (the running one not included)."""
+        return self.worker.queued
+
     def cancel(self, key: Hashable) -> bool:
         """Withdraw job ``key``, or stop its process if it is running (it raises
         :class:`~ambush_planner.errors.SolveCancelled`; the next job gets a new process)."""

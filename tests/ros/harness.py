@@ -9,6 +9,7 @@ import time
 from pathlib import Path
 
 import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 
@@ -16,7 +17,8 @@ from ambush_planner.ros.client_warm_up import settle
 from ambush_planner.ros.domain import DomainLease, local_ros_env
 from ambush_planner.ros.qos import LATCHED
 
-__all__ = ['DomainLease', 'LATCHED', 'NodeProcess', 'RosClient']
+__all__ = ['DiagnosticsListener', 'DomainLease', 'LATCHED', 'NodeProcess', 'RosClient', 'level',
+           'wait_for_map']
 
 
 
@@ -116,3 +118,42 @@ class RosClient:
         self.executor.shutdown()
         self.node.destroy_node()
         rclpy.try_shutdown(context=self.context)
+
+
+class DiagnosticsListener:
+    """The node's ``/diagnostics`` reports, as the client receives them."""
+
+    def __init__(self, client) -> None:
+        self.arrays: list[DiagnosticArray] = []
+        client.node.create_subscription(DiagnosticArray, '/diagnostics', self.arrays.append, 10)
+
+    def latest(self, client, predicate=lambda statuses: True, timeout: float = 30.0,
+               node: str = '') -> dict:
+        """The statuses of the first report (of ``node``, a fully qualified name, if given)
+        received after this call for which ``predicate`` holds (``{part: DiagnosticStatus}``)."""
+        seen = len(self.arrays)
+        found: dict = {}
+
+        def arrived() -> bool:
+            for array in self.arrays[seen:]:
+                if node and not any(s.hardware_id == node for s in array.status):
+                    continue
+                statuses = {s.name.split(': ', 1)[1]: s for s in array.status}
+                if predicate(statuses):
+                    found.update(statuses)
+                    return True
+            return False
+        assert client.spin_until(arrived, timeout), 'no matching /diagnostics report'
+        return found
+
+
+
+
+def level(status) -> int:
+    """A DiagnosticStatus level as an int (rclpy gives a byte)."""
+    return status.level[0] if isinstance(status.level, bytes) else int(status.level)
+
+
+def wait_for_map(client, node: str, timeout: float = 30.0) -> None:
+    """Until ``node`` (fully qualified) reports on /diagnostics that it holds a map."""
+    DiagnosticsListener(client).latest(client, lambda s: level(s['map']) == 0, timeout, node)

@@ -14,6 +14,7 @@ from rclpy.parameter import Parameter
 from ambush_planner.occupancy import OccupancyGrid
 from ambush_planner.ros.conversions import occupancy_grid_msg, path_points
 
+from .harness import wait_for_map
 from .maps import GOAL, RESOLUTION, START, corridor_map, crosses, in_free_space
 from .missions import NODE, PARAMETERS, MapStream, Vehicle
 from .test_node import MapPublisher, plan_request, pose
@@ -180,6 +181,8 @@ def test_two_namespaced_planners_keep_independent_missions(start_node, client):
     MapPublisher(client).publish(occupancy_grid_msg(corridor_map()))
     one = Vehicle(client, '/van1/ambush_planner', '/van1')
     two = Vehicle(client, '/van2/ambush_planner', '/van2')
+    for ns in ('van1', 'van2'):                   # a goal before the map would fail the mission
+        wait_for_map(client, f'/{ns}/ambush_planner')
     one.wait_until_heard(START)
     two.wait_until_heard((1.0, 9.0))
     one.go_to(GOAL)
