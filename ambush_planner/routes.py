@@ -135,3 +135,33 @@ def decompose_flow(num_vertices: int, tails: np.ndarray, heads: np.ndarray,
               for key, amount in found.items()]
     routes.sort(key=lambda r: (-r.probability, tuple(r.vertices)))
     return RouteDistribution(tuple(routes))
+
+
+def with_point_count(points: np.ndarray, count: int) -> np.ndarray:
+    """The polyline ``points`` (N x 2) with points added on its segments until it has ``count``
+    (the same curve: added points are equally spaced inside the longest segments, more in
+    longer ones); unchanged when it already has ``count`` or more. Deterministic."""
+    points = np.asarray(points, dtype=float)
+    extra = count - len(points)
+    if extra <= 0 or len(points) < 2:
+        return points
+    lengths = np.hypot(*np.diff(points, axis=0).T)
+    share = lengths / lengths.sum() * extra if lengths.sum() > 0 else \
+        np.eye(len(lengths))[0] * extra
+    added = np.floor(share).astype(int)
+    remainder = extra - int(added.sum())
+    added[np.argsort(-(share - added), kind='stable')[:remainder]] += 1
+    pieces = []
+    for a, b, n in zip(points[:-1], points[1:], added):
+        t = np.arange(n + 1)[:, None] / (n + 1)
+        pieces.append(a + t * (b - a))
+    pieces.append(points[-1:])
+    return np.concatenate(pieces)
+
+
+def equal_point_counts(polylines: list[np.ndarray]) -> list[np.ndarray]:
+    """Every polyline with as many points as the longest (see :func:`with_point_count`): the
+    realized paths of one plan then serialize to the same size, so their size on the wire
+    does not tell which route was drawn."""
+    count = max((len(p) for p in polylines), default=0)
+    return [with_point_count(p, count) for p in polylines]

@@ -43,7 +43,7 @@ from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped
 from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 from nav_msgs.msg import Path
 from nav_msgs.srv import GetPlan
-from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.qos import qos_profile_sensor_data
@@ -54,9 +54,10 @@ from rclpy.timer import Timer
 from visualization_msgs.msg import MarkerArray
 
 from ..errors import AmbushPlannerError, InvalidSettingsError, SolveCancelled, SolverTimeout
+from ..memory import release_memory
 from ..occupancy import OccupancyGrid
 from ..progress import ProgressCallback
-from ..runlog.errors import RunLogError
+from ..runlog.errors import LogWriteError, RunLogError
 from ..runlog.messages import map_digest
 from ..sampled import SampledPlan, plan
 from . import conversions, validation
@@ -79,6 +80,13 @@ EXECUTOR_THREADS = 8
 #: Extra seconds a request waits beyond ``solver_time_limit`` (queueing, returning the result);
 #: the plan itself (graph, LP, routes) is stopped at ``solver_time_limit``.
 TIMEOUT_SLACK = 5.0
+
+#: Cells or vertices of a map message past which its memory is given back after handling.
+LARGE_MESSAGE = 100_000
+#: Health reports (1 Hz) after a large message that give memory back.
+RELEASE_REPORTS = 3
+#: Longest wait (s) of ``~/dispatch`` for its record; past it the route is not handed out.
+DISPATCH_RECORD_TIMEOUT = 10.0
 
 NO_MAP_MESSAGE = ('no map received yet: publish a nav_msgs/OccupancyGrid on "map" or an '
                   'ambush_planner_msgs/PolygonMap on "polygon_map"')
@@ -160,8 +168,9 @@ class AmbushPlannerNode(LifecycleNode):
         """State, solver lanes, run log, plan store, publishers and diagnostics."""
         self.map_frame: str = self.params['map_frame']
         seed = self.params['seed']
-        self._draw_rng = np.random.default_rng(seed) if seed >= 0 else None
         self._lock = threading.RLock()
+        self._draw_seed = seed
+        self._draw_rng = np.random.default_rng(seed) if seed >= 0 else None
         self._world: World | None = None
         self._rewards: OccupancyGrid | None = None
         self._reward_message: tuple[object, int] | None = None
@@ -171,10 +180,12 @@ class AmbushPlannerNode(LifecycleNode):
         self._vehicle: tuple[float, float] | None = None
         self._mission: Mission | None = None
         self._missions = 0
+        self._release_due = 0                      # reports left that give memory back
+        #: Requests waiting for each (lane, key) solve: the last to leave stops it.
+        self._waiters: dict[tuple[int, Hashable], int] = {}
         self.health = Health(log_enabled=bool(self.params['log_dir']), seed=seed)
-        if seed >= 0:
-            self.get_logger().warning(f'route draws are seeded ({seed}): they are predictable; '
-                                      'set seed to -1 (OS entropy) for deployment')
+        self._reseed(seed)
+        self.add_post_set_parameters_callback(self._parameters_set)
         self._group = ReentrantCallbackGroup()
         self._wake = self.create_guard_condition(lambda: None, callback_group=self._group)
         log_dir = self.params['log_dir']
@@ -200,8 +211,11 @@ class AmbushPlannerNode(LifecycleNode):
     def _serve(self) -> None:
         """Subscriptions, services, the action and the tick: what *activate* starts."""
         group = self._group
+        # Maps are validated one at a time: a stream of heavy maps holds one executor thread,
+        # never all of them (the latest map wins anyway).
+        maps = MutuallyExclusiveCallbackGroup()
         serving = [self.create_subscription(msg_type, topic, callback, LATCHED,
-                                            callback_group=group)
+                                            callback_group=maps)
                    for msg_type, topic, callback in (
                        (OccupancyGridMsg, 'map', self._on_map),
                        (PolygonMap, 'polygon_map', self._on_polygon_map),
@@ -248,11 +262,32 @@ class AmbushPlannerNode(LifecycleNode):
             destroy(entity)
         self._serving = []
 
+    def _parameters_set(self, parameters: list) -> None:
+        """A ``seed`` set at run time takes effect at once: a new stream of draws (graphs are
+        seeded per map: the next map uses it)."""
+        for parameter in parameters:
+            if parameter.name == 'seed':
+                self._reseed(int(parameter.value))
+
+    def _reseed(self, seed: int) -> None:
+        with self._lock:
+            changed = seed != self._draw_seed
+            self._draw_seed = seed
+            if changed:
+                self._draw_rng = np.random.default_rng(seed) if seed >= 0 else None
+        self.health.seed = seed
+        if seed >= 0:
+            self.get_logger().warning(f'route draws are seeded ({seed}): they are predictable; '
+                                      'set seed to -1 (OS entropy) for deployment')
+        elif changed:
+            self.get_logger().info('route draws come from OS entropy again')
+
     def _teardown(self) -> None:
         """What *cleanup* undoes: solver processes, run log, plans, maps, publishers."""
         if not getattr(self, '_configured', False):
             return
         self._configured = False
+        self.remove_post_set_parameters_callback(self._parameters_set)
         for lane in (self._queries, self._mission_lane, self._action_lane):
             lane.close(timeout=5.0)     # a running solve is abandoned, its request unanswered
         self._run_log.close()
@@ -271,6 +306,10 @@ class AmbushPlannerNode(LifecycleNode):
         self.health.queued = {'queries': self._queries.queued,
                               'mission': self._mission_lane.queued,
                               'action': self._action_lane.queued}
+        if self._release_due:
+            self._release_due -= 1
+            release_memory()
+        self._run_log.probe()                      # while failing: has room come back?
         self.health.note_log(self._run_log.error, self._run_log.free_space())
 
     # --- maps --------------------------------------------------------------------------------
@@ -290,7 +329,16 @@ class AmbushPlannerNode(LifecycleNode):
 
     def _accept_map(self, topic: str, msg, convert: Callable[[], object]) -> None:
         """Validate a map or reward map; a new content replaces the current one (a new
-        version), a republished one is ignored."""
+        version), a republished one is ignored. After a large message the memory it took is
+        given back to the OS at the next health reports, once the executor has let go of the
+        message (a stream of big maps must not ratchet the node's size up)."""
+        try:
+            self._accept(topic, msg, convert)
+        finally:
+            if _message_size(msg) > LARGE_MESSAGE:
+                self._release_due = RELEASE_REPORTS
+
+    def _accept(self, topic: str, msg, convert: Callable[[], object]) -> None:
         received = self._now_ns()
         try:
             content = convert()
@@ -438,7 +486,26 @@ class AmbushPlannerNode(LifecycleNode):
         with self._lock:
             if mission is not self._mission or not mission.active:
                 return                                   # ended while planning
-            index, path = self._draw(stored, stored.plan_id, 'mission', mission.mission_id)
+            index, path, record = self._draw(stored, stored.plan_id, 'mission',
+                                             mission.mission_id)
+        record.add_done_callback(
+            lambda record: self._on_mission_route_recorded(mission, stored, index, path, replan,
+                                                           record))
+
+    def _on_mission_route_recorded(self, mission: Mission, stored: StoredPlan, index: int,
+                                   path: Path, replan: bool, record: ThreadFuture) -> None:
+        """A mission's route is published once its plan and its draw are on disk; a route
+        that could not be recorded is not sent (the mission fails, or a replan keeps the
+        route already driven, as for any failed replan)."""
+        error = stored.logged.exception() or record.exception()
+        if error is not None:
+            self._plans.forget(stored.plan_id)
+            self._mission_failed(mission, replan, E.LOG_FAILED,
+                                 log_failed_message('route', error))
+            return
+        with self._lock:
+            if mission is not self._mission or not mission.active:
+                return                                   # ended while it was being recorded
             mission.drive(stored.plan_id, stored.routes[index].points, replan)
             self._path_pub.publish(path)
         self.get_logger().info(f'{mission.mission_id}: route of plan {stored.plan_id} '
@@ -536,20 +603,32 @@ class AmbushPlannerNode(LifecycleNode):
         becomes true the job is withdrawn or its process stopped (raises SolveCancelled)."""
         stored = self._plans.planned(inputs)
         if stored is not None:
-            return stored
+            return await self._recorded(stored)
         lane = lane or self._queries
         key = inputs if key is None else key
         function, kwargs = self._job(inputs, progress)
-        thread_future = lane.submit(key, *function, **kwargs)
+        waiting = (id(lane), key)
+        with self._lock:
+            thread_future = lane.submit(key, *function, **kwargs)
+            self._waiters[waiting] = self._waiters.get(waiting, 0) + 1
         deadline = time.monotonic() + inputs.time_limit + TIMEOUT_SLACK
-        while not thread_future.done():
-            if stop():
-                lane.cancel(key)
-                stop = lambda: False                    # noqa: E731 - once; then wait for it
-            if time.monotonic() > deadline:
-                raise RequestError(E.TIMEOUT, f'no plan within solver_time_limit = '
-                                              f'{inputs.time_limit:g} s')
-            await self.next_wakeup()
+        try:
+            while not thread_future.done():
+                if stop():
+                    lane.cancel(key)
+                    stop = lambda: False                # noqa: E731 - once; then wait for it
+                if time.monotonic() > deadline:
+                    raise RequestError(E.TIMEOUT, f'no plan within solver_time_limit = '
+                                                  f'{inputs.time_limit:g} s')
+                await self.next_wakeup()
+        finally:
+            with self._lock:
+                self._waiters[waiting] -= 1
+                abandoned = not self._waiters[waiting]
+                if abandoned:
+                    del self._waiters[waiting]
+                    if not thread_future.done():
+                        lane.cancel(key)                # nobody waits for it any more
         if thread_future.cancelled():
             raise SolveCancelled('the solve was cancelled before it started')
         try:
@@ -559,7 +638,17 @@ class AmbushPlannerNode(LifecycleNode):
         except AmbushPlannerError as exc:
             self.health.note_solve_failed(isinstance(exc, SolverTimeout), str(exc))
             raise RequestError(error_code_of(exc), str(exc)) from None
-        return self._store(inputs, sampled)
+        return await self._recorded(self._store(inputs, sampled))
+
+    async def _recorded(self, stored: StoredPlan) -> StoredPlan:
+        """``stored`` once its record is on disk; a plan whose record could not be written is
+        forgotten and refused (``LOG_FAILED``)."""
+        await self._until_logged(stored.logged)
+        error = stored.logged.exception()
+        if error is not None:
+            self._plans.forget(stored.plan_id)
+            raise RequestError(E.LOG_FAILED, log_failed_message('plan', error))
+        return stored
 
     def _store(self, inputs: PlanInputs, sampled: SampledPlan) -> StoredPlan:
         """Store a new plan (requests that shared one solve share one plan); a mission's plan
@@ -592,7 +681,12 @@ class AmbushPlannerNode(LifecycleNode):
         except Exception as exc:  # noqa: BLE001 - never let a request crash the node
             self.log_failure('plan_route')
             response.error_code, response.error_msg = E.UNKNOWN, f'internal error: {exc}'
-        await self._until_logged(self._run_log.plan_route(request, response, received))
+        record = self._run_log.plan_route(request, response, received)
+        await self._until_logged(record)
+        if record.exception() is not None and response.error_code == E.NONE:
+            response.error_code = E.LOG_FAILED
+            response.error_msg = log_failed_message('answer', record.exception())
+            response.distribution = RouteDistribution()
         return response
 
     def log_failure(self, what: str) -> None:
@@ -605,24 +699,30 @@ class AmbushPlannerNode(LifecycleNode):
 
     # --- drawing realizations --------------------------------------------------------------------
     def _draw(self, stored: StoredPlan, requested: str, service: str,
-              mission_id: str = '') -> tuple[int, Path]:
-        """Draw one route of ``stored`` and log it; the run log numbers draws in draw order."""
+              mission_id: str = '') -> tuple[int, Path, ThreadFuture]:
+        """Draw one route of ``stored`` and queue its record (the run log numbers draws in draw
+        order): the route's index, its path and the record's future."""
         with self._lock:
             index = stored.sample_index(self._draw_rng)
             path = conversions.path_msg(stored.routes[index].points, self.map_frame,
                                         self.get_clock().now().to_msg())
-            self._run_log.dispatched(stored, index, path, requested, service, mission_id)
-        return index, path
+            record = self._run_log.dispatched(stored, index, path, requested, service,
+                                              mission_id, self._draw_seed)
+        return index, path, record
 
     async def draw_for_caller(self, stored: StoredPlan, service: str) -> Path:
         """A realization of ``stored`` for the caller of ``service`` (never published), once
-        its record is on disk."""
-        _, path = self._draw(stored, stored.plan_id, service)
-        await self._until_logged(self._run_log.flushed())
+        its record is on disk (``LOG_FAILED`` if it cannot be written)."""
+        _, path, record = self._draw(stored, stored.plan_id, service)
+        await self._until_logged(record)
+        if record.exception() is not None:
+            raise RequestError(E.LOG_FAILED, log_failed_message('route', record.exception()))
         return path
 
-    async def _on_dispatch(self, request: DispatchRoute.Request,
-                           response: DispatchRoute.Response):
+    def _on_dispatch(self, request: DispatchRoute.Request,
+                     response: DispatchRoute.Response):
+        """A plain callback: it holds one executor thread for the few milliseconds its record
+        takes (a waiting coroutine would be polled on every wake-up of the executor)."""
         stored = self._plans.get(request.plan_id)
         if stored is None:
             response.error_code = DispatchRoute.Response.NO_PLAN if not len(self._plans) \
@@ -635,13 +735,22 @@ class AmbushPlannerNode(LifecycleNode):
                 f'most {MAX_STORED_POINTS} route points in all)')
             return response
         try:
-            index, response.path = self._draw(stored, request.plan_id, 'dispatch')
+            index, path, record = self._draw(stored, request.plan_id, 'dispatch')
         except Exception as exc:  # noqa: BLE001 - never let a request crash the node
             self.log_failure('dispatch')
             response.error_code = DispatchRoute.Response.UNKNOWN
             response.error_msg = f'internal error: {exc}'
             return response
-        await self._until_logged(self._run_log.flushed())
+        try:
+            # The plan's record was queued before the draw's: both are done now.
+            error = record.exception(timeout=DISPATCH_RECORD_TIMEOUT) or stored.logged.exception()
+        except TimeoutError:
+            error = LogWriteError(f'not written within {DISPATCH_RECORD_TIMEOUT:g} s')
+        if error is not None:
+            response.error_code = DispatchRoute.Response.LOG_FAILED
+            response.error_msg = log_failed_message('route', error)
+            return response
+        response.path = path
         response.error_code = DispatchRoute.Response.NONE
         response.probability = float(stored.routes[index].probability)
         response.plan_id = stored.plan_id
@@ -691,6 +800,18 @@ def _size_of(world_map: OccupancyGrid | object) -> str:
     if isinstance(world_map, OccupancyGrid):
         return f'{world_map.width} x {world_map.height} cells of {world_map.resolution:g} m'
     return f'{len(getattr(world_map, "holes", ()))} holes'
+
+
+def _message_size(msg: OccupancyGridMsg | PolygonMap) -> int:
+    """Cells of a grid, or vertices of a polygon map."""
+    if isinstance(msg, PolygonMap):
+        return len(msg.boundary.points) + sum(len(hole.points) for hole in msg.holes)
+    return len(msg.data)
+
+
+def log_failed_message(what: str, error: BaseException) -> str:
+    """The message of a ``LOG_FAILED`` answer: ``what`` was not handed out, and why."""
+    return f'the {what} could not be recorded in the run log, so it is not handed out: {error}'
 
 
 class _Yield:

@@ -9,11 +9,13 @@ Pure Python (no rclpy): the node and the run log both use these types.
 """
 from __future__ import annotations
 
+import dataclasses
 import threading
 import uuid
 import weakref
 from collections import OrderedDict
 from collections.abc import Callable, Mapping
+from concurrent.futures import Future
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -21,7 +23,7 @@ import numpy as np
 
 from ..occupancy import OccupancyGrid
 from ..polygon import PolygonEnvironment
-from ..routes import sample_index
+from ..routes import equal_point_counts, sample_index
 from ..sampled import SafeZone, SampledPlan
 from ..sampled.plan import PlannedRoute
 
@@ -79,14 +81,20 @@ class StoredPlan:
     message: Any                         # its ambush_planner_msgs/RouteDistribution
     value: float
     method: str
-    routes: tuple[PlannedRoute, ...]     # polylines and probabilities, most probable first
+    #: Polylines and probabilities, most probable first; every polyline has the same number of
+    #: points (its dispatched paths serialize to one size: no side channel).
+    routes: tuple[PlannedRoute, ...]
     solved: weakref.ref                  # the SampledPlan it was made from, while it lives
+    #: Done once the plan's run-log record is on disk (its exception: the record failed).
+    logged: Future = field(default_factory=lambda: _done())
 
     @classmethod
     def of(cls, plan_id: str, inputs: PlanInputs, message: Any,
            sampled: SampledPlan) -> StoredPlan:
+        padded = equal_point_counts([np.asarray(r.points) for r in sampled.routes])
         return cls(plan_id=plan_id, inputs=inputs, message=message, value=sampled.value,
-                   method=sampled.result.method, routes=tuple(sampled.routes),
+                   method=sampled.result.method,
+                   routes=tuple(r._replace(points=p) for r, p in zip(sampled.routes, padded)),
                    solved=weakref.ref(sampled))
 
     def sample_index(self, rng: np.random.Generator | None = None) -> int:
@@ -115,12 +123,19 @@ def plans_to_forget(plans: Mapping[str, StoredPlan], max_plans: int = MAX_STORED
     return forget
 
 
+def _done() -> Future:
+    future: Future = Future()
+    future.set_result(None)
+    return future
+
+
 class PlanStore:
     """The kept plans, by id and by inputs; thread-safe. ``on_added`` is called with every new
-    plan while the store's lock is held, before anyone can find it (the node queues its run-log
-    record there, so no dispatch of a plan is ever logged before the plan)."""
+    plan while the store's lock is held, before anyone can find it, and returns the future of
+    its run-log record (kept as :attr:`StoredPlan.logged`; queued there, no dispatch of a plan
+    is ever logged before the plan)."""
 
-    def __init__(self, on_added: Callable[[StoredPlan], None] = lambda stored: None,
+    def __init__(self, on_added: Callable[[StoredPlan], Future] = lambda stored: _done(),
                  max_plans: int = MAX_STORED_PLANS, max_points: int = MAX_STORED_POINTS) -> None:
         self._on_added = on_added
         self._max_plans, self._max_points = max_plans, max_points
@@ -160,7 +175,7 @@ class PlanStore:
             plan_id = f'{self._counter:04d}-{uuid.uuid4().hex[:8]}'
             message.plan_id = plan_id
             stored = StoredPlan.of(plan_id, inputs, message, sampled)
-            self._on_added(stored)
+            stored = dataclasses.replace(stored, logged=self._on_added(stored))
             self._plans[plan_id] = stored
             self._by_inputs[inputs] = plan_id
             for old in plans_to_forget(self._plans, self._max_plans, self._max_points):
@@ -168,6 +183,14 @@ class PlanStore:
                 if self._by_inputs.get(old.inputs) == old.plan_id:
                     del self._by_inputs[old.inputs]
             return stored, True
+
+    def forget(self, plan_id: str) -> None:
+        """Forget a plan (one whose record could not be written: it is never handed out, and
+        the next equal request solves again)."""
+        with self._lock:
+            stored = self._plans.pop(plan_id, None)
+            if stored is not None and self._by_inputs.get(stored.inputs) == plan_id:
+                del self._by_inputs[stored.inputs]
 
     def _solved_from(self, sampled: SampledPlan) -> StoredPlan | None:
         for stored in reversed(self._plans.values()):

@@ -45,8 +45,8 @@ def error_code_of(exc: BaseException) -> int:
 
 
 def check_pose(pose: Any, name: str, map_frame: str) -> tuple[float, float]:
-    """The position (m) of a request's ``PoseStamped``, which must be finite and in
-    ``map_frame`` (there is no tf in this stack)."""
+    """The position (m) of a request's ``PoseStamped``, which must be in ``map_frame`` (there
+    is no tf in this stack) with a finite position and orientation."""
     frame = pose.header.frame_id
     if frame != map_frame:
         raise RequestError(E.TF_ERROR, f'{name} is in frame {frame!r} but the map is in '
@@ -54,6 +54,10 @@ def check_pose(pose: Any, name: str, map_frame: str) -> tuple[float, float]:
     x, y = conversions.pose_xy(pose)
     if not (math.isfinite(x) and math.isfinite(y)):
         raise RequestError(E.INVALID_REQUEST, f'{name} position is not finite')
+    q = pose.pose.orientation
+    if not all(math.isfinite(v) for v in (q.x, q.y, q.z, q.w)):
+        raise RequestError(E.INVALID_REQUEST, f'{name} orientation is not finite (the plan '
+                                              'ignores it, but a NaN or Inf is a broken request)')
     return x, y
 
 

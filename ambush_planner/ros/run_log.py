@@ -26,7 +26,7 @@ from rclpy.serialization import serialize_message
 
 from ..polygon import PolygonEnvironment
 from ..runlog import layout, records
-from ..runlog.atomic import free_space
+from ..runlog.atomic import atomic_file, free_space
 from ..runlog.errors import RunLogError
 from ..runlog.layout import Topics
 from ..runlog.mcap_file import LogMessage
@@ -38,6 +38,10 @@ from .plan_store import StoredPlan
 
 if TYPE_CHECKING:
     from ..runlog.qos import Qos
+
+
+#: The probe written while records fail (removed at once), and its size: one page.
+PROBE_FILE, PROBE_BYTES = 'probe', 4096
 
 
 def resolved_topics(node: Node) -> Topics:
@@ -80,7 +84,7 @@ class NullRunLog:
         return self._done()
 
     def dispatched(self, stored: StoredPlan, index: int, path: Any, requested_plan_id: str,
-                   service: str, mission_id: str = '') -> Future:
+                   service: str, mission_id: str = '', seed: int = -1) -> Future:
         return self._done()
 
     def mission(self, mission: Mission, event: str, stopped: bool, stamp_ns: int) -> Future:
@@ -88,6 +92,9 @@ class NullRunLog:
 
     def flushed(self) -> Future:
         return self._done()
+
+    def probe(self) -> None:
+        pass
 
     def close(self) -> None:
         pass
@@ -157,16 +164,17 @@ class RunLog(NullRunLog):
                                                          sequence))
 
     def dispatched(self, stored: StoredPlan, index: int, path: Any, requested_plan_id: str,
-                   service: str, mission_id: str = '') -> Future:
+                   service: str, mission_id: str = '', seed: int = -1) -> Future:
         """A realized route about to be published or returned; call it in the order routes
-        are drawn (the node holds its lock), which numbers the draws."""
+        are drawn (the node holds its lock), which numbers the draws; ``seed``: the draws'
+        seed parameter (-1: OS entropy)."""
         now = self._clock()
         with self._lock:
             self._draws += 1
             info = records.DispatchInfo(
                 draw=self._draws, plan_id=stored.plan_id, requested_plan_id=requested_plan_id,
                 route_index=int(index), probability=float(stored.routes[index].probability),
-                service=service, mission_id=mission_id)
+                service=service, mission_id=mission_id, seed=int(seed))
         return self._submit(lambda: self._write_dispatch(info, path, now))
 
     def mission(self, mission: Mission, event: str, stopped: bool, stamp_ns: int) -> Future:
@@ -186,7 +194,19 @@ class RunLog(NullRunLog):
 
     def flushed(self) -> Future:
         """Done once every record queued so far is on disk."""
-        return self._submit(lambda: None)
+        return self._submit(lambda: None, record=False)
+
+    def probe(self) -> None:
+        """While records fail: try a small write (not a record), so that :attr:`error`
+        clears by itself once the disk has room again."""
+        if self.error:
+            self._submit(self._write_probe)
+
+    def _write_probe(self) -> None:
+        path = self._writer.directory / PROBE_FILE
+        with atomic_file(path) as stream:
+            stream.write(b'\0' * PROBE_BYTES)
+        path.unlink()
 
     def close(self) -> None:
         """Write what is queued, then ``metadata.yaml``; later records are refused."""
@@ -202,15 +222,22 @@ class RunLog(NullRunLog):
                            f'log-info --reindex {self.directory}` writes its metadata later)')
 
     # --- internals -------------------------------------------------------------------------
-    def _submit(self, job: Callable[[], object]) -> Future:
+    def _submit(self, job: Callable[[], object], record: bool = True) -> Future:
+        """Queue ``job``; a ``record`` job's outcome sets :attr:`error`."""
         with self._lock:
             if self._closed:
                 future: Future = Future()
                 future.set_exception(RunLogError('the run log is closed'))
                 return future
             future = self._executor.submit(job)
-        future.add_done_callback(self._done)
+        future.add_done_callback(self._done if record else self._wake)
         return future
+
+    def _wake(self, future: Future) -> None:
+        try:
+            self._on_written()
+        except Exception:  # noqa: BLE001 - a wake-up after rclpy shut down: nobody waits
+            pass
 
     def _done(self, future: Future) -> None:
         exc = future.exception()
@@ -219,10 +246,7 @@ class RunLog(NullRunLog):
             self._on_error(f'run log: a record was not written: {type(exc).__name__}: {exc}')
         else:
             self.error = ''
-        try:
-            self._on_written()
-        except Exception:  # noqa: BLE001 - a wake-up after rclpy shut down: nobody waits
-            pass
+        self._wake(future)
 
     def _message(self, topic: str, type_name: str, msg: Any, stamp_ns: int,
                  qos: Qos = RELIABLE) -> LogMessage:

@@ -15,12 +15,19 @@ function then runs with ``progress=`` a callable that sends each report back ove
 and the callback gets them in the caller's thread before the result.
 The child's thread name (``/proc/PID/comm``) is the process's ``name``.
 
+Memory: a child imports the planner before its first call and reports ready; its resident size
+then is its baseline. A call that leaves the child more than :data:`RECYCLE_FACTOR` times its
+baseline (Python keeps a large solve's heap) replaces the child with a fresh one, started at
+once. One owner for the pipe: only the thread running a call touches it; :meth:`close` from
+another thread kills the child and leaves closing the pipe to that thread.
+
 Pure Python, no rclpy: the node's :class:`~ambush_planner.ros.solve_worker.SolveWorker`
 thread calls :meth:`SolverProcess.call` and waits on the pipe without the GIL.
 """
 from __future__ import annotations
 
 import ctypes
+import importlib
 import multiprocessing
 import os
 import signal
@@ -31,16 +38,24 @@ from multiprocessing.connection import Connection
 from typing import Any
 
 from ..errors import SolveCancelled, SolverError, SolverTimeout
+from ..memory import resident_bytes
 
 PR_SET_PDEATHSIG, PR_SET_NAME = 1, 15
 #: Tags of the child's messages: a progress report, the call's value, its exception.
 PROGRESS, RETURNED, RAISED = 'progress', 'returned', 'raised'
+#: The child's first message: it has imported the planner (what every call needs).
+READY = 'ready'
+#: A child whose resident size exceeds its baseline by this factor after a call is replaced.
+RECYCLE_FACTOR = 1.2
+#: What the child imports before its first call.
+PRELOAD = 'ambush_planner.sampled'
 #: How much lower the solver process's CPU priority is than the node's (``nice`` steps).
 SOLVER_NICENESS = 5
 
 
 def _serve(connection: Connection, name: str) -> None:
-    """The child's loop: receive ``(function, args, kwargs, with_progress)``, send
+    """The child's loop: import :data:`PRELOAD` and send ``(READY, None)``; then receive
+    ``(function, args, kwargs, with_progress)``, send
     ``(PROGRESS, report)`` messages while it runs and then ``(RETURNED | RAISED, value)``."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)          # the parent decides when to stop
     try:                                                  # die with the parent (Linux)
@@ -53,6 +68,11 @@ def _serve(connection: Connection, name: str) -> None:
         os.nice(SOLVER_NICENESS)
     except OSError:
         pass
+    importlib.import_module(PRELOAD)
+    try:
+        connection.send((READY, None))
+    except OSError:
+        return
     while True:
         try:
             function, args, kwargs, with_progress = connection.recv()
@@ -83,11 +103,20 @@ class SolverProcess:
         self._process: multiprocessing.process.BaseProcess | None = None
         self._connection: Connection | None = None
         self._stopped = False            # stop() was called during the running call
+        self._closed = False
+        self._ready = False              # the child sent READY
+        #: The child's resident size (bytes) when ready, before any call; None until known.
+        self.baseline: int | None = None
+        #: Children replaced because a call left them too large.
+        self.recycled = 0
         if start:
             self._ensure()
 
     def _ensure(self) -> Connection:
+        if self._closed:
+            raise SolveCancelled('the solver process is closed')
         if self._process is None or not self._process.is_alive():
+            self._ready = False
             parent, child = self._context.Pipe()
             self._process = self._context.Process(target=_serve, args=(child, self.name),
                                                   name=self.name, daemon=True)
@@ -101,6 +130,11 @@ class SolverProcess:
     def pid(self) -> int | None:
         return self._process.pid if self._process is not None else None
 
+    def resident_bytes(self) -> int | None:
+        """The child's resident size in bytes (None: no child)."""
+        pid = self.pid
+        return resident_bytes(pid) if pid is not None else None
+
     def call(self, function: Callable[..., Any], *args: Any, timeout: float | None = None,
              progress: Callable[[Any], None] | None = None, **kwargs: Any) -> Any:
         """``function(*args, **kwargs)`` in the child; its exception is re-raised here. With
@@ -109,6 +143,7 @@ class SolverProcess:
         with self._lock:
             try:
                 tag, value = self._run(function, args, kwargs, timeout, progress)
+                self._recycle_if_large()
             finally:
                 self._stopped = False
         if tag == RETURNED:
@@ -124,6 +159,8 @@ class SolverProcess:
             self._kill()
             raise SolveCancelled('the solve was cancelled (its process was stopped)')
         try:
+            if not self._ready:
+                self._wait_ready(connection, deadline)
             connection.send((function, args, kwargs, progress is not None))
             while True:
                 left = None if deadline is None else max(0.0, deadline - time.monotonic())
@@ -144,6 +181,26 @@ class SolverProcess:
                 raise SolveCancelled('the solve was cancelled (its process was stopped)') \
                     from None
             raise SolverError(f'the solver process died (exit code {code})') from None
+
+    def _wait_ready(self, connection: Connection, deadline: float | None) -> None:
+        left = None if deadline is None else max(0.0, deadline - time.monotonic())
+        if not connection.poll(left):
+            self._kill()
+            raise SolverTimeout('the solver process did not start in time')
+        connection.recv()                          # (READY, None)
+        self._ready = True
+        if self.baseline is None:
+            self.baseline = self.resident_bytes()
+
+    def _recycle_if_large(self) -> None:
+        """Replace the child if the call left it more than RECYCLE_FACTOR x its baseline."""
+        size = self.resident_bytes()
+        if self.baseline is None or size is None or size <= RECYCLE_FACTOR * self.baseline:
+            return
+        self._kill()
+        self.recycled += 1
+        if not self._closed:
+            self._ensure()                         # imports while idle, ready for the next call
 
     def stop(self) -> bool:
         """Kill the child if a call is running (from any thread): that call raises
@@ -166,5 +223,15 @@ class SolverProcess:
         self._process = self._connection = None
 
     def close(self) -> None:
-        """Stop the child (a running call is abandoned)."""
-        self._kill()
+        """Stop the child; a running call is abandoned (it raises in its own thread, which
+        closes the pipe). Later calls raise :class:`~ambush_planner.errors.SolveCancelled`."""
+        self._closed = True
+        while True:
+            if self._lock.acquire(blocking=False):
+                try:
+                    self._kill()
+                finally:
+                    self._lock.release()
+                return
+            if self.stop():
+                return

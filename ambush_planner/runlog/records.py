@@ -77,7 +77,9 @@ class DispatchInfo:
     the node drew them in); ``route_index`` indexes the plan's routes (most probable first);
     ``requested_plan_id`` is what the caller asked for; ``service`` is ``dispatch``,
     ``get_plan``, ``compute_route`` (returned to their caller) or ``mission`` (published on
-    ``~/dispatched_path`` for mission ``mission_id``)."""
+    ``~/dispatched_path`` for mission ``mission_id``). ``seed``: the ``seed`` parameter when the
+route was drawn (-1: OS entropy; None in logs that predate the field: the session's seed); a
+change of it starts a new stream of draws."""
 
     draw: int
     plan_id: str
@@ -86,6 +88,7 @@ class DispatchInfo:
     probability: float
     service: str
     mission_id: str = ''
+    seed: int | None = None
 
 
 @dataclass(frozen=True)

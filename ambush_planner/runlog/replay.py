@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import AmbushPlannerError
+from ..routes import with_point_count
 from ..sampled import SafeZone, SampledGameSettings, SampledPlan, plan
 from ..solve import METHODS
 from . import messages
@@ -108,6 +109,11 @@ def close(a: float, b: float) -> bool:
 
 def same_points(a: np.ndarray, b: np.ndarray) -> bool:
     return a.shape == b.shape and bool(np.all(np.abs(a - b) <= TOLERANCE))
+
+
+def same_curve(path: np.ndarray, route: np.ndarray) -> bool:
+    """A dispatched path is its route, with points added to the plan's common point count."""
+    return same_points(path, with_point_count(route, len(path)))
 
 
 # --- plans ---------------------------------------------------------------------------------
@@ -269,7 +275,7 @@ def replay_dispatch(entry: DispatchEntry, plans: dict[str, PlanEntry],
         return report
     routes = logged.distribution.value.routes
     points = messages.path_points(entry.path.value)
-    in_support = 0 <= info.route_index < len(routes) and same_points(
+    in_support = 0 <= info.route_index < len(routes) and same_curve(
         points, messages.path_points(routes[info.route_index].path))
     report.check('path in the plan\'s support', in_support,
                  f'route {info.route_index} of {len(routes)}')
@@ -279,25 +285,37 @@ def replay_dispatch(entry: DispatchEntry, plans: dict[str, PlanEntry],
     again = replayed.get(info.plan_id)
     if again is not None and in_support:
         report.check('path in the replayed support', info.route_index < len(again.routes)
-                     and same_points(points, np.asarray(again.routes[info.route_index].points)))
+                     and same_curve(points, np.asarray(again.routes[info.route_index].points)))
     return report
 
 
 def replay_draws(dispatches: Sequence[DispatchEntry], seed: int | None,
                  replayed: dict[str, SampledPlan]) -> Report | None:
-    """Redo the node's seeded draws in order; None when they cannot be redone."""
-    if seed is None or not dispatches:
-        return None
+    """Redo the node's seeded draws in order (``seed``: the session's; a draw that records
+    its own seed uses it, and a change of seed starts a new generator, as in the node); None
+    when they cannot be redone (OS entropy, or draws or plans missing from the log)."""
     ordered = sorted(dispatches, key=lambda d: d.info.draw)
-    if [d.info.draw for d in ordered] != list(range(1, len(ordered) + 1)) or any(
-            d.info.plan_id not in replayed for d in ordered):
+    if not ordered or [d.info.draw for d in ordered] != list(range(1, len(ordered) + 1)) or \
+            any(d.info.plan_id not in replayed for d in ordered):
         return None
-    report = Report('draws', f'seed {seed}', '', info={'draws': len(ordered)})
-    rng = np.random.default_rng(seed)
-    picks = [replayed[d.info.plan_id].result.routes.sample_index(rng) for d in ordered]
-    wrong = [d.info.draw for d, i in zip(ordered, picks) if i != d.info.route_index]
+    seeds = [seed if d.info.seed is None else d.info.seed for d in ordered]
+    if all(s is None or s < 0 for s in seeds):
+        return None
+    report = Report('draws', ', '.join(f'seed {s}' for s in dict.fromkeys(seeds)
+                                       if s is not None and s >= 0), '',
+                    info={'draws': len(ordered)})
+    wrong, redone, rng, current = [], 0, None, object()
+    for entry, stream in zip(ordered, seeds):
+        if stream != current:
+            current = stream
+            rng = np.random.default_rng(stream) if stream is not None and stream >= 0 else None
+        if rng is None:
+            continue                                   # drawn from OS entropy
+        redone += 1
+        if replayed[entry.info.plan_id].result.routes.sample_index(rng) != entry.info.route_index:
+            wrong.append(entry.info.draw)
     report.check('draws reproduced from the seed', not wrong,
-                 f'{len(ordered)} draws' + (f'; differ at draws {wrong[:10]}' if wrong else ''))
+                 f'{redone} draws' + (f'; differ at draws {wrong[:10]}' if wrong else ''))
     return report
 
 

@@ -9,7 +9,8 @@
 
   Turn it into signed permissions for each enclave:
     ros2 security create_keystore keystore
-    for e in /cit/ambush_planner /cit/vehicle /cit/operator /cit/map_server; do
+    for e in /cit/ambush_planner /cit/vehicle /cit/operator /cit/map_server \
+             /cit/lifecycle_manager; do
       ros2 security create_enclave keystore $e
       ros2 security create_permission keystore $e resource/sros2/ambush_planner.policy.xml
     done
@@ -35,6 +36,8 @@
             <topic>~/dispatched_path</topic>
             <topic>~/markers</topic>
             <topic>~/mission_state</topic>
+            <topic>~/transition_event</topic>
+            <topic>diagnostics</topic>
             <topic>rosout</topic>
             <topic>parameter_events</topic>
           </topics>
@@ -49,6 +52,12 @@
             <service>~/list_parameters</service>
             <service>~/set_parameters</service>
             <service>~/set_parameters_atomically</service>
+            <service>~/get_type_description</service>
+            <service>~/change_state</service>
+            <service>~/get_state</service>
+            <service>~/get_available_states</service>
+            <service>~/get_available_transitions</service>
+            <service>~/get_transition_graph</service>
           </services>
           <actions execute="ALLOW">
             <action>~/compute_route</action>
@@ -82,16 +91,19 @@
         </profile>
       </profiles>
     </enclave>
-    <!-- The operator console: may plan and watch the distribution, never the realization. -->
+    <!-- The operator console: may plan and watch the distribution, never the realization;
+         it may read the parameters but not set them (a seed set at run time makes the draws
+         predictable). -->
     <enclave path="/cit/operator">
       <profiles>
         <profile ns="/" node="cit_operator">
           <services request="ALLOW">
             <service>ambush_planner/plan_route</service>
             <service>ambush_planner/get_parameters</service>
-            <service>ambush_planner/set_parameters</service>
           </services>
           <services request="DENY">
+            <service>ambush_planner/set_parameters</service>
+            <service>ambush_planner/set_parameters_atomically</service>
             <service>ambush_planner/dispatch</service>
             <service>ambush_planner/get_plan</service>
             <service>ambush_planner/cancel_mission</service>
@@ -103,6 +115,7 @@
             <topic>ambush_planner/route_distribution</topic>
             <topic>ambush_planner/markers</topic>
             <topic>ambush_planner/mission_state</topic>
+            <topic>diagnostics</topic>
           </topics>
           <topics subscribe="DENY">
             <topic>ambush_planner/dispatched_path</topic>
@@ -123,6 +136,24 @@
           <topics publish="ALLOW">
             <topic>map</topic>
             <topic>reward_map</topic>
+            <topic>rosout</topic>
+          </topics>
+        </profile>
+      </profiles>
+    </enclave>
+    <!-- A lifecycle manager: configures, activates and supervises the planner. -->
+    <enclave path="/cit/lifecycle_manager">
+      <profiles>
+        <profile ns="/" node="lifecycle_manager">
+          <services request="ALLOW">
+            <service>ambush_planner/change_state</service>
+            <service>ambush_planner/get_state</service>
+          </services>
+          <topics subscribe="ALLOW">
+            <topic>ambush_planner/transition_event</topic>
+            <topic>diagnostics</topic>
+          </topics>
+          <topics publish="ALLOW">
             <topic>rosout</topic>
           </topics>
         </profile>

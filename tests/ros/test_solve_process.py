@@ -8,7 +8,7 @@ import time
 import pytest
 
 from ambush_planner.errors import SolveCancelled, SolverTimeout
-from ambush_planner.ros.solve_process import SOLVER_NICENESS, SolverProcess
+from ambush_planner.ros.solve_process import RECYCLE_FACTOR, SOLVER_NICENESS, SolverProcess
 
 
 @pytest.fixture
@@ -95,3 +95,39 @@ def _run(solver):
         return solver.call(time.sleep, 30)
     except SolveCancelled as exc:
         return exc
+
+
+_held: list[bytearray] = []
+
+
+def hold(size: int) -> int:
+    """In the child: keep ``size`` bytes (touched) after returning, as a large solve's heap."""
+    _held.append(bytearray(b'\1' * size))
+    return os.getpid()
+
+
+def test_a_call_that_leaves_the_child_large_replaces_it_with_a_fresh_one(solver):
+    solver.call(os.getpid)
+    baseline = solver.baseline
+    assert baseline and solver.resident_bytes() <= RECYCLE_FACTOR * baseline
+    grown = solver.call(hold, baseline)               # doubles the child's resident size
+    assert solver.recycled == 1
+    assert solver.pid != grown and not os.path.exists(f'/proc/{grown}')
+    assert solver.call(operator.add, 2, 3) == 5       # the fresh child serves
+    assert solver.resident_bytes() <= RECYCLE_FACTOR * baseline
+    small = solver.call(hold, baseline // 100)        # below the factor: kept
+    assert solver.pid == small and solver.recycled == 1
+
+
+def test_close_during_a_call_cancels_it_and_leaves_the_pipe_to_its_thread(solver):
+    solver.call(os.getpid)
+    outcome = []
+    thread = threading.Thread(target=lambda: outcome.append(_run(solver)))
+    thread.start()
+    while not solver._lock.locked():                  # the call is running
+        time.sleep(0.01)
+    solver.close()
+    thread.join(10)
+    assert outcome and isinstance(outcome[0], SolveCancelled)
+    with pytest.raises(SolveCancelled):
+        solver.call(os.getpid)                        # closed for good
