@@ -26,7 +26,7 @@ setup(
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
-            f'ambush_planner_node = {PACKAGE}.ros.node:main',
+            f'ambush_planner_node = {PACKAGE}.ros.start:main',
             f'ambush-planner = {PACKAGE}.cli:main',
         ],
     },

@@ -2,22 +2,37 @@
 
 The pure core (no ROS imports): games, solvers, certificates, routes. The ROS 2 node lives in
 :mod:`ambush_planner.ros`, which is never imported from here.
+The names below are loaded on first use, so that importing a subpackage (the node's entry
+point, the run-log reader) does not load the solvers.
 """
-from .certificate import certify
-from .errors import (AmbushPlannerError, InvalidGameError, NoPathError, SolverError,
-                     SolverTimeout)
-from .fast import FastOptions, WarmStart, solve_fast
-from .game import AmbushGame
-from .lp import solve_lp
-from .network import network_game, read_node_link, vertex_game
-from .result import CERTIFICATE_TOLERANCE, Certificate, GameResult
-from .routes import Route, RouteDistribution, decompose_flow
-from .solve import solve
-from .uniform import min_vertex_cut, solve_uniform
+import importlib
+from typing import Any
 
-__all__ = [
-    'CERTIFICATE_TOLERANCE', 'AmbushGame', 'AmbushPlannerError', 'Certificate', 'FastOptions',
-    'GameResult', 'InvalidGameError', 'NoPathError', 'Route', 'RouteDistribution', 'SolverError',
-    'SolverTimeout', 'WarmStart', 'certify', 'decompose_flow', 'min_vertex_cut', 'network_game',
-    'read_node_link', 'solve', 'solve_fast', 'solve_lp', 'solve_uniform', 'vertex_game',
-]
+#: Public name -> the module that defines it.
+_EXPORTS = {
+    'certify': 'certificate',
+    'AmbushPlannerError': 'errors', 'InvalidGameError': 'errors', 'NoPathError': 'errors',
+    'SolverError': 'errors', 'SolverTimeout': 'errors',
+    'FastOptions': 'fast', 'WarmStart': 'fast', 'solve_fast': 'fast',
+    'AmbushGame': 'game',
+    'solve_lp': 'lp',
+    'network_game': 'network', 'read_node_link': 'network', 'vertex_game': 'network',
+    'CERTIFICATE_TOLERANCE': 'result', 'Certificate': 'result', 'GameResult': 'result',
+    'Route': 'routes', 'RouteDistribution': 'routes', 'decompose_flow': 'routes',
+    'solve': 'solve',
+    'min_vertex_cut': 'uniform', 'solve_uniform': 'uniform',
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _EXPORTS:
+        raise AttributeError(f'module {__name__!r} has no attribute {name!r}')
+    value = getattr(importlib.import_module(f'.{_EXPORTS[name]}', __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_EXPORTS))

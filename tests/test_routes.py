@@ -85,3 +85,24 @@ def test_unseeded_sampling_draws_from_os_entropy():
                            capture_output=True, text=True).stdout.strip() for _ in range(2)]
     assert all(len(r) == 64 and set(r) <= {'0', '1'} for r in runs)
     assert runs[0] != runs[1]
+
+def test_with_point_count_keeps_the_curve_and_reaches_the_count():
+    from ambush_planner.routes import equal_point_counts, with_point_count
+    from shapely.geometry import LineString
+    route = np.array([[0.0, 0.0], [3.0, 0.0], [3.0, 1.0]])
+    padded = with_point_count(route, 9)
+    assert len(padded) == 9
+    assert np.array_equal(padded[[0, -1]], route[[0, -1]])
+    # The same curve: every original vertex is kept, every added point lies on a segment,
+    # in order (arc length grows), and the length is unchanged.
+    assert all(any(np.allclose(v, p) for p in padded) for v in route)
+    line = LineString(route)
+    along = [line.project(LineString([p, p]).centroid) for p in padded]
+    assert all(line.distance(LineString([p, p]).centroid) < 1e-12 for p in padded)
+    assert along == sorted(along)
+    assert LineString(padded).length == pytest.approx(line.length, abs=1e-12)
+    # The 3 m segment gets three times the points of the 1 m one (6 added: 4.5 and 1.5 -> 5, 1);
+    # y = 0 on the first segment: its two ends and its 5 added points.
+    assert sum(1 for p in padded if p[1] == 0.0) == 2 + 5
+    assert np.array_equal(with_point_count(route, 2), route)          # never fewer points
+    assert [len(p) for p in equal_point_counts([route, route[:2], padded])] == [9, 9, 9]

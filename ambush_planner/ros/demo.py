@@ -218,7 +218,7 @@ def run(out: Path, dispatches: int, radius: float | None, timeout: float) -> int
               'localhost discovery)')
         node_log = open(out / 'node.log', 'w')
         node = subprocess.Popen(
-            [sys.executable, '-m', 'ambush_planner.ros.node', '--ros-args',
+            [sys.executable, '-m', 'ambush_planner.ros.start', '--ros-args',
              '-p', f'ambush_radius:={radius}', '-p', f"log_dir:='{log_dir}'"],
             env=local_ros_env(lease.domain_id), stdout=node_log, stderr=subprocess.STDOUT)
         client = Client(lease.domain_id)

@@ -823,7 +823,11 @@ def main(args: list[str] | None = None) -> None:
     # SIGINT and SIGTERM both shut the context down: spin() ends, and the finally block closes
     # the run log (queued files written, then metadata.yaml).
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.ALL)
-    node = AmbushPlannerNode()
+    try:
+        node = AmbushPlannerNode()
+    except KeyboardInterrupt:
+        rclpy.try_shutdown()                    # a signal while the node was being created
+        return
     executor = MultiThreadedExecutor(num_threads=EXECUTOR_THREADS)
     executor.add_node(node)
     code = 0
@@ -850,10 +854,13 @@ def main(args: list[str] | None = None) -> None:
 
 def autostart(node: AmbushPlannerNode) -> bool:
     """Configure and activate ``node`` (the ``autostart`` parameter); False, with the reason in
-    the node's log, when a transition fails."""
+    the node's log, when a transition fails (not when a signal stopped it: the node then shuts
+    down as from spinning)."""
     for name, transition in (('configure', node.trigger_configure),
                              ('activate', node.trigger_activate)):
         if transition() != TransitionCallbackReturn.SUCCESS:
+            if not node.context.ok():
+                return True                     # a signal during start-up: a clean shutdown
             node.get_logger().fatal(f'autostart: {name} failed (see above); exiting')
             return False
     return True

@@ -2,10 +2,14 @@
 
 What is written, and where, is :mod:`ambush_planner.runlog.layout`. The node calls
 :class:`RunLog` from its callbacks; every call only queues a job and returns a
-:class:`concurrent.futures.Future` that is done once the file is on disk (fsync'ed and renamed).
-One writer thread runs the jobs in call order, so when a record's future is done, every record
-queued before it is on disk too (:meth:`RunLog.flushed` waits for all). :meth:`RunLog.close`
-drains the queue and writes ``metadata.yaml``.
+:class:`concurrent.futures.Future` that is done once the file is on disk (synced and renamed),
+or has the exception that kept it off the disk. One writer thread runs the jobs in call order,
+so when a record's future is done, every record queued before it is done too
+(:meth:`RunLog.flushed` waits for all). Group commit: the writer takes every job queued so far
+(up to :data:`MAX_GROUP`), writes their files and makes them durable with one sync
+(:func:`~ambush_planner.runlog.atomic.group_commit`) before their futures are set, so many
+concurrent answers share one flush. :meth:`RunLog.close` drains the queue and writes
+``metadata.yaml``.
 
 Messages are serialised to CDR with ``rclpy.serialization.serialize_message``, the bytes
 rosbag2 records.
@@ -15,8 +19,9 @@ from __future__ import annotations
 import dataclasses
 import threading
 import time
+from collections import deque
 from collections.abc import Callable, Mapping
-from concurrent.futures import Future, ThreadPoolExecutor
+from concurrent.futures import Future
 from typing import TYPE_CHECKING, Any
 
 from ambush_planner_msgs.srv import PlanRoute
@@ -26,7 +31,7 @@ from rclpy.serialization import serialize_message
 
 from ..polygon import PolygonEnvironment
 from ..runlog import layout, records
-from ..runlog.atomic import atomic_file, free_space
+from ..runlog.atomic import atomic_file, free_space, group_commit
 from ..runlog.errors import RunLogError
 from ..runlog.layout import Topics
 from ..runlog.mcap_file import LogMessage
@@ -40,6 +45,8 @@ if TYPE_CHECKING:
     from ..runlog.qos import Qos
 
 
+#: Most jobs made durable by one sync.
+MAX_GROUP = 256
 #: The probe written while records fail (removed at once), and its size: one page.
 PROBE_FILE, PROBE_BYTES = 'probe', 4096
 
@@ -115,13 +122,15 @@ class RunLog(NullRunLog):
         self._clock = clock
         self._on_written = on_written
         self._on_error = on_error
-        self._executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix='run-log')
-        self._lock = threading.Lock()
+        self._lock = threading.Condition()
+        self._jobs: deque[tuple[Callable[[], object], Future]] = deque()
         self._draws = 0
         self._exchanges = 0
         self._missions = 0
         self._closed = False
         self.error = ''
+        self._thread = threading.Thread(target=self._write_loop, name='run-log', daemon=True)
+        self._thread.start()
 
     @property
     def directory(self):
@@ -214,7 +223,8 @@ class RunLog(NullRunLog):
             if self._closed:
                 return
             self._closed = True
-        self._executor.shutdown(wait=True)
+            self._lock.notify_all()
+        self._thread.join()
         try:
             self._writer.close(time.time_ns())
         except RunLogError as exc:
@@ -224,14 +234,46 @@ class RunLog(NullRunLog):
     # --- internals -------------------------------------------------------------------------
     def _submit(self, job: Callable[[], object], record: bool = True) -> Future:
         """Queue ``job``; a ``record`` job's outcome sets :attr:`error`."""
-        with self._lock:
-            if self._closed:
-                future: Future = Future()
-                future.set_exception(RunLogError('the run log is closed'))
-                return future
-            future = self._executor.submit(job)
+        future: Future = Future()
         future.add_done_callback(self._done if record else self._wake)
+        with self._lock:
+            if not self._closed:
+                self._jobs.append((job, future))
+                self._lock.notify_all()
+                return future
+        future.set_exception(RunLogError('the run log is closed'))
         return future
+
+    def _write_loop(self) -> None:
+        """The writer thread: groups of queued jobs, each group made durable by one sync."""
+        while True:
+            with self._lock:
+                while not self._jobs and not self._closed:
+                    self._lock.wait()
+                if not self._jobs:
+                    return                              # closed and drained
+                group = [self._jobs.popleft() for _ in range(min(len(self._jobs), MAX_GROUP))]
+            self._run_group(group)
+
+    def _run_group(self, group: list[tuple[Callable[[], object], Future]]) -> None:
+        outcomes: list[BaseException | None] = []
+        listed = len(self._writer.files)
+        try:
+            with group_commit():
+                for job, _ in group:
+                    try:
+                        job()
+                        outcomes.append(None)
+                    except Exception as exc:  # noqa: BLE001 - handed to the job's future
+                        outcomes.append(exc)
+        except Exception as exc:  # noqa: BLE001 - the sync failed: no file of the group stays
+            del self._writer.files[listed:]
+            outcomes = [exc] * len(group)
+        for (_, future), error in zip(group, outcomes):
+            if error is None:
+                future.set_result(None)
+            else:
+                future.set_exception(error)
 
     def _wake(self, future: Future) -> None:
         try:

@@ -9,6 +9,7 @@ topics (maps, distributions) latch on replay.
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Any
 
@@ -60,8 +61,9 @@ def dump_yaml(data: Any) -> str:
                      width=1 << 30)
 
 
+@functools.lru_cache(maxsize=64)
 def profiles_yaml(profiles: tuple[Qos, ...]) -> str:
-    """The ``offered_qos_profiles`` channel metadata string."""
+    """The ``offered_qos_profiles`` channel metadata string (a few distinct ones: cached)."""
     return dump_yaml([p.as_dict() for p in profiles]) if profiles else ''
 
 

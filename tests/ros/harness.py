@@ -25,7 +25,7 @@ __all__ = ['DiagnosticsListener', 'DomainLease', 'LATCHED', 'NodeProcess', 'RosC
 class NodeProcess:
     """A node started as ``python -m MODULE --ros-args ...`` in its own process."""
 
-    def __init__(self, domain_id: int, log_path: Path, module: str = 'ambush_planner.ros.node',
+    def __init__(self, domain_id: int, log_path: Path, module: str = 'ambush_planner.ros.start',
                  parameters: dict[str, object] | None = None, args: list[str] | None = None,
                  env: dict[str, str] | None = None) -> None:
         cmd = [sys.executable, '-m', module] + list(args or [])

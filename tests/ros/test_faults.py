@@ -183,6 +183,20 @@ def test_a_client_killed_mid_call_does_not_disturb_the_node(start_node, client, 
 
 # --- signals -------------------------------------------------------------------------------
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
+def test_a_signal_during_start_up_exits_cleanly(start_node, client, sig):
+    # Once while the modules load (nothing open yet), once just after configure opened the run
+    # log and started the solver processes: both exit 0, without a traceback.
+    loading = start_node(parameters=PARAMETERS)
+    assert client.spin_until(lambda: 'numpy' in Path(f'/proc/{loading.pid}/maps').read_text(), 60)
+    assert loading.stop(sig, timeout=30) == 0, loading.output()
+    assert 'Traceback' not in loading.output()
+    configured = start_node(parameters={**PARAMETERS, 'log_dir': ''})
+    assert client.spin_until(lambda: 'configured' in configured.output(), 60)
+    assert configured.stop(sig, timeout=30) == 0, configured.output()
+    assert 'Traceback' not in configured.output()
+
+
+@pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
 def test_a_signal_during_a_solve_exits_cleanly_and_a_restart_serves_again(
         start_node, client, sig):
     params = dict(PARAMETERS, graph_spacing=0.1)

@@ -123,3 +123,35 @@ def test_settings_a_log_predates_replay_as_that_version_ran_them():
     assert set(LEGACY_SETTINGS) <= set(SampledGameSettings.__dataclass_fields__)
     with pytest.raises(AmbushPlannerError, match='does not know'):
         settings_of(entry(ambush_radius=1.0, future_setting=1))
+
+
+def test_draws_are_redone_per_seed_stream_as_the_node_drew_them():
+    import numpy as np
+    from types import SimpleNamespace
+
+    from ambush_planner.routes import sample_index
+    from ambush_planner.runlog.records import DispatchInfo
+    from ambush_planner.runlog.replay import replay_draws
+
+    probabilities = np.array([0.5, 0.3, 0.2])
+    routes = SimpleNamespace(sample_index=lambda rng: sample_index(probabilities, rng))
+    replayed = {'p': SimpleNamespace(result=SimpleNamespace(routes=routes))}
+    # The node: seed 7 for 5 draws (the session's, not recorded per draw in older logs),
+    # then seed 9 set at run time for 5, then OS entropy for 2, then 7 again for 3.
+    streams = [(None, 5), (9, 5), (-1, 2), (7, 3)]
+    entries, draw = [], 0
+    for seed, n in streams:
+        rng = np.random.default_rng(7 if seed is None else seed) if seed != -1 else None
+        for _ in range(n):
+            draw += 1
+            index = sample_index(probabilities, rng) if rng else 0
+            entries.append(SimpleNamespace(info=DispatchInfo(
+                draw=draw, plan_id='p', requested_plan_id='p', route_index=index,
+                probability=float(probabilities[index]), service='dispatch', seed=seed)))
+    report = replay_draws(entries, 7, replayed)
+    assert report.ok, report
+    assert report.checks[0].detail.startswith('13 draws')       # the two from entropy skipped
+    wrong = entries[7].info
+    entries[7] = SimpleNamespace(info=DispatchInfo(**{**wrong.__dict__,
+                                                      'route_index': (wrong.route_index + 1) % 3}))
+    assert not replay_draws(entries, 7, replayed).ok

@@ -205,3 +205,32 @@ def test_reindex_on_a_full_disk_says_so_without_a_traceback(session, small_disk,
     assert code == 2 and out == ''
     assert err.startswith('ambush-planner log-info: error: cannot write') and 'MiB free' in err
     assert 'Traceback' not in err and len(err.strip().splitlines()) == 1
+
+
+def test_a_group_commit_shows_its_files_only_once_they_are_all_durable(tmp_path):
+    from ambush_planner.runlog.atomic import group_commit
+    with group_commit():
+        for name in ('a', 'b'):
+            with atomic_file(tmp_path / name) as stream:
+                stream.write(name.encode())
+        assert sorted(p.name for p in tmp_path.iterdir()) == ['a.part', 'b.part']
+    assert sorted(p.name for p in tmp_path.iterdir()) == ['a', 'b']
+    assert (tmp_path / 'b').read_bytes() == b'b' and oct((tmp_path / 'a').stat().st_mode)[-3:] == '600'
+    # A block that fails leaves none of its files.
+    with pytest.raises(RuntimeError):
+        with group_commit():
+            with atomic_file(tmp_path / 'c') as stream:
+                stream.write(b'c')
+            raise RuntimeError('stop')
+    assert sorted(p.name for p in tmp_path.iterdir()) == ['a', 'b']
+
+
+def test_a_file_that_fails_in_a_group_leaves_the_others(tmp_path):
+    from ambush_planner.runlog.atomic import group_commit
+    with group_commit():
+        with atomic_file(tmp_path / 'ok') as stream:
+            stream.write(b'1')
+        with pytest.raises(LogWriteError):
+            with atomic_file(tmp_path / 'missing' / 'x') as stream:
+                stream.write(b'2')
+    assert [p.name for p in tmp_path.iterdir()] == ['ok']
