@@ -19,7 +19,7 @@ _EXPORTS = {
     'network_game': 'network', 'read_node_link': 'network', 'vertex_game': 'network',
     'CERTIFICATE_TOLERANCE': 'result', 'Certificate': 'result', 'GameResult': 'result',
     'Route': 'routes', 'RouteDistribution': 'routes', 'decompose_flow': 'routes',
-    'solve': 'solve',
+    'solve': 'solvers',
     'min_vertex_cut': 'uniform', 'solve_uniform': 'uniform',
 }
 

@@ -1,6 +1,6 @@
 """Progress of a long plan, reported while it runs: what a caller shows as feedback.
 
-:func:`~ambush_planner.sampled.plan` and :func:`~ambush_planner.solve.solve` take an optional
+:func:`~ambush_planner.sampled.plan` and :func:`~ambush_planner.solvers.solve` take an optional
 ``progress`` callable and call it with a :class:`Progress` at each stage. Reports are
 picklable (they cross the solver process's pipe) and cheap: a callback must return quickly,
 the solve waits for it.

@@ -28,7 +28,7 @@ from ambush_planner.fast.master import DEVEX_BELOW, PRICING_CHOOSE, PRICING_DEVE
 from ambush_planner.fast.oracles import ShortestPaths
 from ambush_planner.sampled import SampledGameSettings
 from ambush_planner.sampled.plan import build
-from ambush_planner.solve import METHODS
+from ambush_planner.solvers import METHODS
 
 from .fast_games import HOLES, grid_game
 from .games import fig1_graph, random_graph

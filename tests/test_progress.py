@@ -10,7 +10,7 @@ from ambush_planner.occupancy import OccupancyGrid
 from ambush_planner.progress import GRAPH_BUILT, SITE_ROUND, SOLVED, SOLVER_ROUND
 from ambush_planner.result import CERTIFICATE_TOLERANCE
 from ambush_planner.sampled import SampledGameSettings, build, plan
-from ambush_planner.solve import solve
+from ambush_planner.solvers import solve
 
 from .test_sampled_safe_zones import GOAL, START, two_ways_round
 

@@ -12,7 +12,7 @@ from ambush_planner.geometry import point_segment_distance
 from ambush_planner.sampled import SampledGameSettings, make_world
 from ambush_planner.sampled.capture import capture_matrix
 from ambush_planner.sampled.terminals import GameGraph, attach_terminals
-from ambush_planner.solve import solve
+from ambush_planner.solvers import solve
 
 
 def line_graph() -> GameGraph:

@@ -229,7 +229,7 @@ def test_no_rewarded_site_gives_value_zero_and_keeps_k_sites():
 
 def test_build_then_solve_elsewhere_equals_plan():
     from ambush_planner.sampled import build, finish_plan
-    from ambush_planner.solve import solve
+    from ambush_planner.solvers import solve
     env = corridor(6.0, 3.0)
     settings = SampledGameSettings(ambush_radius=0.7, graph_spacing=0.35, site_rounds=0)
     built = build(env, settings)

@@ -9,7 +9,7 @@ import networkx as nx
 from ..errors import InvalidGameError
 from ..network import network_game, read_node_link
 from ..result import GameResult
-from ..solve import solve
+from ..solvers import solve
 from ..uniform import min_vertex_cut, uniform_reward
 from .output import print_json
 

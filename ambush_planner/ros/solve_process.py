@@ -8,7 +8,8 @@ picklable call at a time there, and returns its result or re-raises its exceptio
 runs :data:`SOLVER_NICENESS` steps nicer than the node, so that on a busy vehicle computer
 the node's dispatches and map callbacks get the CPU before a background solve does. A call
 past its deadline kills the child (it cannot be interrupted otherwise) and raises
-:class:`~ambush_planner.errors.SolverTimeout`; the next call starts a fresh child.
+:class:`~ambush_planner.errors.SolverTimeout`; a fresh child is started at once for the next
+call (the limit counts from the call's start: a child's start-up does not count).
 :meth:`SolverProcess.stop`, from any thread, kills the child of a running call, which raises
 :class:`~ambush_planner.errors.SolveCancelled`. A call may pass a ``progress`` callback: the
 function then runs with ``progress=`` a callable that sends each report back over the pipe,
@@ -47,6 +48,8 @@ PROGRESS, RETURNED, RAISED = 'progress', 'returned', 'raised'
 READY = 'ready'
 #: A child whose resident size exceeds its baseline by this factor after a call is replaced.
 RECYCLE_FACTOR = 1.2
+#: Longest wait (s) for a new child to be ready (its imports; seconds on a busy computer).
+START_TIMEOUT = 120.0
 #: What the child imports before its first call.
 PRELOAD = 'ambush_planner.sampled'
 #: How much lower the solver process's CPU priority is than the node's (``nice`` steps).
@@ -154,18 +157,19 @@ class SolverProcess:
              timeout: float | None, progress: Callable[[Any], None] | None) -> tuple[str, Any]:
         """One call, with the lock held: ``(RETURNED | RAISED, value)``."""
         connection = self._ensure()
-        deadline = None if timeout is None else time.monotonic() + timeout
         if self._stopped:                          # stopped while the child was starting
             self._kill()
             raise SolveCancelled('the solve was cancelled (its process was stopped)')
         try:
             if not self._ready:
-                self._wait_ready(connection, deadline)
+                self._wait_ready(connection)
+            # The limit is the call's: a child's start-up (imports) does not count.
+            deadline = None if timeout is None else time.monotonic() + timeout
             connection.send((function, args, kwargs, progress is not None))
             while True:
                 left = None if deadline is None else max(0.0, deadline - time.monotonic())
                 if not connection.poll(left):
-                    self._kill()
+                    self._restart()
                     raise SolverTimeout(f'the solve did not finish within {timeout:g} s and '
                                         'was stopped')
                 tag, value = connection.recv()
@@ -176,17 +180,16 @@ class SolverProcess:
         except (EOFError, OSError):               # the child died, or stop() killed it
             code = self._process.exitcode if self._process is not None else None
             stopped = self._stopped
-            self._kill()
+            self._restart()
             if stopped:
                 raise SolveCancelled('the solve was cancelled (its process was stopped)') \
                     from None
             raise SolverError(f'the solver process died (exit code {code})') from None
 
-    def _wait_ready(self, connection: Connection, deadline: float | None) -> None:
-        left = None if deadline is None else max(0.0, deadline - time.monotonic())
-        if not connection.poll(left):
+    def _wait_ready(self, connection: Connection) -> None:
+        if not connection.poll(START_TIMEOUT):
             self._kill()
-            raise SolverTimeout('the solver process did not start in time')
+            raise SolverError(f'the solver process did not start within {START_TIMEOUT:g} s')
         connection.recv()                          # (READY, None)
         self._ready = True
         if self.baseline is None:
@@ -197,10 +200,15 @@ class SolverProcess:
         size = self.resident_bytes()
         if self.baseline is None or size is None or size <= RECYCLE_FACTOR * self.baseline:
             return
-        self._kill()
+        self._restart()
         self.recycled += 1
+
+    def _restart(self) -> None:
+        """Kill the child and start a fresh one at once (it imports while idle, ready for the
+        next call), unless the process is closed."""
+        self._kill()
         if not self._closed:
-            self._ensure()                         # imports while idle, ready for the next call
+            self._ensure()
 
     def stop(self) -> bool:
         """Kill the child if a call is running (from any thread): that call raises

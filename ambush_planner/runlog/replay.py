@@ -24,7 +24,7 @@ import numpy as np
 from ..errors import AmbushPlannerError
 from ..routes import with_point_count
 from ..sampled import SafeZone, SampledGameSettings, SampledPlan, plan
-from ..solve import METHODS
+from ..solvers import METHODS
 from . import messages
 from .layout import POLYGON_MAP
 from .reader import DispatchEntry, ExchangeEntry, PlanEntry, RunLog
@@ -141,7 +141,7 @@ def settings_of(entry: PlanEntry) -> SampledGameSettings:
 
 
 def solve_method(solver: str) -> str:
-    """The :func:`~ambush_planner.solve.solve` method that gives ``GameResult.method`` ``solver``
+    """The :func:`~ambush_planner.solvers.solve` method that gives ``GameResult.method`` ``solver``
     (``fast->lp:highs-ds``: ``fast``, which fell back by itself; unknown: ``auto``)."""
     name = solver.split('->')[0].split(':')[0]
     return name if name in METHODS else 'auto'

@@ -22,7 +22,7 @@ from ..game import AmbushGame
 from ..occupancy import OccupancyGrid
 from ..progress import GRAPH_BUILT, SITE_ROUND, SOLVED, Progress, ProgressCallback
 from ..result import Certificate, GameResult
-from ..solve import solve
+from ..solvers import solve
 from .capture import capture_matrix
 from .gaps import gap_sites, world_gaps
 from .guarantee import Guarantee, continuous_guarantee
@@ -199,7 +199,7 @@ def plan(world: Map, settings: SampledGameSettings, *,
 
     ``start``/``goal`` are map-frame positions (m); for a polygon environment ``None`` means
     its source/sink segment. ``rewards`` is an optional reward layer (0..100 -> alpha 0..1).
-    ``method`` and ``time_limit`` (s) go to :func:`~ambush_planner.solve.solve`.
+    ``method`` and ``time_limit`` (s) go to :func:`~ambush_planner.solvers.solve`.
     ``start_zones``: where RED has no reward instead of the start's safe zone (the disc of
     ``safe_radius`` around the start, or the source segment); a plan from mid-route passes
     the driven path with radius R. The goal keeps its zone. ``progress`` receives a

@@ -29,6 +29,7 @@ from ..disk import fill, make_room
 from ..test_sros2_policy import rules
 from .harness import DiagnosticsListener, level
 from .maps import corridor_map
+from .test_compute_route import children
 from .test_node import (NODE, PARAMETERS, MapPublisher, plan_request, plan_when_map_arrives,
                         pose)
 
@@ -183,20 +184,9 @@ def test_the_sros2_policy_allows_every_endpoint_the_running_node_has(start_node,
 
 
 # --- memory ----------------------------------------------------------------------------------------
-def children(pid: int) -> dict[str, int]:
-    """Child processes of ``pid`` by thread name (the solver processes are named ap-<lane>)."""
-    out = {}
-    for entry in Path('/proc').iterdir():
-        if not entry.name.isdigit():
-            continue
-        try:
-            stat = (entry / 'stat').read_text()
-        except OSError:
-            continue
-        name, rest = stat[stat.index('(') + 1:stat.rindex(')')], stat[stat.rindex(')') + 2:]
-        if int(rest.split()[1]) == pid:
-            out[name] = int(entry.name)
-    return out
+def solver_process(pid: int, lane: str) -> int:
+    """The pid of node ``pid``'s solver process of ``lane``."""
+    return next(child for child, name in children(pid).items() if name == f'ap-{lane}')
 
 
 def test_memory_comes_back_after_a_huge_map_and_a_large_solve(start_node, client):
@@ -205,7 +195,7 @@ def test_memory_comes_back_after_a_huge_map_and_a_large_solve(start_node, client
     maps.publish(occupancy_grid_msg(corridor_map()))
     assert plan_when_map_arrives(client, plan_request()).error_code == E.NONE
     baseline = resident_bytes(node.pid)
-    solver = children(node.pid)['ap-queries']
+    solver = solver_process(node.pid, 'queries')
     solver_baseline = resident_bytes(solver)
     # A polygon map of 500,000 vertices, over the cap: rejected after it was received.
     huge = polygon_map_msg(paper_example(), 'map')
@@ -223,7 +213,7 @@ def test_memory_comes_back_after_a_huge_map_and_a_large_solve(start_node, client
     large = client.call(PlanRoute, f'{NODE}/plan_route', plan_request(start=(1.0, 9.0)),
                         timeout=120)
     assert large.error_code == E.NONE, large.error_msg
-    solver_now = children(node.pid)['ap-queries']
+    solver_now = solver_process(node.pid, 'queries')
     assert resident_bytes(solver_now) <= 1.2 * solver_baseline, \
         (solver_now, solver, resident_bytes(solver_now), solver_baseline)
     assert node.process.poll() is None

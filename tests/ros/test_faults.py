@@ -11,15 +11,19 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from ambush_planner_msgs.action import ComputeRoute
 from ambush_planner_msgs.srv import DispatchRoute, PlanRoute
 from nav_msgs.msg import Path as PathMsg
 from nav_msgs.srv import GetPlan
 
+from ambush_planner.progress import STARTED
 from ambush_planner.ros.conversions import occupancy_grid_msg
 from ambush_planner.ros.domain import local_ros_env
 
-from .maps import corridor_map
+from .harness import wait_for_map
+from .maps import GOAL, START, corridor_map
 from .missions import Vehicle
+from .test_compute_route import SLOW, Goals
 from .test_node import (NODE, PARAMETERS, MapPublisher, plan_request, plan_when_map_arrives,
                         pose)
 
@@ -198,26 +202,24 @@ def test_a_signal_during_start_up_exits_cleanly(start_node, client, sig):
 
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
 def test_a_signal_during_a_solve_exits_cleanly_and_a_restart_serves_again(
-        start_node, client, sig):
-    params = dict(PARAMETERS, graph_spacing=0.1)
-    node = start_node(parameters=params)
+        start_node, client, sig, tmp_path):
+    node = start_node(parameters={**SLOW, 'log_dir': str(tmp_path / 'logs')})
     maps = MapPublisher(client)
     maps.publish(occupancy_grid_msg(corridor_map(scale=2)))
-    pending = client.client(PlanRoute, f'{NODE}/plan_route')
-    client.wait_for_service(PlanRoute, f'{NODE}/plan_route')
-    future = pending.call_async(plan_request())
-    deadline = time.monotonic() + 20
-    while 'map accepted' not in node.output() and time.monotonic() < deadline:
-        client.executor.spin_once(timeout_sec=0.1)
-    time.sleep(1.0)                                          # the solve is running now
+    wait_for_map(client, NODE)
+    goals, feedback = Goals(client), []
+    goals.send(ComputeRoute.Goal(start=pose(START), goal=pose(GOAL), use_start=True), feedback)
+    # The action's feedback says when the solve has left the queue: a signal now meets it.
+    assert client.spin_until(lambda: any(f.stage == STARTED for f in feedback), 60)
     started = time.monotonic()
     code = node.stop(sig, timeout=30)
     assert code == 0, node.output()
     assert time.monotonic() - started < 30
     assert 'Traceback' not in node.output()
+    session, = (tmp_path / 'logs').iterdir()
+    assert (session / 'metadata.yaml').exists()                 # the log was closed
     restarted = start_node(parameters=PARAMETERS)
     maps.publish(occupancy_grid_msg(corridor_map()))
     response = plan_when_map_arrives(client, plan_request())
     assert response.error_code == E.NONE, response.error_msg
     assert restarted.process.poll() is None
-    del future

@@ -15,6 +15,7 @@ from rclpy.parameter import Parameter
 from scipy.stats import chisquare
 
 from ambush_planner.environments import paper_example
+from ambush_planner.routes import with_point_count
 from ambush_planner.ros.conversions import (occupancy_grid_msg, path_points, polygon_map_msg,
                                             pose_stamped)
 
@@ -98,8 +99,9 @@ def test_dispatches_follow_the_distribution_and_stay_in_free_space(planner):
         assert response.path.header.frame_id == 'map'
         assert np.allclose(points[0], START) and np.allclose(points[-1], GOAL)
         assert in_free_space(grid, points)
-        index = next(i for i, r in enumerate(routes) if r.shape == points.shape
-                     and np.allclose(r, points))
+        # The path is its route with points added on its segments (one size for every draw).
+        index = next(i for i, r in enumerate(routes)
+                     if np.allclose(with_point_count(r, len(points)), points))
         assert response.probability == pytest.approx(d.routes[index].probability)
         counts[index] += 1
     expected = 200 * np.array([r.probability for r in d.routes])
