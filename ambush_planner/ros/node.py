@@ -25,6 +25,7 @@ action answer only once their records are on disk. SIGINT and SIGTERM close the 
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import secrets
 import sys
@@ -60,6 +61,7 @@ from ..progress import ProgressCallback
 from ..runlog.errors import LogWriteError, RunLogError
 from ..runlog.messages import map_digest
 from ..sampled import SampledPlan, plan
+from ..sampled.world import relaxed_goal
 from . import conversions, validation
 from .compute_route import NO_VEHICLE_POSE, ComputeRouteServer
 from .diagnostics import Diagnostics
@@ -640,6 +642,21 @@ class AmbushPlannerNode(LifecycleNode):
             raise RequestError(error_code_of(exc), str(exc)) from None
         return await self._recorded(self._store(inputs, sampled))
 
+    async def _relax_goal(self, inputs: PlanInputs, tolerance: float) -> PlanInputs:
+        """``inputs`` with the goal moved to the nearest free point within ``tolerance`` m
+        (computed in the queries' solver process: it builds the map's free space)."""
+        job = self._queries.submit(('relaxed goal', inputs, tolerance), relaxed_goal,
+                                   inputs.world.map, inputs.settings, inputs.goal, tolerance,
+                                   timeout=inputs.time_limit)
+        while not job.done():
+            await self.next_wakeup()
+        try:
+            goal = job.result()
+        except AmbushPlannerError as exc:
+            raise RequestError(error_code_of(exc), f'{exc} (and no free point within the '
+                                                   f'tolerance of {tolerance:g} m)') from None
+        return dataclasses.replace(inputs, goal=goal)
+
     async def _recorded(self, stored: StoredPlan) -> StoredPlan:
         """``stored`` once its record is on disk; a plan whose record could not be written is
         forgotten and refused (``LOG_FAILED``)."""
@@ -757,9 +774,17 @@ class AmbushPlannerNode(LifecycleNode):
         return response
 
     async def _on_get_plan(self, request: GetPlan.Request, response: GetPlan.Response):
-        """Nav2-style: plan if needed (node parameters), return one realization."""
+        """Nav2-style: plan if needed (node parameters), return one realization. An obstructed
+        goal is moved to the nearest free point within ``tolerance`` (m), as Nav2 planners do.
+        Errors are answered with an empty path, their reason in the node's log."""
         try:
-            stored = await self.solve(self.query_inputs(request.start, request.goal, 0.0, 0))
+            inputs = self.query_inputs(request.start, request.goal, 0.0, 0)
+            if not math.isfinite(request.tolerance) or request.tolerance < 0:
+                raise RequestError(E.INVALID_REQUEST, f'tolerance must be >= 0 m, got '
+                                                      f'{request.tolerance}')
+            if request.tolerance > 0:
+                inputs = await self._relax_goal(inputs, float(request.tolerance))
+            stored = await self.solve(inputs)
             response.plan = await self.draw_for_caller(stored, 'get_plan')
         except RequestError as exc:
             self.get_logger().warning(f'get_plan: {exc}')

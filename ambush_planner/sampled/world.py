@@ -57,6 +57,21 @@ class World:
                            'the vehicle radius of one')
         return xy
 
+    def nearest_free(self, point: tuple[float, float], tolerance: float,
+                     step: float) -> np.ndarray | None:
+        """The free point on the map nearest to ``point`` within ``tolerance`` (m), searched on
+        a lattice of ``step`` (m) around it (``point`` itself first); None if there is none."""
+        xy = np.asarray(point, dtype=float)
+        n = int(np.ceil(tolerance / step))
+        offsets = np.arange(-n, n + 1) * step
+        grid = np.stack(np.meshgrid(offsets, offsets), axis=-1).reshape(-1, 2)
+        grid = grid[np.hypot(grid[:, 0], grid[:, 1]) <= tolerance]
+        candidates = xy + grid[np.argsort(np.hypot(grid[:, 0], grid[:, 1]), kind='stable')]
+        inside = shapely.intersects_xy(self.region, candidates[:, 0], candidates[:, 1])
+        candidates = candidates[inside]
+        free = self.space.contains(candidates) if len(candidates) else np.zeros(0, bool)
+        return candidates[np.argmax(free)] if free.any() else None
+
     def connected(self, a: np.ndarray, b: np.ndarray) -> bool:
         """Whether free points ``a`` and ``b`` lie in one connected part of the free space."""
         if isinstance(self.space, GridFreeSpace):
@@ -68,6 +83,30 @@ class World:
             if part.covers(Point(a)):
                 return bool(part.covers(Point(b)))
         return False
+
+
+#: Most lattice points :func:`relaxed_goal` examines.
+MAX_GOAL_CANDIDATES = 40_000
+
+
+def relaxed_goal(world: Map, settings: SampledGameSettings, goal: tuple[float, float],
+                 tolerance: float) -> tuple[float, float]:
+    """``goal`` if it is free, else the nearest free point within ``tolerance`` (m) of it, as
+    Nav2's ``GetPlan`` tolerance relaxes an obstructed goal; raises the goal's error (outside
+    the map, occupied) when there is none."""
+    space = make_world(world, settings)
+    try:
+        space.locate(goal, 'goal')
+        return goal
+    except (GoalOutsideMapError, GoalOccupiedError):
+        if tolerance <= 0:
+            raise
+        fine = world.resolution / 2 if isinstance(world, OccupancyGrid) else tolerance / 50
+        step = max(fine, 2 * tolerance / np.sqrt(MAX_GOAL_CANDIDATES))
+        found = space.nearest_free(goal, tolerance, step)
+        if found is None:
+            raise
+        return float(found[0]), float(found[1])
 
 
 def make_world(world: Map, settings: SampledGameSettings) -> World:

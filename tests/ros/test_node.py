@@ -155,6 +155,25 @@ def test_get_plan_answers_nav2_style(planner):
     assert in_free_space(corridor_map(), points)
 
 
+def test_get_plan_moves_an_obstructed_goal_within_its_tolerance(planner):
+    node, client, _ = planner
+    plan_when_map_arrives(client, plan_request())
+    inside = (8.0, 3.5)               # in the southern building (y 2.5-4): its north wall 0.5 m away
+
+    def get_plan(tolerance):
+        return client.call(GetPlan, f'{NODE}/get_plan', GetPlan.Request(
+            start=pose(START), goal=pose(inside), tolerance=tolerance)).plan
+
+    assert len(get_plan(0.0).poses) == 0
+    assert len(get_plan(0.3).poses) == 0                          # no free point that close
+    assert 'goal' in node.output() and 'tolerance of 0.3 m' in node.output()
+    points = path_points(get_plan(1.0))
+    end = points[-1]
+    # The nearest free point: just north of the wall at y = 4 (cells of 0.25 m).
+    assert abs(end[0] - inside[0]) < 1e-9 and 4.0 <= end[1] <= 4.0 + 0.25
+    assert in_free_space(corridor_map(), points) and np.allclose(points[0], START)
+
+
 def test_requests_in_another_frame_are_rejected(planner):
     _, client, _ = planner
     plan_when_map_arrives(client, plan_request())
