@@ -1,4 +1,4 @@
-"""Timing of issue 5: the sampled game end to end on a 200 x 200-cell occupancy grid, R = 10 cells.
+"""The sampled game end to end on a 200 x 200-cell occupancy grid, R = 10 cells.
 
 The map is a seeded synthetic city: 1 m cells, blocks of buildings of random size separated by
 streets 4-8 m wide, some unknown cells. Run: ``.venv/bin/python benchmarks/sampled_large_map.py``.
