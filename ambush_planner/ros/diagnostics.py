@@ -10,13 +10,12 @@ from collections.abc import Callable
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.callback_groups import CallbackGroup
 from rclpy.node import Node
-from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 from .health import Health, statuses
+from .qos import RELIABLE
 
 TOPIC = '/diagnostics'
 PERIOD = 1.0
-QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 
 
 def diagnostic_array(health: Health, node_name: str, stamp, now: float,
@@ -38,7 +37,7 @@ class Diagnostics:
     def __init__(self, node: Node, health: Health, active: Callable[[], bool],
                  refresh: Callable[[], None], group: CallbackGroup) -> None:
         self._node, self._health, self._active, self._refresh = node, health, active, refresh
-        self._publisher = node.create_publisher(DiagnosticArray, TOPIC, QOS)
+        self._publisher = node.create_publisher(DiagnosticArray, TOPIC, RELIABLE)
         self._timer = node.create_timer(PERIOD, self.report, callback_group=group)
 
     def report(self) -> None:

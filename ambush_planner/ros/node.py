@@ -68,11 +68,11 @@ from .diagnostics import Diagnostics
 from .health import Health
 from .mission import Mission, MissionState, route_blocked
 from .parameters import NodeParameters
-from .plan_store import (MAX_STORED_PLANS, MAX_STORED_POINTS, PlanInputs, PlanStore, StoredPlan,
-                         World)
+from .plan_store import (MAX_STORED_PLANS, MAX_STORED_POINTS, PlanInputs, PlanStore,
+                         ReceivedMap, StoredPlan)
 from .qos import LATCHED, RELIABLE, SERVICES
 from .request_error import E, RequestError, check_game, check_pose, error_code_of
-from .run_log import NullRunLog, RunLog
+from .recorder import NullRecorder, Recorder
 from .solve_worker import SolveLane
 
 #: Waiting coroutines are re-polled, and due replans started, at least this often (s).
@@ -173,7 +173,7 @@ class AmbushPlannerNode(LifecycleNode):
         self._lock = threading.RLock()
         self._draw_seed = seed
         self._draw_rng = np.random.default_rng(seed) if seed >= 0 else None
-        self._world: World | None = None
+        self._world: ReceivedMap | None = None
         self._rewards: OccupancyGrid | None = None
         self._reward_message: tuple[object, int] | None = None
         self._reward_digest = ''
@@ -191,14 +191,14 @@ class AmbushPlannerNode(LifecycleNode):
         self._group = ReentrantCallbackGroup()
         self._wake = self.create_guard_condition(lambda: None, callback_group=self._group)
         log_dir = self.params['log_dir']
-        self._run_log = RunLog.open(
+        self._recorder = Recorder.open(
             self, log_dir, dispatch_seed=seed if seed >= 0 else None,
             parameters=self.params.snapshot(), on_written=self._wake.trigger,
-            on_error=self.get_logger().error) if log_dir else NullRunLog()
+            on_error=self.get_logger().error) if log_dir else NullRecorder()
         self._queries = SolveLane('queries', on_done=self._wake.trigger)
         self._mission_lane = SolveLane('mission', on_done=self._wake.trigger)
         self._action_lane = SolveLane('action', on_done=self._wake.trigger, start=False)
-        self._plans = PlanStore(on_added=lambda stored: self._run_log.plan(
+        self._plans = PlanStore(on_added=lambda stored: self._recorder.plan(
             stored, self.params.snapshot()))           # queued before anyone sees the plan
         self._distribution_pub = self.create_lifecycle_publisher(
             RouteDistribution, '~/route_distribution', LATCHED)
@@ -292,7 +292,7 @@ class AmbushPlannerNode(LifecycleNode):
         self.remove_post_set_parameters_callback(self._parameters_set)
         for lane in (self._queries, self._mission_lane, self._action_lane):
             lane.close(timeout=5.0)     # a running solve is abandoned, its request unanswered
-        self._run_log.close()
+        self._recorder.close()
         if self._diagnostics is not None:
             self._diagnostics.destroy()
             self._diagnostics = None
@@ -311,8 +311,8 @@ class AmbushPlannerNode(LifecycleNode):
         if self._release_due:
             self._release_due -= 1
             release_memory()
-        self._run_log.probe()                      # while failing: has room come back?
-        self.health.note_log(self._run_log.error, self._run_log.free_space())
+        self._recorder.probe()                      # while failing: has room come back?
+        self.health.note_log(self._recorder.error, self._recorder.free_space())
 
     # --- maps --------------------------------------------------------------------------------
     def _on_map(self, msg: OccupancyGridMsg) -> None:
@@ -360,7 +360,7 @@ class AmbushPlannerNode(LifecycleNode):
                 if self._world is not None and self._world.digest == digest:
                     return
                 self._versions += 1
-                self._world = World(map=content, version=self._versions, message=msg,
+                self._world = ReceivedMap(map=content, version=self._versions, message=msg,
                                     seed=seed if seed >= 0 else secrets.randbits(31),
                                     received_ns=received, digest=digest)
                 version = self._versions
@@ -547,7 +547,7 @@ class AmbushPlannerNode(LifecycleNode):
                                  mission.replans)
         self._state_pub.publish(conversions.mission_state_msg(mission, self.map_frame,
                                                               stamp.to_msg()))
-        logged = self._run_log.mission(mission, event or mission.state.name, stop,
+        logged = self._recorder.mission(mission, event or mission.state.name, stop,
                                        stamp.nanoseconds)
         if stop:
             self._path_pub.publish(conversions.path_msg(np.zeros((0, 2)), self.map_frame,
@@ -698,7 +698,7 @@ class AmbushPlannerNode(LifecycleNode):
         except Exception as exc:  # noqa: BLE001 - never let a request crash the node
             self.log_failure('plan_route')
             response.error_code, response.error_msg = E.UNKNOWN, f'internal error: {exc}'
-        record = self._run_log.plan_route(request, response, received)
+        record = self._recorder.plan_route(request, response, received)
         await self._until_logged(record)
         if record.exception() is not None and response.error_code == E.NONE:
             response.error_code = E.LOG_FAILED
@@ -723,7 +723,7 @@ class AmbushPlannerNode(LifecycleNode):
             index = stored.sample_index(self._draw_rng)
             path = conversions.path_msg(stored.routes[index].points, self.map_frame,
                                         self.get_clock().now().to_msg())
-            record = self._run_log.dispatched(stored, index, path, requested, service,
+            record = self._recorder.dispatched(stored, index, path, requested, service,
                                               mission_id, self._draw_seed)
         return index, path, record
 

@@ -2,7 +2,7 @@
 
 Pure Python (no rclpy): the node and the run log both use these types.
 
-- :class:`World`: a map the node plans on, with its version and graph seed.
+- :class:`ReceivedMap`: a map the node plans on, with its version and graph seed.
 - :class:`PlanInputs`: everything a plan depends on; equal inputs share one solve and one plan.
 - :class:`StoredPlan`: a kept plan — its routes, value and message, not the solve's graph and LP.
 - :class:`PlanStore`: the kept plans by id, the oldest forgotten first (:func:`plans_to_forget`).
@@ -35,7 +35,7 @@ MAX_STORED_POINTS = 500_000
 
 
 @dataclass(frozen=True, eq=False)
-class World:
+class ReceivedMap:
     """A map the node plans on: ``version`` changes on every accepted update; ``seed`` seeds
     the graph sampling of every plan on it (drawn from OS entropy unless the parameter is set);
     ``received_ns``: when it arrived (node clock); ``digest``: its content's
@@ -63,7 +63,7 @@ class PlanInputs:
     time_limit: float
     start_zones: tuple[SafeZone, ...] | None = None
     mission_id: str = ''
-    world: World = field(default=None, compare=False, repr=False)   # type: ignore[assignment]
+    world: ReceivedMap = field(default=None, compare=False, repr=False)   # type: ignore[assignment]
     rewards: OccupancyGrid | None = field(default=None, compare=False, repr=False)
     #: The reward map's message and when it arrived (ns), for the run log.
     reward_message: tuple[object, int] | None = field(default=None, compare=False, repr=False)

@@ -19,18 +19,18 @@ import time
 from collections import Counter
 
 import rclpy
-from ambush_planner.ros.client_warm_up import refused_plan_request, warm_up
 from ambush_planner_msgs.srv import DispatchRoute, PlanRoute
 from geometry_msgs.msg import PoseStamped
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from ambush_planner.ros.client_warm_up import refused_plan_request, warm_up
+from ambush_planner.ros.qos import SERVICES
 
 NODE = '/ambush_planner'
 #: Every client of a service receives every client's responses and picks its own: with the
 #: default depth of 10, a burst of other clients' responses evicts its own before it is taken.
-CLIENT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
-                        reliability=ReliabilityPolicy.RELIABLE)
+CLIENT_QOS = SERVICES
 #: Start/goal pairs of the three-corridor test map (tests/ros/maps.py): a few distinct solves.
 REQUESTS = [((1.0, 5.0), (15.0, 5.0)), ((1.0, 1.0), (15.0, 9.0)), ((1.0, 9.0), (15.0, 1.0))]
 

@@ -113,7 +113,9 @@ def test_plan_before_any_map_and_dispatch_before_any_plan(start_node, client):
 
 
 def test_a_solve_past_the_time_limit_is_a_timeout(start_node, client):
-    start_node(parameters=dict(PARAMETERS, graph_spacing=0.1, solver_time_limit=0.5))
+    # Slow by construction: a 0.02 m graph on the 16 x 10 m map has 400,000 vertices, whose
+    # graph alone no machine builds in 0.5 s.
+    start_node(parameters=dict(PARAMETERS, graph_spacing=0.02, solver_time_limit=0.5))
     MapPublisher(client).publish(occupancy_grid_msg(corridor_map(scale=2)))
     started = time.monotonic()
     response = plan_when_map_arrives(client, plan_request(), timeout=60)

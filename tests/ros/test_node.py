@@ -19,7 +19,7 @@ from ambush_planner.routes import with_point_count
 from ambush_planner.ros.conversions import (occupancy_grid_msg, path_points, polygon_map_msg,
                                             pose_stamped)
 
-from .harness import LATCHED
+from .harness import LATCHED, RosClient
 from .maps import GOAL, RADIUS, ROADBLOCK, START, corridor_map, crosses, in_free_space
 
 NODE = '/ambush_planner'
@@ -172,6 +172,32 @@ def test_get_plan_moves_an_obstructed_goal_within_its_tolerance(planner):
     # The nearest free point: just north of the wall at y = 4 (cells of 0.25 m).
     assert abs(end[0] - inside[0]) < 1e-9 and 4.0 <= end[1] <= 4.0 + 0.25
     assert in_free_space(corridor_map(), points) and np.allclose(points[0], START)
+
+
+def test_draws_from_os_entropy_differ_between_runs_and_follow_the_distribution(start_node,
+                                                                             domain_id):
+    # seed = -1 (deployment): two runs of the node on one map plan the same distribution (a
+    # grid graph: no sampling) but draw different sequences; each follows the probabilities.
+    sequences = []
+    for run in range(2):
+        node = start_node(parameters={**PARAMETERS, 'seed': -1})
+        client = RosClient(domain_id, name=f'entropy_{run}')    # its own first-call warm-up
+        MapPublisher(client).publish(occupancy_grid_msg(corridor_map()))
+        d = plan_when_map_arrives(client, plan_request(), timeout=60).distribution
+        routes = [path_points(r.path) for r in d.routes]
+        drawn = []
+        for _ in range(100):
+            points = path_points(client.call(DispatchRoute, f'{NODE}/dispatch',
+                                             DispatchRoute.Request(plan_id=d.plan_id)).path)
+            drawn.append(next(i for i, r in enumerate(routes)
+                              if np.allclose(with_point_count(r, len(points)), points)))
+        counts = np.bincount(drawn, minlength=len(routes))
+        assert chisquare(counts, 100 * np.array([r.probability for r in d.routes])).pvalue > 1e-3
+        sequences.append(drawn)
+        client.close()
+        assert node.stop() == 0
+    # Equal by chance with probability < max_p^100 (the largest route probability is < 1).
+    assert sequences[0] != sequences[1]
 
 
 def test_requests_in_another_frame_are_rejected(planner):

@@ -1,14 +1,14 @@
-"""The node's run log: one session directory, one complete MCAP file per record.
+"""The node's recorder: writes its run log, one session directory, one MCAP file per record.
 
 What is written, and where, is :mod:`ambush_planner.runlog.layout`. The node calls
-:class:`RunLog` from its callbacks; every call only queues a job and returns a
+:class:`Recorder` from its callbacks; every call only queues a job and returns a
 :class:`concurrent.futures.Future` that is done once the file is on disk (synced and renamed),
 or has the exception that kept it off the disk. One writer thread runs the jobs in call order,
 so when a record's future is done, every record queued before it is done too
-(:meth:`RunLog.flushed` waits for all). Group commit: the writer takes every job queued so far
+(:meth:`Recorder.flushed` waits for all). Group commit: the writer takes every job queued so far
 (up to :data:`MAX_GROUP`), writes their files and makes them durable with one sync
 (:func:`~ambush_planner.runlog.atomic.group_commit`) before their futures are set, so many
-concurrent answers share one flush. :meth:`RunLog.close` drains the queue and writes
+concurrent answers share one flush. :meth:`Recorder.close` drains the queue and writes
 ``metadata.yaml``.
 
 Messages are serialised to CDR with ``rclpy.serialization.serialize_message``, the bytes
@@ -66,7 +66,7 @@ def _time(ns: int) -> Time:
     return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
 
 
-class NullRunLog:
+class NullRecorder:
     """What the node uses when ``log_dir`` is empty: every record is "written" at once."""
 
     directory = None
@@ -107,7 +107,7 @@ class NullRunLog:
         pass
 
 
-class RunLog(NullRunLog):
+class Recorder(NullRecorder):
     """Writes the node's records in the background (see the module docstring).
 
     ``clock`` gives the node's time in ns; ``on_written`` is called after every file (the node
@@ -142,7 +142,7 @@ class RunLog(NullRunLog):
     @classmethod
     def open(cls, node: Node, log_dir: str, *, dispatch_seed: int | None,
              parameters: Mapping[str, Any], on_written: Callable[[], None],
-             on_error: Callable[[str], None]) -> RunLog:
+             on_error: Callable[[str], None]) -> Recorder:
         """Create the session directory under ``log_dir`` and write its ``session`` file
         (synchronously: a log that cannot be written stops the node at start-up)."""
         now = node.get_clock().now().nanoseconds
