@@ -7,7 +7,12 @@ response and every dispatched route is checked against its plan (see
 requests into a live node, as ``ros2 bag play`` would, and compare its answers with the logged
 ones (start the node with the logged parameters first).
 
-Exit codes: 0 everything reproduced, 1 a mismatch, 2 an unreadable or truncated log.
+``--check equivalent``: a log recorded by another version passes when every plan re-solved now
+has the same or a better value and guarantee and a closed certificate, and every dispatch was a
+valid draw of its logged plan (the routes themselves may differ).
+
+Exit codes: 0 reproduced (or equivalent), 1 a mismatch (or worse), 2 an unreadable or
+truncated log.
 """
 from __future__ import annotations
 
@@ -15,7 +20,7 @@ import argparse
 import sys
 
 from ..runlog import read_log
-from ..runlog.replay import Report, ReplayReport, replay
+from ..runlog.replay import CHECKS, Report, ReplayReport, replay
 from .output import print_json
 
 
@@ -26,6 +31,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     'pure core and check value, routes, probabilities and dispatched paths. '
                     'Exit 0: reproduced; 1: a mismatch; 2: unreadable or truncated log.')
     p.add_argument('log', metavar='LOG', help='a session directory or one of its .mcap files')
+    p.add_argument('--check', choices=CHECKS, default='exact',
+                   help='exact (default): the same routes, bit for bit; equivalent: the same '
+                        'or a better value and guarantee, a closed certificate, valid draws')
     p.add_argument('--json', action='store_true', help='print one JSON object')
     p.add_argument('--publish', action='store_true',
                    help='play the logged maps and plan_route requests into a live node (ROS 2) '
@@ -52,6 +60,12 @@ def print_report(report: ReplayReport) -> None:
                 print(f'    MISMATCH {c.name}' + (f': {c.detail}' if c.detail else ''))
     for note in report.notes:
         print(f'note: {note}')
+    if report.check == 'equivalent':
+        verdicts = [r.info.get('verdict') for r in report.plans]
+        print(f'result: {"equivalent" if report.ok else "NOT equivalent"} '
+              f'({verdicts.count("same")} plans the same, {verdicts.count("better")} better, '
+              f'{verdicts.count("worse")} worse; {report.mismatches} failed check(s))')
+        return
     print('result: ' + ('reproduced, no mismatch' if report.ok else
                         f'{report.mismatches} mismatch(es)'))
 
@@ -59,8 +73,9 @@ def print_report(report: ReplayReport) -> None:
 def _line(r: Report) -> str:
     status = 'ok' if r.ok else 'MISMATCH'
     if r.kind == 'plan':
+        verdict = f' ({r.info["verdict"]})' if 'verdict' in r.info else ''
         return (f'  plan {r.ident}: value {r.info["value"]:.9g}, {r.info["routes"]} routes: '
-                f'{status}')
+                f'{status}{verdict}')
     if r.kind == 'plan_route':
         what = (f'plan {r.info["plan_id"]}' if r.info['error_code'] == 0 else
                 f'error {r.info["error_code"]} ({r.info.get("error_msg", "")[:60]})')
@@ -80,7 +95,7 @@ def run(args: argparse.Namespace) -> int:
         report = publish(log, rate=args.rate, timeout=args.timeout)
     else:
         report = replay(log, progress=None if args.json else
-                        (lambda text: print(text, file=sys.stderr)))
+                        (lambda text: print(text, file=sys.stderr)), check=args.check)
     if args.json:
         print_json(report.as_dict())
     else:

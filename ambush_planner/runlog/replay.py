@@ -10,6 +10,14 @@ call: its response is the logged plan and its request agrees with the plan's inp
 dispatch: the path is the route of the plan it names, with that route's probability. When the
 node drew routes from a seeded generator (the ``seed`` parameter), the draws are redone in
 order and must pick the same routes.
+
+That is the ``exact`` check, which holds on the same sources, versions and platform. The
+``equivalent`` check asks what a safety reviewer asks of a log recorded by another version:
+each plan re-solved by the current planner has the same value (relative
+:data:`EQUIVALENT_TOLERANCE`), or a lower one (better: reported with the difference); its
+certificate closes; its guaranteed value is no higher; and every logged dispatch was a valid
+draw of its logged plan (routes and draw order are not compared: another decomposition of an
+optimal flow is as good). ``Report.info['verdict']`` says ``same``, ``better`` or ``worse``.
 """
 from __future__ import annotations
 
@@ -22,7 +30,8 @@ from typing import Any
 import numpy as np
 
 from ..errors import AmbushPlannerError
-from ..routes import with_point_count
+from ..result import CERTIFICATE_TOLERANCE
+from ..routes import sample_index, with_point_count
 from ..sampled import SafeZone, SampledGameSettings, SampledPlan, plan
 from ..solvers import METHODS
 from . import messages
@@ -32,6 +41,10 @@ from .session import software_versions
 
 #: Relative tolerance on values, absolute on probabilities and coordinates (m).
 TOLERANCE = 1e-9
+#: Relative tolerance of the ``equivalent`` check on values.
+EQUIVALENT_TOLERANCE = 1e-7
+#: The two checks.
+CHECKS = ('exact', 'equivalent')
 #: Values this close to 0 count as equal to 0 (a relative tolerance cannot compare with 0).
 ZERO = 1e-15
 
@@ -75,6 +88,8 @@ class ReplayReport:
     source: str
     #: ``offline`` (re-solved in the core) or ``live`` (played into a node).
     mode: str = 'offline'
+    #: ``exact`` or ``equivalent`` (see the module docstring).
+    check: str = 'exact'
     plans: list[Report] = field(default_factory=list)
     calls: list[Report] = field(default_factory=list)
     dispatches: list[Report] = field(default_factory=list)
@@ -93,8 +108,20 @@ class ReplayReport:
     def mismatches(self) -> int:
         return sum(not c.ok for r in self.reports for c in r.checks)
 
+    def failures(self) -> list[str]:
+        """One line per failed check: what, where, and the numbers."""
+        return [f'{r.kind} {r.ident} ({r.file}): {c.name}' + (f': {c.detail}' if c.detail else '')
+                for r in self.reports for c in r.checks if not c.ok]
+
+    def assert_equivalent(self) -> None:
+        """Raise AssertionError, listing every failed check, unless the log replayed (an exact
+        replay that holds is equivalent too)."""
+        if not self.ok:
+            raise AssertionError(f'replay of {self.source} ({self.check}): {self.mismatches} '
+                                 'failed check(s)\n  ' + '\n  '.join(self.failures()))
+
     def as_dict(self) -> dict[str, Any]:
-        return {'source': self.source, 'mode': self.mode, 'ok': self.ok,
+        return {'source': self.source, 'mode': self.mode, 'check': self.check, 'ok': self.ok,
                 'mismatches': self.mismatches,
                 'notes': self.notes, 'plans': [r.as_dict() for r in self.plans],
                 'plan_route_calls': [r.as_dict() for r in self.calls],
@@ -199,7 +226,24 @@ def compare(report: Report, logged: Outcome, other: Outcome, label: str = 'repla
                  f'{len(logged.sites)} logged, {len(other.sites)} {label}')
 
 
-def replay_plan(entry: PlanEntry) -> tuple[Report, SampledPlan | None]:
+def equivalent(report: Report, logged: Outcome, replayed: SampledPlan) -> None:
+    """The ``equivalent`` check of a re-solved plan (see the module docstring)."""
+    verdicts = []
+    for name, a, b in (('value', logged.value, replayed.value),
+                       ('guaranteed value', logged.guaranteed_value,
+                        replayed.guaranteed_value)):
+        same = math.isclose(a, b, rel_tol=EQUIVALENT_TOLERANCE, abs_tol=ZERO)
+        verdict = 'same' if same else 'better' if b < a else 'worse'
+        verdicts.append(verdict)
+        report.check(f'{name} no worse', verdict != 'worse',
+                     f'logged {a!r}, now {b!r}' + ('' if same else f' ({verdict} by {a - b:+.3g})'))
+    gap = replayed.certificate.gap
+    report.check('certificate closes', gap <= CERTIFICATE_TOLERANCE, f'gap {gap:.3g}')
+    report.info['verdict'] = 'worse' if 'worse' in verdicts else \
+        'better' if 'better' in verdicts else 'same'
+
+
+def replay_plan(entry: PlanEntry, check: str = 'exact') -> tuple[Report, SampledPlan | None]:
     info = entry.info
     report = Report('plan', info.plan_id, entry.file.path.name)
     report.info.update(value=entry.distribution.value.game_value,
@@ -222,6 +266,9 @@ def replay_plan(entry: PlanEntry) -> tuple[Report, SampledPlan | None]:
         report.check('re-solve', False, f'{type(exc).__name__}: {exc}')
         return report, None
     report.info['replayed_value'] = replayed.value
+    if check == 'equivalent':
+        equivalent(report, Outcome.of_message(entry.distribution.value), replayed)
+        return report, replayed
     report.check('solver', replayed.result.method == info.solver,
                  f'logged {info.solver}, replayed {replayed.result.method}')
     compare(report, Outcome.of_message(entry.distribution.value), Outcome.of_plan(replayed))
@@ -265,7 +312,7 @@ def replay_call(entry: ExchangeEntry, plans: dict[str, PlanEntry]) -> Report:
 
 
 def replay_dispatch(entry: DispatchEntry, plans: dict[str, PlanEntry],
-                    replayed: dict[str, SampledPlan]) -> Report:
+                    replayed: dict[str, SampledPlan], check: str = 'exact') -> Report:
     info = entry.info
     report = Report('dispatch', str(info.draw), entry.file.path.name,
                     info={'plan_id': info.plan_id, 'route_index': info.route_index,
@@ -282,7 +329,7 @@ def replay_dispatch(entry: DispatchEntry, plans: dict[str, PlanEntry],
     if in_support:
         report.check('probability', abs(routes[info.route_index].probability
                                         - info.probability) <= TOLERANCE)
-    again = replayed.get(info.plan_id)
+    again = replayed.get(info.plan_id) if check == 'exact' else None
     if again is not None and in_support:
         report.check('path in the replayed support', info.route_index < len(again.routes)
                      and same_curve(points, np.asarray(again.routes[info.route_index].points)))
@@ -290,13 +337,14 @@ def replay_dispatch(entry: DispatchEntry, plans: dict[str, PlanEntry],
 
 
 def replay_draws(dispatches: Sequence[DispatchEntry], seed: int | None,
-                 replayed: dict[str, SampledPlan]) -> Report | None:
-    """Redo the node's seeded draws in order (``seed``: the session's; a draw that records
-    its own seed uses it, and a change of seed starts a new generator, as in the node); None
-    when they cannot be redone (OS entropy, or draws or plans missing from the log)."""
+                 probabilities: dict[str, np.ndarray]) -> Report | None:
+    """Redo the node's seeded draws in order from the logged plans' route ``probabilities``
+    (by plan id; ``seed``: the session's; a draw that records its own seed uses it, and a
+    change of seed starts a new generator, as in the node); None when they cannot be redone
+    (OS entropy, or draws or plans missing from the log)."""
     ordered = sorted(dispatches, key=lambda d: d.info.draw)
     if not ordered or [d.info.draw for d in ordered] != list(range(1, len(ordered) + 1)) or \
-            any(d.info.plan_id not in replayed for d in ordered):
+            any(d.info.plan_id not in probabilities for d in ordered):
         return None
     seeds = [seed if d.info.seed is None else d.info.seed for d in ordered]
     if all(s is None or s < 0 for s in seeds):
@@ -312,28 +360,34 @@ def replay_draws(dispatches: Sequence[DispatchEntry], seed: int | None,
         if rng is None:
             continue                                   # drawn from OS entropy
         redone += 1
-        if replayed[entry.info.plan_id].result.routes.sample_index(rng) != entry.info.route_index:
+        if sample_index(probabilities[entry.info.plan_id], rng) != entry.info.route_index:
             wrong.append(entry.info.draw)
     report.check('draws reproduced from the seed', not wrong,
                  f'{redone} draws' + (f'; differ at draws {wrong[:10]}' if wrong else ''))
     return report
 
 
-def replay(log: RunLog, progress: Callable[[str], None] | None = None) -> ReplayReport:
-    """Check every plan, call and dispatch of ``log`` (see the module docstring)."""
-    report = ReplayReport(source=str(log.source))
+def replay(log: RunLog, progress: Callable[[str], None] | None = None,
+           check: str = 'exact') -> ReplayReport:
+    """Check every plan, call and dispatch of ``log`` with the ``exact`` or the
+    ``equivalent`` check (see the module docstring)."""
+    if check not in CHECKS:
+        raise ValueError(f'check must be one of {", ".join(CHECKS)}, got {check!r}')
+    report = ReplayReport(source=str(log.source), check=check)
     plans = {p.info.plan_id: p for p in log.plans}
     replayed: dict[str, SampledPlan] = {}
     for entry in log.plans:
         if progress:
             progress(f'replaying plan {entry.info.plan_id}')
-        plan_report, again = replay_plan(entry)
+        plan_report, again = replay_plan(entry, check)
         report.plans.append(plan_report)
         if again is not None:
             replayed[entry.info.plan_id] = again
     report.calls = [replay_call(e, plans) for e in log.exchanges]
-    report.dispatches = [replay_dispatch(d, plans, replayed) for d in log.dispatches]
-    report.draws = replay_draws(log.dispatches, log.dispatch_seed, replayed)
+    report.dispatches = [replay_dispatch(d, plans, replayed, check) for d in log.dispatches]
+    logged = {plan_id: np.array([r.probability for r in p.distribution.value.routes])
+              for plan_id, p in plans.items()}
+    report.draws = replay_draws(log.dispatches, log.dispatch_seed, logged)
     report.notes = notes(log)
     if report.draws is None and log.dispatch_seed is not None and log.dispatches:
         report.notes.append('the seeded draws were not redone: the log lacks some draws or '

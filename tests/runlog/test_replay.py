@@ -134,8 +134,7 @@ def test_draws_are_redone_per_seed_stream_as_the_node_drew_them():
     from ambush_planner.runlog.replay import replay_draws
 
     probabilities = np.array([0.5, 0.3, 0.2])
-    routes = SimpleNamespace(sample_index=lambda rng: sample_index(probabilities, rng))
-    replayed = {'p': SimpleNamespace(result=SimpleNamespace(routes=routes))}
+    replayed = {'p': probabilities}
     # The node: seed 7 for 5 draws (the session's, not recorded per draw in older logs),
     # then seed 9 set at run time for 5, then OS entropy for 2, then 7 again for 3.
     streams = [(None, 5), (9, 5), (-1, 2), (7, 3)]
@@ -155,3 +154,77 @@ def test_draws_are_redone_per_seed_stream_as_the_node_drew_them():
     entries[7] = SimpleNamespace(info=DispatchInfo(**{**wrong.__dict__,
                                                       'route_index': (wrong.route_index + 1) % 3}))
     assert not replay_draws(entries, 7, replayed).ok
+
+
+# --- the equivalent check ------------------------------------------------------------------------
+OLDER = SHIPPED.parent / 'run_log_v1'      # recorded by an older version; kept unchanged
+
+
+def test_an_older_versions_log_is_equivalent_under_the_current_planner():
+    report = replay(read_log(OLDER), check='equivalent')
+    report.assert_equivalent()
+    assert {p.info['verdict'] for p in report.plans} <= {'same', 'better'}
+    assert all(c.name != 'routes' for p in report.plans for c in p.checks)   # not compared
+
+
+def tampered_value(session, factor: float):
+    """``session`` with its first plan's published value and guarantee scaled by ``factor``."""
+    from ambush_planner_msgs.msg import RouteDistribution
+
+    def scaled(topic: str, data: bytes) -> bytes:
+        if not topic.endswith('route_distribution'):
+            return data
+        msg = deserialize_message(data, RouteDistribution)
+        msg.game_value *= factor
+        msg.guaranteed_value *= factor
+        return serialize_message(msg)
+
+    rewrite(first_plan_file(session), scaled)
+    return session
+
+
+def test_a_log_whose_value_was_lowered_fails_both_checks(tmp_path):
+    # A logged value below what the planner can prove: the current plan looks worse.
+    session = tampered_value(copy_session(tmp_path / 'log'), 0.9)
+    ident = replay(read_log(session)).plans[0].ident
+    assert ('plan', ident, 'value') in failed(replay(read_log(session)))
+    equivalent = replay(read_log(session), check='equivalent')
+    assert ('plan', ident, 'value no worse') in failed(equivalent)
+    assert equivalent.plans[0].info['verdict'] == 'worse'
+    with pytest.raises(AssertionError, match='value no worse'):
+        equivalent.assert_equivalent()
+
+
+def test_a_log_whose_value_was_raised_is_reported_better(tmp_path):
+    session = tampered_value(copy_session(tmp_path / 'log'), 1.5)
+    equivalent = replay(read_log(session), check='equivalent')
+    # The plan passes (better); its plan_route call no longer matches the tampered plan.
+    assert equivalent.plans[0].info['verdict'] == 'better' and equivalent.plans[0].ok
+
+
+def test_a_tampered_draw_fails_both_checks(tmp_path):
+    session = copy_session(tmp_path / 'log')
+    path_file = next(session.glob('*_dispatch_000001.mcap'))
+
+    def moved(topic: str, data: bytes) -> bytes:
+        msg = deserialize_message(data, Path)
+        msg.poses[1].pose.position.y += 1.0
+        return serialize_message(msg)
+
+    rewrite(path_file, moved)
+    for check in ('exact', 'equivalent'):
+        assert ('dispatch', '1', "path in the plan's support") in failed(
+            replay(read_log(session), check=check))
+
+
+def test_the_pytest_helper_works_from_a_plain_test_file(tmp_path):
+    import subprocess
+    import sys
+    test = tmp_path / 'test_field_logs.py'
+    test.write_text('from ambush_planner.testing import replay_log\n\n\n'
+                    'def test_the_field_log_still_holds():\n'
+                    f'    replay_log({str(OLDER)!r}).assert_equivalent()\n')
+    run = subprocess.run([sys.executable, '-m', 'pytest', '-q', '-p', 'no:cacheprovider',
+                          str(test)], cwd=tmp_path, capture_output=True, text=True)
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert '1 passed' in run.stdout
