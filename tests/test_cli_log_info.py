@@ -51,3 +51,17 @@ def test_a_directory_of_sessions_names_them(capsys, tmp_path):
     copy_session(tmp_path / 'logs' / 'session_a')
     code, _, err = run_cli(capsys, 'log-info', str(tmp_path / 'logs'))
     assert code == 2 and 'give one of them' in err and 'session_a' in err
+
+
+def test_the_draw_test_flags_a_stream_that_does_not_follow_its_distribution():
+    import numpy as np
+
+    from ambush_planner.cli.log_info import draw_test
+    from ambush_planner.routes import sample_index
+    probabilities = np.array([0.5, 0.3, 0.15, 0.05])
+    rng = np.random.default_rng(3)
+    fair = np.bincount([sample_index(probabilities, rng) for _ in range(1000)], minlength=4)
+    assert draw_test(fair, probabilities) > 1e-3
+    assert draw_test(np.array([1000, 0, 0, 0]), probabilities) < 1e-12      # always route 0
+    assert draw_test(np.array([600, 200, 150, 50]), probabilities) < 1e-3   # biased
+    assert draw_test(np.array([3, 2, 1, 0]), probabilities) is None         # too few draws

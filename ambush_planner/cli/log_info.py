@@ -1,6 +1,9 @@
 """``ambush-planner log-info LOG``: what a run log holds (plans, values, dispatches, time span).
 
-``LOG`` is a session directory or one ``.mcap`` file of it. ``--reindex`` writes the session's
+``LOG`` is a session directory or one ``.mcap`` file of it (or a directory of sessions: a
+fleet's day). Per plan it counts the draws of each route and tests them against the route
+probabilities (chi-square, once the plan has enough draws), flagging a stream of draws that
+does not follow its distribution. ``--reindex`` writes the session's
 ``metadata.yaml`` again from its files (after the node was killed), which makes it a rosbag2
 bag for ``ros2 bag`` and rosbags.
 """
@@ -11,6 +14,9 @@ import time
 from collections import Counter
 from pathlib import Path
 from typing import Any
+
+import numpy as np
+from scipy.stats import chisquare
 
 from ..runlog import read_log, records, reindex
 from ..runlog.layout import OCCUPANCY_GRID, PARAMETERS_RECORD
@@ -53,11 +59,41 @@ def start_parameters(log: RunLog) -> dict[str, Any]:
     return {}
 
 
+#: Fewest expected draws per bin of the chi-square test (routes below it are pooled), and the
+#: p-value below which a plan's draws are flagged.
+MIN_EXPECTED, FLAG_P = 5.0, 1e-3
+
+
+def draw_test(counts: np.ndarray, probabilities: np.ndarray) -> float | None:
+    """The chi-square p-value of ``counts`` (draws per route) against ``probabilities``, routes
+    expecting fewer than MIN_EXPECTED draws pooled; None when there are too few draws."""
+    expected = counts.sum() * probabilities / probabilities.sum()
+    small = expected < MIN_EXPECTED
+    observed = np.append(counts[~small], counts[small].sum())
+    wanted = np.append(expected[~small], expected[small].sum())
+    keep = wanted > 0
+    if keep.sum() < 2 or wanted[keep].min() < MIN_EXPECTED:
+        return None
+    return float(chisquare(observed[keep], wanted[keep]).pvalue)
+
+
+def draws(entry: PlanEntry, drawn: list[int]) -> dict[str, Any]:
+    """The draws of one plan: per route, and the chi-square test."""
+    probabilities = np.array([r.probability for r in entry.distribution.value.routes])
+    counts = np.bincount(drawn, minlength=len(probabilities))[:len(probabilities)]
+    p_value = draw_test(counts, probabilities) if len(probabilities) else None
+    return {'draws_per_route': counts.tolist(), 'draw_test_p': p_value,
+            'draws_follow_distribution': None if p_value is None else p_value >= FLAG_P}
+
+
 def summary(log: RunLog) -> dict[str, Any]:
     """The JSON document of ``log-info``."""
     times = [m.log_time_ns for f in log.files for m in f.messages]
     first = log.files[0] if log.files else None
     dispatched = Counter(d.info.plan_id for d in log.dispatches)
+    drawn: dict[str, list[int]] = {}
+    for d in log.dispatches:
+        drawn.setdefault(d.info.plan_id, []).append(d.info.route_index)
     errors = Counter(int(e.response.error_code) for e in log.exchanges
                      if e.response.error_code != 0)
     return {
@@ -84,7 +120,8 @@ def summary(log: RunLog) -> dict[str, Any]:
                    'num_ambushes': p.info.settings.get('num_ambushes'),
                    'graph_type': p.info.settings.get('graph_type'),
                    'graph_seed': p.info.settings.get('seed'), 'solver': p.info.solver,
-                   'dispatches': dispatched.get(p.info.plan_id, 0)} for p in log.plans],
+                   'dispatches': dispatched.get(p.info.plan_id, 0),
+                   **draws(p, drawn.get(p.info.plan_id, []))} for p in log.plans],
         'plan_route_calls': len(log.exchanges),
         'plan_route_errors': {str(code): n for code, n in sorted(errors.items())},
         'dispatches': len(log.dispatches),
@@ -117,6 +154,10 @@ def print_summary(doc: dict[str, Any]) -> None:
         print(f'      {p["map"]}{" + reward map" if p["reward_map"] else ""}; start {p["start"]}, '
               f'goal {p["goal"]}, R {p["ambush_radius"]:g} m, k {p["num_ambushes"]}, '
               f'{p["graph_type"]} graph, seed {p["graph_seed"]}, solver {p["solver"]}')
+        if p['draw_test_p'] is not None:
+            verdict = 'follow' if p['draws_follow_distribution'] else 'DO NOT FOLLOW'
+            print(f'      draws per route {p["draws_per_route"]}: they {verdict} the '
+                  f'probabilities (chi-square p = {p["draw_test_p"]:.3g})')
     errors = ', '.join(f'{n} x code {c}' for c, n in doc['plan_route_errors'].items())
     print(f'plan_route calls: {doc["plan_route_calls"]}'
           + (f' (errors: {errors})' if errors else ''))
