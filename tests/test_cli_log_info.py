@@ -47,10 +47,16 @@ def test_reindex_makes_a_killed_session_a_bag_again(capsys, tmp_path):
     assert len(meta['relative_file_paths']) == len(list(session.glob('*.mcap')))
 
 
-def test_a_directory_of_sessions_names_them(capsys, tmp_path):
-    copy_session(tmp_path / 'logs' / 'session_a')
-    code, _, err = run_cli(capsys, 'log-info', str(tmp_path / 'logs'))
-    assert code == 2 and 'give one of them' in err and 'session_a' in err
+def test_a_directory_of_sessions_is_read_whole(capsys, tmp_path):
+    one = json.loads(run_cli(capsys, 'log-info', str(SHIPPED), '--json')[1])
+    copy_session(tmp_path / 'logs' / 'van_a')
+    copy_session(tmp_path / 'logs' / 'van_b')
+    code, out, _ = run_cli(capsys, 'log-info', str(tmp_path / 'logs'), '--json')
+    both = json.loads(out)
+    assert code == 0 and both['dispatches'] == 2 * one['dispatches']
+    assert len(both['plans']) == 2 * len(one['plans'])
+    code, _, err = run_cli(capsys, 'log-info', str(tmp_path / 'logs' / 'van_a' / 'none'))
+    assert code == 2 and 'no such file' in err
 
 
 def test_the_draw_test_flags_a_stream_that_does_not_follow_its_distribution():

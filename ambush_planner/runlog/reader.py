@@ -201,18 +201,33 @@ def log_paths(source: Path) -> tuple[list[Path], list[Path], bool | None]:
     files = sorted(source.glob('*' + FILE_EXTENSION))
     partial = sorted(source.glob('*' + FILE_EXTENSION + PARTIAL_SUFFIX))
     if not files and not partial:
-        sessions = sorted(p.name for p in source.iterdir()
-                          if p.is_dir() and any(p.glob('*' + FILE_EXTENSION)))
-        hint = (f'; it holds the sessions {", ".join(sessions)}: give one of them' if sessions
-                else '')
-        raise UnreadableLogError(f'{source}: not a run-log session (no {FILE_EXTENSION} files)'
-                                 f'{hint}')
+        raise UnreadableLogError(f'{source}: not a run-log session (no {FILE_EXTENSION} files, '
+                                 'and no session directories in it)')
     return files, partial, (source / BAG_METADATA).is_file()
 
 
+def session_directories(source: Path) -> list[Path]:
+    """The session directories directly under ``source`` (a fleet's logs), if it holds no
+    run-log file itself."""
+    if not source.is_dir() or any(source.glob('*' + FILE_EXTENSION + '*')):
+        return []
+    return sorted(p for p in source.iterdir() if p.is_dir() and
+                  any(p.glob('*' + FILE_EXTENSION + '*')))
+
+
 def read_log(source: str | Path) -> RunLog:
-    """Read a run-log file or session directory (see the module docstring)."""
+    """Read a run-log file, a session directory, or a directory of session directories (the
+    sessions' entries in session-name order; ``closed``: every session was)."""
     source = Path(source)
+    sessions = session_directories(source)
+    if sessions:
+        log = RunLog(source=source, closed=True)
+        for directory in sessions:
+            part = read_log(directory)
+            for name in ('files', 'plans', 'exchanges', 'dispatches', 'missions', 'partial'):
+                getattr(log, name).extend(getattr(part, name))
+            log.closed = log.closed and bool(part.closed)
+        return log
     paths, partial, closed = log_paths(source)
     log = RunLog(source=source, partial=partial, closed=closed)
     for path in paths:

@@ -22,6 +22,7 @@ optimal flow is as good). ``Report.info['verdict']`` says ``same``, ``better`` o
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -174,6 +175,14 @@ def solve_method(solver: str) -> str:
     return name if name in METHODS else 'auto'
 
 
+def inputs_key(entry: PlanEntry) -> str:
+    """What a plan was computed from, as one string: plans with equal keys are solved once
+    (plans are deterministic given their inputs)."""
+    info = entry.info
+    return json.dumps([info.map_sha256, info.reward_sha256, info.settings, info.start,
+                       info.goal, info.start_zones, info.solver], sort_keys=True, default=str)
+
+
 def resolve(entry: PlanEntry, world: Any, rewards: Any) -> SampledPlan:
     """Solve the plan again in the core from what the log says it was computed from."""
     info = entry.info
@@ -243,7 +252,10 @@ def equivalent(report: Report, logged: Outcome, replayed: SampledPlan) -> None:
         'better' if 'better' in verdicts else 'same'
 
 
-def replay_plan(entry: PlanEntry, check: str = 'exact') -> tuple[Report, SampledPlan | None]:
+def replay_plan(entry: PlanEntry, check: str = 'exact',
+                solved: dict[str, SampledPlan] | None = None) -> tuple[Report, SampledPlan | None]:
+    """Check one logged plan; ``solved`` caches re-solves by :func:`inputs_key` (a fleet's
+    logs repeat the same plans)."""
     info = entry.info
     report = Report('plan', info.plan_id, entry.file.path.name)
     report.info.update(value=entry.distribution.value.game_value,
@@ -260,8 +272,13 @@ def replay_plan(entry: PlanEntry, check: str = 'exact') -> tuple[Report, Sampled
                  else 'the logged map differs from the one the node planned on')
     if rewards is not None:
         report.check('reward map digest', messages.map_digest(rewards) == info.reward_sha256)
+    key = inputs_key(entry) if same else None       # a changed map is solved on its own
     try:
-        replayed = resolve(entry, world, rewards)
+        replayed = solved.get(key) if solved is not None and key else None
+        if replayed is None:
+            replayed = resolve(entry, world, rewards)
+            if solved is not None and key:
+                solved[key] = replayed
     except AmbushPlannerError as exc:
         report.check('re-solve', False, f'{type(exc).__name__}: {exc}')
         return report, None
@@ -367,6 +384,25 @@ def replay_draws(dispatches: Sequence[DispatchEntry], seed: int | None,
     return report
 
 
+def session_draws(log: RunLog, probabilities: dict[str, np.ndarray]) -> Report | None:
+    """:func:`replay_draws` of each session of ``log`` (each numbers its own draws), as one
+    report; None when no session's draws can be redone."""
+    sessions: dict[str, list[DispatchEntry]] = {}
+    for d in log.dispatches:
+        sessions.setdefault(d.file.info.session, []).append(d)
+    reports = [r for r in (replay_draws(ds, ds[0].file.session.dispatch_seed, probabilities)
+                           for ds in sessions.values()) if r is not None]
+    if not reports:
+        return None
+    if len(reports) == 1:
+        return reports[0]
+    merged = Report('draws', f'{len(reports)} sessions', '',
+                    info={'draws': sum(r.info['draws'] for r in reports)})
+    for name, r in zip(sessions, reports):
+        merged.checks += [Check(f'{c.name} ({name})', c.ok, c.detail) for c in r.checks]
+    return merged
+
+
 def replay(log: RunLog, progress: Callable[[str], None] | None = None,
            check: str = 'exact') -> ReplayReport:
     """Check every plan, call and dispatch of ``log`` with the ``exact`` or the
@@ -376,10 +412,11 @@ def replay(log: RunLog, progress: Callable[[str], None] | None = None,
     report = ReplayReport(source=str(log.source), check=check)
     plans = {p.info.plan_id: p for p in log.plans}
     replayed: dict[str, SampledPlan] = {}
+    solved: dict[str, SampledPlan] = {}
     for entry in log.plans:
         if progress:
             progress(f'replaying plan {entry.info.plan_id}')
-        plan_report, again = replay_plan(entry, check)
+        plan_report, again = replay_plan(entry, check, solved)
         report.plans.append(plan_report)
         if again is not None:
             replayed[entry.info.plan_id] = again
@@ -387,7 +424,7 @@ def replay(log: RunLog, progress: Callable[[str], None] | None = None,
     report.dispatches = [replay_dispatch(d, plans, replayed, check) for d in log.dispatches]
     logged = {plan_id: np.array([r.probability for r in p.distribution.value.routes])
               for plan_id, p in plans.items()}
-    report.draws = replay_draws(log.dispatches, log.dispatch_seed, logged)
+    report.draws = session_draws(log, logged)
     report.notes = notes(log)
     if report.draws is None and log.dispatch_seed is not None and log.dispatches:
         report.notes.append('the seeded draws were not redone: the log lacks some draws or '
