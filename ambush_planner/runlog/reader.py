@@ -40,11 +40,20 @@ class _Decoders(DecoderFactory):
     """
 
     def decoder_for(self, message_encoding: str, schema: Schema | None):
-        if schema is not None and SERVICE_PART.search(schema.name):
-            schema = Schema(id=schema.id, name=SERVICE_PART.sub(r'\1\2', schema.name),
-                            encoding=schema.encoding,
-                            data=SERVICE_PART.sub(r'\1\2', schema.data.decode()).encode())
-        return super().decoder_for(message_encoding, schema)
+        if schema is None:
+            return super().decoder_for(message_encoding, schema)
+        key = (message_encoding, schema.name, schema.encoding, schema.data)
+        if key not in _DECODERS:               # every file repeats its schemas: parse once
+            if SERVICE_PART.search(schema.name):
+                schema = Schema(id=schema.id, name=SERVICE_PART.sub(r'\1\2', schema.name),
+                                encoding=schema.encoding,
+                                data=SERVICE_PART.sub(r'\1\2', schema.data.decode()).encode())
+            _DECODERS[key] = super().decoder_for(message_encoding, schema)
+        return _DECODERS[key]
+
+
+#: Decoders by (message encoding, schema name, schema encoding, schema text).
+_DECODERS: dict[tuple, Any] = {}
 
 
 def decode(type_name: str, data: bytes, schema_text: str) -> Any:
