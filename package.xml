@@ -25,6 +25,7 @@
        system package; resource/rosdep.yaml defines them for rosdep (see docs/node.md). -->
   <exec_depend version_gte="1.24">python3-numpy</exec_depend>
   <exec_depend version_gte="1.11">python3-scipy</exec_depend>
+  <exec_depend version_gte="1.7">python3-highspy-pip</exec_depend>
   <exec_depend version_gte="3.0">python3-networkx</exec_depend>
   <exec_depend version_gte="2.1">python3-shapely</exec_depend>
   <exec_depend version_gte="1.0">python3-contourpy</exec_depend>

@@ -1,10 +1,8 @@
-"""The HiGHS instance behind the restricted master: the solver that scipy bundles.
+"""The HiGHS instance behind the restricted master, from the ``highspy`` package.
 
-scipy (pinned in ``requirements.txt``) ships HiGHS's full pybind11 interface as
-``scipy.optimize._highspy._core`` — the same ``Highs`` class that the ``highspy`` wheel
-wraps — so incremental models and warm-started re-solves need no extra dependency. It is a
-private scipy module: this file is the only place that imports it, and says what to do if a
-scipy upgrade moves it.
+``highspy`` (pinned in ``requirements.txt``, declared in ``package.xml``) is HiGHS's public
+Python interface: incremental models (``addCols``/``addRows``) and re-solves from the previous
+basis. This file is the only place that imports it.
 """
 from __future__ import annotations
 
@@ -13,15 +11,15 @@ from typing import Any
 from ..errors import SolverError
 
 try:
-    from scipy.optimize._highspy import _core
-except ImportError as exc:  # pragma: no cover - depends on the installed scipy
-    _core = None
+    import highspy
+except ImportError as exc:  # pragma: no cover - depends on the installed packages
+    highspy = None
     _IMPORT_ERROR: ImportError | None = exc
 else:
     _IMPORT_ERROR = None
 
 #: HiGHS's infinity, for unbounded row and column bounds.
-INF: float = float(_core.kHighsInf) if _core is not None else float('inf')
+INF: float = float(highspy.kHighsInf) if highspy is not None else float('inf')
 
 
 def new_highs(*, tolerance: float) -> Any:
@@ -30,11 +28,11 @@ def new_highs(*, tolerance: float) -> Any:
     Presolve is off (it would discard the basis that makes re-solves cheap); ``tolerance`` is
     HiGHS's primal and dual feasibility tolerance.
     """
-    if _core is None:
-        raise SolverError('the fast solver needs the HiGHS interface that scipy bundles '
-                          f'(scipy.optimize._highspy._core), which failed to import: {_IMPORT_ERROR}; '
-                          "install the scipy version pinned in requirements.txt or use method='lp'")
-    highs = _core._Highs()
+    if highspy is None:
+        raise SolverError(f'the fast solver needs the highspy package, which failed to import: '
+                          f"{_IMPORT_ERROR}; install the version pinned in requirements.txt "
+                          "or use method='lp'")
+    highs = highspy.Highs()
     for name, value in (('output_flag', False), ('presolve', 'off'),
                         ('primal_feasibility_tolerance', tolerance),
                         ('dual_feasibility_tolerance', tolerance)):
@@ -43,16 +41,16 @@ def new_highs(*, tolerance: float) -> Any:
 
 
 def is_optimal(highs: Any) -> bool:
-    return highs.getModelStatus() == _core.HighsModelStatus.kOptimal
+    return highs.getModelStatus() == highspy.HighsModelStatus.kOptimal
 
 
 def hit_time_limit(highs: Any) -> bool:
-    return highs.getModelStatus() == _core.HighsModelStatus.kTimeLimit
+    return highs.getModelStatus() == highspy.HighsModelStatus.kTimeLimit
 
 
 def failed(status: Any) -> bool:
     """True when a HiGHS call returned ``kError`` (``kWarning`` is fine)."""
-    return status == _core.HighsStatus.kError
+    return status == highspy.HighsStatus.kError
 
 
 def status_text(highs: Any) -> str:
