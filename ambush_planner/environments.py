@@ -1,18 +1,25 @@
-"""Polygonal environments for tests, examples and benchmarks (metres, map frame).
+"""Synthetic maps for tests, examples and benchmarks (metres, map frame).
 
-Every environment is a :class:`~ambush_planner.polygon.PolygonEnvironment`. The hand-built
+Polygonal environments (:class:`~ambush_planner.polygon.PolygonEnvironment`): the hand-built
 ones have answers that can be worked out by hand; :func:`random_environment` draws
 environments like the paper's benchmark (Section IV.B): a rectangle crossed from its left
 side (source) to its right side (sink) around a few random, non-overlapping polygonal holes.
+
+Occupancy grids (:class:`~ambush_planner.occupancy.OccupancyGrid`, with a start and a goal):
+:func:`rasterize` turns an environment into one, and :func:`district` draws a city district
+(blocks, streets and squares) of a few kilometres.
 """
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
+import shapely
 from shapely.geometry import Polygon
 
 from .errors import InvalidMapError
+from .occupancy import OccupancyGrid
 from .polygon import PolygonEnvironment
 
 Box = tuple[float, float, float, float]    # (min_x, min_y, max_x, max_y)
@@ -142,3 +149,106 @@ def random_environment(rng: np.random.Generator, width: float = 10.0, height: fl
             raise InvalidMapError(f'could not place {num_holes} holes in a {width} x {height} '
                                   f'rectangle; use fewer or smaller holes')
     return rectangle(width, height, [[list(c) for c in h.exterior.coords[:-1]] for h in holes])
+
+
+class GridMap(NamedTuple):
+    """An occupancy grid (0 free, 100 occupied) with a start and a goal (m, map frame)."""
+
+    grid: OccupancyGrid
+    start: tuple[float, float]
+    goal: tuple[float, float]
+
+
+def rasterize(environment: PolygonEnvironment, resolution: float, *,
+              start: tuple[float, float] | None = None,
+              goal: tuple[float, float] | None = None) -> GridMap:
+    """``environment`` as an occupancy grid over its bounding box, ``resolution`` m per cell: a
+    cell is occupied when its centre lies outside the free space. ``start`` / ``goal`` default
+    to the midpoints of the source and sink segments, moved half a cell into the map."""
+    x0, y0, x1, y1 = environment.boundary.bounds
+    width, height = math.ceil((x1 - x0) / resolution), math.ceil((y1 - y0) / resolution)
+    x, y = np.meshgrid(x0 + (np.arange(width) + 0.5) * resolution,
+                       y0 + (np.arange(height) + 0.5) * resolution)
+    free = shapely.contains_xy(environment.free_space, x, y)
+    grid = OccupancyGrid(data=np.where(free, 0, 100).astype(np.int8), resolution=resolution,
+                         origin=(x0, y0, 0.0))
+    centre = np.array([(x0 + x1) / 2, (y0 + y1) / 2])
+
+    def inside(segment) -> tuple[float, float]:
+        mid = np.asarray(segment.interpolate(0.5, normalized=True).coords[0])
+        step = centre - mid
+        mid = mid + 0.5 * resolution * step / max(float(np.linalg.norm(step)), 1e-12)
+        return float(mid[0]), float(mid[1])
+
+    return GridMap(grid, start if start is not None else inside(environment.source),
+                   goal if goal is not None else inside(environment.sink))
+
+
+def _cuts(rng: np.random.Generator, side: float, blocks: tuple[float, float],
+          streets: tuple[float, float]) -> list[tuple[float, float]]:
+    """``(start, end)`` (m) of the streets across ``[0, side]``: one at each end, blocks of at
+    most ``blocks[1]`` between them (the last block takes what is left, and may be shorter)."""
+    out, at = [], 0.0
+    while True:
+        width = rng.uniform(*streets)
+        out.append((at, at + width))
+        at += width
+        left = side - at
+        if left < streets[0]:                     # the street reaches the edge
+            out[-1] = (out[-1][0], side)
+            return out
+        if left <= blocks[1] + streets[1]:        # one last block, then the edge street
+            width = min(max(rng.uniform(*streets), left - blocks[1]), left)
+            out.append((side - width, side))
+            return out
+        at += rng.uniform(*blocks)
+
+
+def district(rng: np.random.Generator, side: float = 2000.0, resolution: float = 0.5, *,
+             blocks: tuple[float, float] = (60.0, 100.0),
+             streets: tuple[float, float] = (10.0, 16.0),
+             squares: float = 0.03) -> GridMap:
+    """A square city district ``side`` m wide at ``resolution`` m per cell: rectangular blocks
+    of ``blocks`` m (occupied) between streets of ``streets`` m (free), a street along every
+    edge, and a share ``squares`` of the blocks left open as squares. The start is the crossing
+    nearest the bottom-left corner, the goal the one nearest the top-right corner.
+
+    The default is 4,000 x 4,000 cells (16M, the node's ``max_map_cells``).
+    """
+    if side <= 0 or resolution <= 0 or not 0 <= squares < 1:
+        raise InvalidMapError('side and resolution must be > 0 and squares in [0, 1)')
+    cells = math.ceil(side / resolution)
+    centres = (np.arange(cells) + 0.5) * resolution
+    columns, rows = _cuts(rng, side, blocks, streets), _cuts(rng, side, blocks, streets)
+
+    def street_mask(cuts: list[tuple[float, float]]) -> np.ndarray:
+        mask = np.zeros(cells, dtype=bool)
+        for a, b in cuts:
+            mask |= (centres >= a) & (centres < b)
+        return mask
+
+    on_x, on_y = street_mask(columns), street_mask(rows)
+    free = on_y[:, None] | on_x[None, :]
+    for (_, a), (b, _) in zip(rows[:-1], rows[1:]):           # blocks between streets
+        for (_, c), (d, _) in zip(columns[:-1], columns[1:]):
+            if rng.random() < squares:
+                free[(centres >= a)[:, None] & (centres < b)[:, None]
+                     & ((centres >= c) & (centres < d))[None, :]] = True
+    grid = OccupancyGrid(data=np.where(free, 0, 100).astype(np.int8), resolution=resolution)
+
+    def crossing(i: int) -> tuple[float, float]:
+        (a, b), (c, d) = columns[i], rows[i]
+        return (a + b) / 2, (c + d) / 2
+
+    return GridMap(grid, crossing(0), crossing(-1))
+
+
+def reward_blocks(rng: np.random.Generator, width: float, height: float, *,
+                  low: float = 0.95, high: float = 1.0, block: float = 1.0) -> OccupancyGrid:
+    """A reward layer over ``[0, width] x [0, height]``: one alpha per ``block`` m square,
+    uniform in ``[low, high]`` and stored as percent (the layer's 0..100 scale)."""
+    if not 0 <= low <= high <= 1 or block <= 0:
+        raise InvalidMapError('rewards need 0 <= low <= high <= 1 and block > 0')
+    shape = (math.ceil(height / block), math.ceil(width / block))
+    percent = np.rint(100 * rng.uniform(low, high, size=shape)).astype(np.int8)
+    return OccupancyGrid(data=percent, resolution=block)

@@ -1,10 +1,12 @@
-"""Hand-built and random polygonal environments."""
+"""Hand-built and random polygonal environments, rasterized maps, districts, reward layers."""
 import numpy as np
 import pytest
+from scipy import ndimage
 
-from ambush_planner.environments import (corridor_with_hole, hole_touching_top,
+from ambush_planner.environments import (corridor_with_hole, district, hole_touching_top,
                                          named_environments, random_environment, random_hole,
-                                         rectangle, two_holes_in_series)
+                                         rasterize, rectangle, reward_blocks,
+                                         two_holes_in_series)
 from ambush_planner.errors import InvalidMapError
 from ambush_planner.polygon import PolygonEnvironment
 
@@ -80,3 +82,38 @@ def test_random_hole_is_simple():
     for n in range(3, 9):
         hole = random_hole(rng, (0.0, 0.0), 1.0, n)
         assert hole.is_valid and len(hole.exterior.coords) == n + 1
+
+
+def test_rasterize_a_corridor_with_a_hole():
+    # The hole (4, 2)-(6, 3) covers 4 x 2 cell centres of 0.5 m.
+    grid, start, goal = rasterize(corridor_with_hole(), 0.5)
+    assert grid.data.shape == (12, 20) and grid.origin == (0.0, 0.0, 0.0)
+    assert np.count_nonzero(grid.data == 100) == 8
+    assert np.all(grid.data[4:6, 8:12] == 100)
+    assert start == pytest.approx((0.25, 3.0)) and goal == pytest.approx((9.75, 3.0))
+
+
+@pytest.mark.parametrize('seed', range(3))
+def test_district(seed):
+    grid, start, goal = district(np.random.default_rng(seed), side=400.0, resolution=1.0)
+    free = grid.data == 0
+    assert free.shape == (400, 400) and set(np.unique(grid.data)) == {0, 100}
+    # Streets along every edge, start and goal on crossings near opposite corners.
+    assert free[0].all() and free[-1].all() and free[:, 0].all() and free[:, -1].all()
+    assert grid.values_at(np.array([start[0], goal[0]]), np.array([start[1], goal[1]])).max() == 0
+    assert max(start) <= 16 and min(goal) >= 400 - 16
+    # Blocks are rectangles of at most 100 m a side (the last in a row or column may be shorter).
+    labels, count = ndimage.label(~free)
+    assert count >= 4
+    for box in ndimage.find_objects(labels):
+        rows, cols = box
+        assert rows.stop - rows.start <= 100 and cols.stop - cols.start <= 100
+        assert np.all(labels[box] > 0)
+
+
+def test_reward_blocks():
+    layer = reward_blocks(np.random.default_rng(0), 5.0, 3.0, low=0.95, block=1.0)
+    assert layer.data.shape == (3, 5) and layer.resolution == 1.0
+    assert layer.data.min() >= 95 and layer.data.max() <= 100
+    with pytest.raises(InvalidMapError):
+        reward_blocks(np.random.default_rng(0), 5.0, 3.0, low=0.5, high=0.4)

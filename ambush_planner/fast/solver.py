@@ -10,7 +10,8 @@
    optimum is the full LP's.
 
 The answer goes through :func:`~ambush_planner.solution.finish`, which certifies it
-independently. If the master stalls numerically, needs more than ``max_rounds`` rounds (games
+independently; then BLUE's routes are thinned to a basic optimum of the LP over them
+(:mod:`.sparse`), certified again. If the master stalls numerically, needs more than ``max_rounds`` rounds (games
 whose optimal RED strategy spreads over hundreds of sites) or the final certificate does not
 close, the one-shot LP is solved instead (``stats['fallback']`` says why) — never an
 uncertified answer.
@@ -33,6 +34,7 @@ from ..solution import finish
 from .master import RestrictedMaster
 from .oracles import ShortestPaths, overloaded_sites, top_k_sum
 from .seed import multiplicative_weights
+from .sparse import sparsify
 from .warm_start import WarmStart
 
 METHOD = 'fast'
@@ -53,6 +55,8 @@ class FastOptions:
     - ``highs_tolerance``: HiGHS's primal/dual feasibility tolerance in the master.
     - ``fallback``: solve the one-shot LP when generation does not finish (else raise
       :class:`~ambush_planner.errors.SolverError`).
+    - ``sparse``: hand out a basic optimal BLUE distribution (:mod:`.sparse`: few routes,
+      the same value, the certificate recomputed) instead of the optimal flow's decomposition.
     """
 
     seed_rounds: int = 10
@@ -62,6 +66,7 @@ class FastOptions:
     gap: float = 1e-9
     highs_tolerance: float = 1e-10
     fallback: bool = True
+    sparse: bool = True
 
     def __post_init__(self) -> None:
         for name in ('seed_rounds', 'seed_sites', 'sites_per_round', 'max_rounds'):
@@ -102,14 +107,17 @@ def solve_fast(game: AmbushGame, *, time_limit: float | None = None,
         if not result.certificate.closes():
             raise _Fallback('the certificate of the restricted master did not close '
                             f'(gap {result.certificate.gap:.3g})')
-        return result
     except _Fallback as reason:
         if not opts.fallback:
             raise SolverError(f'the fast solver could not finish: {reason}') from None
         result = solve_lp(game, time_limit=_remaining(deadline))
-        return dataclasses.replace(result, method=f'{METHOD}->{result.method}',
-                                   stats=dict(result.stats, fallback=str(reason)),
-                                   solve_seconds=time.perf_counter() - started)
+        result = dataclasses.replace(result, method=f'{METHOD}->{result.method}',
+                                     stats=dict(result.stats, fallback=str(reason)))
+    if opts.sparse:
+        clock = time.perf_counter()
+        result = sparsify(game, result, tolerance=opts.highs_tolerance)
+        result.stats['sparse_seconds'] = time.perf_counter() - clock
+    return dataclasses.replace(result, solve_seconds=time.perf_counter() - started)
 
 
 def _generate(game: AmbushGame, opts: FastOptions, warm_start: WarmStart | None,
