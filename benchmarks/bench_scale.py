@@ -28,7 +28,6 @@ from __future__ import annotations
 import argparse
 import json
 import pickle
-import subprocess
 import sys
 import tempfile
 import time
@@ -44,7 +43,7 @@ from ambush_planner.game import AmbushGame
 from ambush_planner.lp import solve_lp
 from ambush_planner.sampled import SampledGameSettings
 from ambush_planner.sampled.plan import build
-from bench_solver import INSTANCES, build_game, peak_mib
+from bench_solver import INSTANCES, build_game, peak_mib, run_script
 
 RADIUS = 0.8                      # m, the r6 maps
 CITY_RADIUS = 10.0                # m, the district
@@ -107,13 +106,7 @@ def child(method: str, path: str, limit: float | None) -> None:
 
 
 def run_child(method: str, path: Path, limit: float | None) -> dict:
-    cmd = [sys.executable, __file__, '--child', method, str(path)]
-    if limit is not None:
-        cmd += ['--limit', str(limit)]
-    done = subprocess.run(cmd, capture_output=True, text=True, check=False)
-    if done.returncode != 0:
-        raise RuntimeError(f'{method} child failed:\n{done.stderr}')
-    return json.loads(done.stdout.strip().splitlines()[-1])
+    return run_script(__file__, method, path, [] if limit is None else ['--limit', str(limit)])
 
 
 def cell(row: dict, key: str, spec: str) -> str:

@@ -220,11 +220,16 @@ def _plain(stats: dict) -> dict:
 
 def run_child(method: str, path: Path, time_limit: float | None,
               old: Path | None = None) -> dict:
-    cmd = [sys.executable, __file__, '--child', method, str(path)]
-    if time_limit is not None:
-        cmd += ['--time-limit', str(time_limit)]
+    extra = [] if time_limit is None else ['--time-limit', str(time_limit)]
     if old is not None:
-        cmd += ['--old', str(old)]
+        extra += ['--old', str(old)]
+    return run_script(__file__, method, path, extra)
+
+
+def run_script(script: str, method: str, path: Path, extra: list[str]) -> dict:
+    """Run ``script --child method path *extra`` in a fresh interpreter; its last stdout line
+    (JSON) as a dict."""
+    cmd = [sys.executable, script, '--child', method, str(path), *extra]
     done = subprocess.run(cmd, capture_output=True, text=True, check=False)
     if done.returncode != 0:
         raise RuntimeError(f'{method} child failed:\n{done.stderr}')
