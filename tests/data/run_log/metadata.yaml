@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 7200776837
+    nanoseconds: 10540137143
   starting_time:
-    nanoseconds_since_epoch: 1797371830367896241
+    nanoseconds_since_epoch: 1797629649044723948
   message_count: 25
   topics_with_message_count:
   - topic_metadata:
@@ -143,149 +143,149 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-26584a14.mcap
+  - 000001_plan_0001-8dff9c46.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-b38d2c5b.mcap
+  - 000005_plan_0002-64bd3ad6.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
   - 000008_dispatch_000004.mcap
   - 000009_mission_mission-0001_000001.mcap
-  - 000010_plan_0003-2f1f9ec3.mcap
+  - 000010_plan_0003-627279a7.mcap
   - 000011_dispatch_000005.mcap
   - 000012_mission_mission-0001_000002.mcap
-  - 000013_plan_0004-7a156906.mcap
+  - 000013_plan_0004-02c77887.mcap
   - 000014_dispatch_000006.mcap
   - 000015_mission_mission-0001_000003.mcap
   - 000016_mission_mission-0001_000004.mcap
-  - 000017_plan_0005-e7e5e108.mcap
+  - 000017_plan_0005-5b228b9e.mcap
   - 000018_plan_route_000003.mcap
   - 000019_dispatch_000007.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797371827774082538
+      nanoseconds_since_epoch: 1797629648459539410
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-26584a14.mcap
+  - path: 000001_plan_0001-8dff9c46.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797371830367896241
+      nanoseconds_since_epoch: 1797629649044723948
     duration:
-      nanoseconds: 1021955575
+      nanoseconds: 3928843895
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797371831306094958
+      nanoseconds_since_epoch: 1797629650044591738
     duration:
-      nanoseconds: 87792550
+      nanoseconds: 2934620128
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797371832424190640
+      nanoseconds_since_epoch: 1797629654025921112
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797371832434790808
+      nanoseconds_since_epoch: 1797629654043479133
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-b38d2c5b.mcap
+  - path: 000005_plan_0002-64bd3ad6.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797371830367896241
+      nanoseconds_since_epoch: 1797629649044723948
     duration:
-      nanoseconds: 2142921556
+      nanoseconds: 5231430135
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797371832441887512
+      nanoseconds_since_epoch: 1797629654066188252
     duration:
-      nanoseconds: 74493564
+      nanoseconds: 215674064
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797371832534035529
+      nanoseconds_since_epoch: 1797629654310958321
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000008_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797371833546055429
+      nanoseconds_since_epoch: 1797629655333285712
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000009_mission_mission-0001_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797371833838439561
+      nanoseconds_since_epoch: 1797629655620567429
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000010_plan_0003-2f1f9ec3.mcap
+  - path: 000010_plan_0003-627279a7.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797371830367896241
+      nanoseconds_since_epoch: 1797629649044723948
     duration:
-      nanoseconds: 3542727305
+      nanoseconds: 6691786712
     message_count: 2
   - path: 000011_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797371833922472455
+      nanoseconds_since_epoch: 1797629655743115714
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000012_mission_mission-0001_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797371833926320320
+      nanoseconds_since_epoch: 1797629655746965813
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000013_plan_0004-7a156906.mcap
+  - path: 000013_plan_0004-02c77887.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797371830367896241
+      nanoseconds_since_epoch: 1797629649044723948
     duration:
-      nanoseconds: 5871852568
+      nanoseconds: 8973253932
     message_count: 3
   - path: 000014_dispatch_000006.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797371836248427936
+      nanoseconds_since_epoch: 1797629658022683573
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000015_mission_mission-0001_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797371836249552699
+      nanoseconds_since_epoch: 1797629658035667999
     duration:
       nanoseconds: 0
     message_count: 0
   - path: 000016_mission_mission-0001_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797371837262242704
+      nanoseconds_since_epoch: 1797629659035614416
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000017_plan_0005-e7e5e108.mcap
+  - path: 000017_plan_0005-5b228b9e.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797371836166966780
+      nanoseconds_since_epoch: 1797629657908559904
     duration:
-      nanoseconds: 1380941046
+      nanoseconds: 1642852261
     message_count: 3
   - path: 000018_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797371837293573303
+      nanoseconds_since_epoch: 1797629659065625426
     duration:
-      nanoseconds: 257568808
+      nanoseconds: 489507566
     message_count: 2
   - path: 000019_dispatch_000007.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797371837568673078
+      nanoseconds_since_epoch: 1797629659584861091
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797371827774082538'
-    ambush_planner.ended_ns: '1797371837615220481'
+    ambush_planner.started_ns: '1797629648459539410'
+    ambush_planner.ended_ns: '1797629659654934357'
   ros_distro: ''
