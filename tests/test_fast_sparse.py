@@ -91,3 +91,12 @@ def test_small_district():
     game = build(grid, settings, start=start, goal=goal).game
     result = solve_fast(game)
     check(game, result, solve_lp(game))
+
+
+def test_no_time_left_keeps_the_decomposition():
+    game = grid_game(30, 100)
+    reference = solve_lp(game)
+    assert len(reference.routes) > 3
+    kept = sparsify(game, reference, time_limit=0.0)
+    assert kept.routes is reference.routes and kept.stats['routes'] == len(reference.routes)
+    assert kept.certificate == reference.certificate

@@ -115,7 +115,8 @@ def solve_fast(game: AmbushGame, *, time_limit: float | None = None,
                                      stats=dict(result.stats, fallback=str(reason)))
     if opts.sparse:
         clock = time.perf_counter()
-        result = sparsify(game, result, tolerance=opts.highs_tolerance)
+        result = sparsify(game, result, tolerance=opts.highs_tolerance,
+                          time_limit=_remaining(deadline))
         result.stats['sparse_seconds'] = time.perf_counter() - clock
     return dataclasses.replace(result, solve_seconds=time.perf_counter() - started)
 

@@ -23,6 +23,7 @@ and if it does not close (numerical trouble) the original distribution is kept.
 from __future__ import annotations
 
 import dataclasses
+import time
 
 import numpy as np
 import scipy.sparse as sp
@@ -59,8 +60,11 @@ def tight_sites(game: AmbushGame, flow: np.ndarray, tolerance: float = 1e-7) -> 
     return int(np.count_nonzero(loads >= level - tolerance))
 
 
-def sparsify(game: AmbushGame, result: GameResult, *, tolerance: float = 1e-10) -> GameResult:
+def sparsify(game: AmbushGame, result: GameResult, *, tolerance: float = 1e-10,
+             time_limit: float | None = None) -> GameResult:
     """``result`` with BLUE's distribution replaced by a basic optimum of the route LP.
+
+    ``time_limit`` (s) bounds the route LPs; past it the last distribution found stands.
 
     ``stats`` gains ``routes`` (the new count), ``routes_before``, ``red_support`` (sites with
     RED probability above :data:`ZERO`) and ``tight_sites`` (:func:`tight_sites` of the new
@@ -70,8 +74,12 @@ def sparsify(game: AmbushGame, result: GameResult, *, tolerance: float = 1e-10) 
     stats = dict(result.stats, routes_before=len(routes),
                  red_support=int(np.count_nonzero(result.red > ZERO)))
     sparse = routes
+    deadline = None if time_limit is None else time.perf_counter() + float(time_limit)
     for strategy in (SIMPLEX_PRIMAL, SIMPLEX_DUAL):
-        chosen = _basic_mixture(game, sparse, tolerance, strategy) if len(sparse) > 1 else None
+        left = None if deadline is None else deadline - time.perf_counter()
+        if len(sparse) < 2 or (left is not None and left <= 0):
+            break
+        chosen = _basic_mixture(game, sparse, tolerance, strategy, left)
         if chosen is None or np.count_nonzero(chosen) == len(sparse):
             break
         weights = chosen / chosen.sum()
@@ -91,9 +99,9 @@ def sparsify(game: AmbushGame, result: GameResult, *, tolerance: float = 1e-10) 
 
 
 def _basic_mixture(game: AmbushGame, routes: RouteDistribution, tolerance: float,
-                   strategy: int) -> np.ndarray | None:
-    """Route weights of a basic optimum of the route LP (None if HiGHS fails); zeros dropped
-    to exactly 0."""
+                   strategy: int, time_limit: float | None) -> np.ndarray | None:
+    """Route weights of a basic optimum of the route LP (None if HiGHS fails or runs out of
+    ``time_limit`` s); zeros dropped to exactly 0."""
     loads = route_loads(game, routes)
     loads = loads[np.flatnonzero(loads.getnnz(axis=1) > 0)]
     n, s, k = len(routes), loads.shape[0], game.num_ambushes
@@ -102,6 +110,8 @@ def _basic_mixture(game: AmbushGame, routes: RouteDistribution, tolerance: float
     highs = new_highs(tolerance=tolerance)
     highs.setOptionValue('solver', 'simplex')
     highs.setOptionValue('simplex_strategy', strategy)
+    if time_limit is not None:
+        highs.setOptionValue('time_limit', float(time_limit))
     # Columns: lam (n), z, u (s, when k > 1). Rows: the s site rows, then sum(lam) = 1.
     slack = k > 1
     cost = np.concatenate([np.zeros(n), [float(k)], np.ones(s) if slack else []])
