@@ -10,11 +10,11 @@
    optimum is the full LP's.
 
 The answer goes through :func:`~ambush_planner.solution.finish`, which certifies it
-independently; then BLUE's routes are thinned to a basic optimum of the LP over them
-(:mod:`.sparse`), certified again. If the master stalls numerically, needs more than ``max_rounds`` rounds (games
+independently. If the master stalls numerically, needs more than ``max_rounds`` rounds (games
 whose optimal RED strategy spreads over hundreds of sites) or the final certificate does not
 close, the one-shot LP is solved instead (``stats['fallback']`` says why) — never an
-uncertified answer.
+uncertified answer. Either way BLUE's routes are then thinned to a basic optimum of the LP
+over them (:mod:`.sparse`), certified again.
 """
 from __future__ import annotations
 

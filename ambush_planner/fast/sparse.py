@@ -9,13 +9,14 @@ module keeps the routes and solves the *route LP* over them,
 where ``L[s, r]`` is the load route ``r`` puts on site ``s`` (``u`` only for k > 1), by primal
 simplex from the slack basis, then by dual simplex over the routes the first vertex kept (on a
 3,000-vertex uniform-threat game: 489 routes -> 191 -> 94, where one dual simplex pass alone
-keeps 116 and takes twice as long). The routes' current mixture is feasible, so the optimum is the same
-value; the simplex answer is a *vertex* of the optimal face, and a vertex mixes at most as many
-routes as it has linearly independent tight constraints: at most one plus the number of sites
-whose load reaches the bound (``z``; for k > 1 the sites at or above ``z``). When RED's optimal
-marginals are positive on every such site (a dual non-degenerate optimum) this is RED's support
-size plus one. No bound in RED's support alone holds in general: RED's optimum can be one site
-that every route crosses while BLUE needs many routes to keep the other sites below the value.
+keeps 116 and takes twice as long). The routes' current mixture is feasible, so the optimum is
+the same value; the simplex answer is a *vertex* of the optimal face, and a vertex mixes at most
+as many routes as it has linearly independent tight constraints: at most one plus the number of
+sites whose load reaches the bound (``z``; for k > 1 the sites at or above ``z``). When RED's
+optimal marginals are positive on every such site (a dual non-degenerate optimum) this is RED's
+support size plus one. No bound in RED's support alone holds in general: RED's optimum can be
+one site that every route crosses while BLUE needs many routes to keep the other sites below the
+value.
 
 RED's marginals are left as they are; the certificate is recomputed on the new distribution,
 and if it does not close (numerical trouble) the original distribution is kept.
