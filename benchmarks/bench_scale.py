@@ -43,7 +43,7 @@ from ambush_planner.game import AmbushGame
 from ambush_planner.lp import solve_lp
 from ambush_planner.sampled import SampledGameSettings
 from ambush_planner.sampled.plan import build
-from bench_solver import INSTANCES, build_game, peak_mib, run_script
+from bench_solver import INSTANCES, peak_mib, run_script, setup
 
 RADIUS = 0.8                      # m, the r6 maps
 CITY_RADIUS = 10.0                # m, the district
@@ -57,8 +57,10 @@ def make_game(name: str, variant: str) -> tuple[AmbushGame, float]:
     near = variant == 'near'
     started = time.perf_counter()
     if name == 'huge':
-        return build_game(INSTANCES['huge'], k=k, rewards='uniform'), time.perf_counter() - started
-    if name == 'district':
+        grid, settings, start, goal = setup(INSTANCES['huge'], k=k)
+        x0, y0, x1, y1 = grid.bounds
+        layer = reward_blocks(np.random.default_rng(1), x1 - x0, y1 - y0) if near else None
+    elif name == 'district':
         rng = np.random.default_rng(1)
         grid, start, goal = district(rng)
         settings = SampledGameSettings(ambush_radius=CITY_RADIUS, num_ambushes=k, robust=True)
