@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 10540137143
+    nanoseconds: 11413650531
   starting_time:
-    nanoseconds_since_epoch: 1797629649044723948
+    nanoseconds_since_epoch: 1797630320198130943
   message_count: 25
   topics_with_message_count:
   - topic_metadata:
@@ -143,149 +143,149 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-8dff9c46.mcap
+  - 000001_plan_0001-12aaa2d0.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-64bd3ad6.mcap
+  - 000005_plan_0002-0eeaf057.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
   - 000008_dispatch_000004.mcap
   - 000009_mission_mission-0001_000001.mcap
-  - 000010_plan_0003-627279a7.mcap
+  - 000010_plan_0003-d1ef0756.mcap
   - 000011_dispatch_000005.mcap
   - 000012_mission_mission-0001_000002.mcap
-  - 000013_plan_0004-02c77887.mcap
+  - 000013_plan_0004-04bef2cf.mcap
   - 000014_dispatch_000006.mcap
   - 000015_mission_mission-0001_000003.mcap
   - 000016_mission_mission-0001_000004.mcap
-  - 000017_plan_0005-5b228b9e.mcap
+  - 000017_plan_0005-8a12b757.mcap
   - 000018_plan_route_000003.mcap
   - 000019_dispatch_000007.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797629648459539410
+      nanoseconds_since_epoch: 1797630319689037113
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-8dff9c46.mcap
+  - path: 000001_plan_0001-12aaa2d0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797629649044723948
+      nanoseconds_since_epoch: 1797630320198130943
     duration:
-      nanoseconds: 3928843895
+      nanoseconds: 4552969156
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797629650044591738
+      nanoseconds_since_epoch: 1797630321185350658
     duration:
-      nanoseconds: 2934620128
+      nanoseconds: 3569750643
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797629654025921112
+      nanoseconds_since_epoch: 1797630325793341428
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797629654043479133
+      nanoseconds_since_epoch: 1797630325813068967
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-64bd3ad6.mcap
+  - path: 000005_plan_0002-0eeaf057.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797629649044723948
+      nanoseconds_since_epoch: 1797630320198130943
     duration:
-      nanoseconds: 5231430135
+      nanoseconds: 5943734089
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797629654066188252
+      nanoseconds_since_epoch: 1797630325832303110
     duration:
-      nanoseconds: 215674064
+      nanoseconds: 314915961
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797629654310958321
+      nanoseconds_since_epoch: 1797630326177451937
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000008_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797629655333285712
+      nanoseconds_since_epoch: 1797630327195256668
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000009_mission_mission-0001_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797629655620567429
+      nanoseconds_since_epoch: 1797630327495756158
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000010_plan_0003-627279a7.mcap
+  - path: 000010_plan_0003-d1ef0756.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797629649044723948
+      nanoseconds_since_epoch: 1797630320198130943
     duration:
-      nanoseconds: 6691786712
+      nanoseconds: 7458335904
     message_count: 2
   - path: 000011_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797629655743115714
+      nanoseconds_since_epoch: 1797630327673754180
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000012_mission_mission-0001_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797629655746965813
+      nanoseconds_since_epoch: 1797630327677283498
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000013_plan_0004-02c77887.mcap
+  - path: 000013_plan_0004-04bef2cf.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797629649044723948
+      nanoseconds_since_epoch: 1797630320198130943
     duration:
-      nanoseconds: 8973253932
+      nanoseconds: 9784591692
     message_count: 3
   - path: 000014_dispatch_000006.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797629658022683573
+      nanoseconds_since_epoch: 1797630329988830938
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000015_mission_mission-0001_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797629658035667999
+      nanoseconds_since_epoch: 1797630329990486252
     duration:
       nanoseconds: 0
     message_count: 0
   - path: 000016_mission_mission-0001_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797629659035614416
+      nanoseconds_since_epoch: 1797630331004342349
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000017_plan_0005-5b228b9e.mcap
+  - path: 000017_plan_0005-8a12b757.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797629657908559904
+      nanoseconds_since_epoch: 1797630329846401766
     duration:
-      nanoseconds: 1642852261
+      nanoseconds: 1731904754
     message_count: 3
   - path: 000018_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797629659065625426
+      nanoseconds_since_epoch: 1797630331037433284
     duration:
-      nanoseconds: 489507566
+      nanoseconds: 542029273
     message_count: 2
   - path: 000019_dispatch_000007.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797629659584861091
+      nanoseconds_since_epoch: 1797630331611781474
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797629648459539410'
-    ambush_planner.ended_ns: '1797629659654934357'
+    ambush_planner.started_ns: '1797630319689037113'
+    ambush_planner.ended_ns: '1797630331680171073'
   ros_distro: ''
