@@ -161,6 +161,10 @@ OLDER = SHIPPED.parent / 'run_log_v1'      # recorded by an older version; kept 
 
 
 def test_an_older_versions_log_is_equivalent_under_the_current_planner():
+    # The older version handed out another decomposition of the optimal flow: not the same
+    # routes (exact fails), as good a plan (equivalent holds).
+    exact = replay(read_log(OLDER))
+    assert any(c.name == 'routes' and not c.ok for p in exact.plans for c in p.checks)
     report = replay(read_log(OLDER), check='equivalent')
     report.assert_equivalent()
     assert {p.info['verdict'] for p in report.plans} <= {'same', 'better'}
