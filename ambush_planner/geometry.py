@@ -45,6 +45,22 @@ def point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.nd
     return np.linalg.norm(p - closest, axis=-1)
 
 
+def segment_distance(a1: np.ndarray, b1: np.ndarray, a2: np.ndarray, b2: np.ndarray
+                     ) -> np.ndarray:
+    """Distance between segments ``a1[i] b1[i]`` and ``a2[i] b2[i]`` (0 where they cross)."""
+    def cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+        return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
+
+    d1, d2 = b1 - a1, b2 - a2
+    crossing = (cross(d1, a2 - a1) * cross(d1, b2 - a1) < 0) & \
+        (cross(d2, a1 - a2) * cross(d2, b1 - a2) < 0)
+    ends = np.minimum(np.minimum(point_segment_distance(a1, a2, b2),
+                                 point_segment_distance(b1, a2, b2)),
+                      np.minimum(point_segment_distance(a2, a1, b1),
+                                 point_segment_distance(b2, a1, b1)))
+    return np.where(crossing, 0.0, ends)
+
+
 def split_segments(a: np.ndarray, b: np.ndarray, max_length: float
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Cut every segment into equal pieces no longer than ``max_length``.

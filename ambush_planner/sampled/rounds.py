@@ -21,7 +21,7 @@ import shapely
 
 from ..game import AmbushGame
 from .capture import capture_matrix
-from .guarantee import route_exposure
+from ..exposure import route_exposure
 from .offsets import resample
 
 #: Closest approaches are sought from points this far apart (in units of R) along each route.

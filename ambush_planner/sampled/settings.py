@@ -13,6 +13,7 @@ import numpy as np
 from ..builders import GRAPH_TYPES, GraphSpec
 from ..checks import finite_float
 from ..errors import InvalidSettingsError
+from ..exposure import MIN_SPACING
 from ..occupancy import DEFAULT_OCCUPIED_THRESHOLD
 
 CAPTURE_RULES = ('segment', 'nodes')
@@ -66,7 +67,7 @@ class SampledGameSettings:
       ``ambush_spacing / sqrt(2)``, sites cover the map's margin too, and a site's reward is
       the largest within that radius. Slightly pessimistic; needs lattice sites.
     - ``guarantee_spacing``: the smallest cell side delta (m) down to which the continuous
-      guarantee is refined (see :mod:`~ambush_planner.sampled.guarantee`); default R / 32.
+      guarantee is refined (see :mod:`~ambush_planner.exposure`); default R / 1024.
     - ``seed``: seeds PRM*/RRG and random sites (``None``: fresh OS entropy).
     """
 
@@ -146,7 +147,7 @@ class SampledGameSettings:
     @property
     def guarantee_spacing_m(self) -> float:
         return self.guarantee_spacing if self.guarantee_spacing is not None \
-            else self.ambush_radius / 32
+            else MIN_SPACING * self.ambush_radius
 
     @property
     def site_margin_m(self) -> float:

@@ -1,0 +1,99 @@
+"""The exposure evaluator: exact on arrangements of route neighbourhoods, sound everywhere, and
+the continuous game's and the sampled plan's routes held to it on polygon maps."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from shapely.geometry import Point, box
+
+from ambush_planner.continuous_game import solve_continuous
+from ambush_planner.critical_graph import ambush_cut
+from ambush_planner.environments import random_environment
+from ambush_planner.exposure import exposure, route_exposure
+from ambush_planner.sampled import RewardField, SampledGameSettings, plan
+
+REGION = box(-5, -10, 15, 10)
+
+
+def line(*points) -> np.ndarray:
+    return np.array(points, dtype=float)
+
+
+@pytest.mark.parametrize('gap, expected', [(2.0, 1.0), (2.0 + 1e-3, 0.5), (2.0 - 1e-3, 1.0),
+                                           (2.0 + 2e-4, 0.5), (3.0, 0.5)])
+def test_two_parallel_routes_exactly(gap, expected):
+    """Two routes of 1/2 each, ``gap`` apart, R = 1: the points between them are within R of
+    both exactly when gap <= 2R (closed discs), including gap = 2R where that set is a line."""
+    routes = [(0.5, line((0, 0), (10, 0))), (0.5, line((0, gap), (10, gap)))]
+    e = exposure(routes, 1.0, REGION)
+    assert e.settled
+    assert e.attained == pytest.approx(expected, abs=1e-12)
+    assert e.value == pytest.approx(expected, abs=1e-5)
+
+
+def test_three_routes_meeting_at_one_point_only():
+    """Three routes through the vertices of an equilateral triangle of circumradius R: only its
+    centre is within R of all three (a set of measure zero)."""
+    centre = np.array([5.0, 0.0])
+    angles = np.pi / 2 + 2 * np.pi / 3 * np.arange(3)
+    tips = centre + np.column_stack([np.cos(angles), np.sin(angles)])
+    routes = [(1 / 3, line(centre + 3 * (t - centre), t)) for t in tips]
+    e = exposure(routes, 1.0, REGION)
+    assert e.attained >= 2 / 3 - 1e-12
+    assert e.value >= 1.0 - 1e-12                 # sound: the centre gets all three
+    assert route_exposure(routes, centre[None], 1.0 + 1e-9)[0] == pytest.approx(1.0)
+
+
+def test_safe_zone_is_excluded_and_k_multiplies():
+    routes = [(0.5, line((0, 0), (10, 5))), (0.5, line((0, 0), (10, -5)))]
+    guarded = RewardField(layer=None, safe=((Point(0, 0), 3.0),))
+    e = exposure(routes, 1.0, REGION, guarded)
+    assert e.settled and e.attained == pytest.approx(0.5) and e.value == pytest.approx(0.5)
+    assert exposure(routes, 1.0, REGION, guarded, num_ambushes=2).value == pytest.approx(1.0)
+    assert exposure(routes, 1.0, REGION).value == pytest.approx(1.0)
+
+
+def test_sound_against_dense_random_ambushes():
+    rng = np.random.default_rng(5)
+    probs = rng.dirichlet(np.ones(5))
+    routes = [(float(p), np.cumsum(rng.normal(size=(9, 2)), axis=0) + [0.0, rng.uniform(-4, 4)])
+              for p in probs]
+    e = exposure(routes, 0.8, REGION)
+    points = rng.uniform([-5, -10], [15, 10], size=(200_000, 2))
+    assert route_exposure(routes, points, 0.8).max() <= e.value + 1e-12
+    assert e.attained <= e.value
+    assert e.settled and e.value - e.attained <= 1e-5
+
+
+ENVIRONMENTS = [0, 1, 3, 5]
+
+
+@pytest.mark.parametrize('index', ENVIRONMENTS)
+def test_continuous_games_routes_have_exposure_one_over_l_r(index):
+    """Theorem III.2's routes, l_R of them pairwise more than 2R apart with probability 1/l_R:
+    no point of the map is within R of two, so the exposure is exactly 1/l_R."""
+    env = random_environment(np.random.default_rng([2024, index]))
+    game = solve_continuous(env, 0.8)
+    assert game.optimal
+    routes = [(1 / game.l_R, np.asarray(r.coords)) for r in game.blue_routes]
+    e = exposure(routes, 0.8, env.free_space.envelope)
+    assert e.settled
+    assert e.attained == pytest.approx(1 / game.l_R, abs=1e-12)
+    assert e.value == pytest.approx(1 / game.l_R, abs=1e-5)
+
+
+@pytest.mark.parametrize('index', ENVIRONMENTS)
+def test_sampled_plans_exposure_is_one_over_l_r_and_its_guarantee_tight(index):
+    """With the defaults, the sampled plan's exposure to an ambush anywhere is the continuous
+    optimum 1/l_R (from the critical graph), and its guarantee is sound and tight."""
+    env = random_environment(np.random.default_rng([2024, index]))
+    radius = 0.8
+    optimum = 1 / ambush_cut(env, radius).l_R
+    result = plan(env, SampledGameSettings(ambush_radius=radius, seed=0))
+    routes = [(r.probability, r.points) for r in result.routes]
+    e = exposure(routes, radius, env.free_space.envelope)
+    assert e.attained == pytest.approx(optimum, rel=1e-9)
+    assert e.value <= optimum * 1.02
+    g = result.guarantee
+    assert g.value >= e.attained - 1e-12                     # sound
+    assert g.value <= 1.05 * e.attained                      # tight
