@@ -26,8 +26,8 @@
     offset_vertices: 'auto'
     # rounds of RED site generation where the routes are exposed; -1 = 16 for polygon maps, 0 for grids
     site_rounds: -1
-    # grow reach zones by the site spacing / sqrt(2), so that the value bounds an ambush anywhere on the map (k = 1)
-    robust: true
+    # grow reach zones by the site spacing / sqrt(2), so that the LP value bounds an ambush anywhere on the map (k = 1); auto = on for occupancy grids, off for polygon maps
+    robust: 'auto'
     # obstacles are inflated by this radius (m)
     vehicle_radius: 0.0
     # occupancy value (0..100) from which a cell is an obstacle
@@ -44,7 +44,7 @@
     vehicle_pose_topic: 'vehicle_pose'
     # directory of the MCAP run logs; empty = off (read-only)
     log_dir: '~/.ros/ambush_planner/logs'
-    # seconds a plan may take before TIMEOUT
+    # seconds a plan may take: site rounds stop in time with the best plan found; TIMEOUT if the first solve does not end
     solver_time_limit: 60.0
     # frame of maps, poses and paths (read-only)
     map_frame: 'map'

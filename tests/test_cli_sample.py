@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 from importlib.resources import files
 
 import pytest
@@ -35,7 +36,8 @@ def test_text_summary_on_a_polygon_map_with_prm(capsys, tmp_path):
     assert main(['sample', str(path), '--radius', '0.8', '--graph', 'prm', '--nodes', '200',
                  '--seed', '3', '--capture', 'nodes', '--no-offsets', '--site-rounds', '0']) == 0
     out = capsys.readouterr().out
-    assert 'prm graph: 201 vertices' in out and 'game value:' in out and 'guaranteed' in out
+    assert 'prm graph: 201 vertices' in out and 'value against an ambush anywhere:' in out \
+        and 'LP value' in out
     assert 'BLUE routes' in out and 'RED ambush sites' in out and 'site rounds' not in out
 
 
@@ -83,3 +85,33 @@ def test_bad_input_exits_2_with_a_message(capsys, extra, message):
 def test_missing_map_file(capsys, tmp_path):
     assert main(['sample', str(tmp_path / 'none.yaml'), '--radius', '1']) == 2
     assert 'cannot read' in capsys.readouterr().err
+
+
+@pytest.mark.parametrize('kind', ['polygon', 'grid'])
+def test_the_cli_plans_what_the_core_plans_with_its_defaults(capsys, tmp_path, kind):
+    """One set of defaults: ``sample MAP --radius R --seed S`` gives the core's plan for
+    ``SampledGameSettings(ambush_radius=R, seed=S)``: same settings, value and routes."""
+    import numpy as np
+    from ambush_planner.occupancy import OccupancyGrid
+    from ambush_planner.sampled import SampledGameSettings, plan
+    if kind == 'polygon':
+        path = tmp_path / 'corridor.json'
+        corridor(8.0, 4.0).to_json(path)
+        world, terminals, extra = corridor(8.0, 4.0), {}, []
+    else:
+        path = Path(__file__).resolve().parents[1] / 'ambush_planner' / 'data' / 'demo_city.yaml'
+        world, terminals = OccupancyGrid.from_yaml(path), {'start': (3.0, 20.0), 'goal': (57.0, 20.0)}
+        extra = ['--start', '3,20', '--goal', '57,20']
+    radius = 0.8 if kind == 'polygon' else 4.0
+    assert main(['sample', str(path), '--radius', str(radius), '--seed', '0', '--json']
+                + extra) == 0
+    doc = json.loads(capsys.readouterr().out)
+    core = plan(world, SampledGameSettings(ambush_radius=radius, seed=0), **terminals)
+    assert doc['value'] == pytest.approx(core.value, abs=1e-12)
+    assert doc['lp_value'] == pytest.approx(core.lp_value, abs=1e-12)
+    assert doc['settings']['robust'] == core.settings.robust
+    assert doc['settings']['site_rounds'] == core.settings.site_rounds
+    assert len(doc['routes']) == len(core.routes)
+    for mine, theirs in zip(doc['routes'], core.routes):
+        assert mine['probability'] == pytest.approx(theirs.probability, abs=1e-12)
+        assert np.allclose(mine['points'], theirs.points)

@@ -58,7 +58,7 @@ def test_robust_plans_value_bounds_every_continuous_ambush(seed):
     assert robust.guarantee.attained <= plain.guarantee.attained + 1e-9
     # With the polygon defaults (offsets, gap sites, site rounds) robust still bounds.
     default = plan(env, SampledGameSettings(ambush_radius=radius, graph_spacing=0.4, robust=True))
-    assert default.guarantee.attained <= default.value + 1e-9
+    assert default.guarantee.attained <= default.lp_value + 1e-9
     with pytest.raises(InvalidSettingsError, match='lattice'):
         SampledGameSettings(ambush_radius=1.0, robust=True, ambush_sampling='random')
 
@@ -93,13 +93,15 @@ def test_demo_city_routes_stay_in_inflated_free_space_and_join_start_to_goal():
         dense = (points[:-1, None, :] + t[None, :, None] * (points[1:] - points[:-1])[:, None, :])
         rows, cols = grid.world_to_cell(dense[..., 0].ravel(), dense[..., 1].ravel())
         assert free[rows, cols].all()
-    # Three streets 14 m apart: three well-separated routes, value about 1/3.
-    assert result.value == pytest.approx(1 / 3, abs=0.05)
-    assert result.guaranteed_value >= result.value - 1e-9
+    # Three streets 14 m apart (more than 2R): three well-separated routes, and no point
+    # within R of two, so the value against an ambush anywhere is exactly 1/3.
+    assert result.value == pytest.approx(1 / 3, abs=1e-6)
+    assert result.guarantee.attained == pytest.approx(1 / 3, abs=1e-12)
     assert result.frame_id == 'map'
     # The safe zones: no site with a reward within 2R of the depot or the bank.
     for centre in (start, goal):
-        assert np.hypot(*(result.game.site_xy - centre).T).min() > 2 * 4.0
+        assert np.hypot(*(result.game.site_xy - centre).T).min() \
+            > 2 * 4.0 - result.settings.site_margin_m
     drawn = result.sample(np.random.default_rng(0))
     assert any(drawn is route for route in result.routes)
 

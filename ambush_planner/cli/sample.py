@@ -14,7 +14,7 @@ from ..occupancy import OccupancyGrid
 from ..polygon import PolygonEnvironment
 from ..builders import GRAPH_TYPES
 from ..sampled import SampledGameSettings, SampledPlan, make_world, plan
-from ..sampled.settings import CAPTURE_RULES, SITE_SAMPLINGS
+from ..sampled.settings import CAPTURE_RULES, DEFAULT_TIME_LIMIT, SITE_SAMPLINGS, default
 from .output import print_json
 from .site_flags import add_site_generation_flags
 
@@ -29,38 +29,43 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument('map', metavar='MAP')
     p.add_argument('--radius', '-R', type=float, required=True, metavar='R',
                    help='ambush radius R (m): BLUE is caught within this distance of an ambush')
-    p.add_argument('--graph', default='grid', choices=GRAPH_TYPES,
-                   help='graph builder (default grid)')
+    p.add_argument('--graph', default=default('graph_type'), choices=GRAPH_TYPES,
+                   help=f'graph builder (default {default("graph_type")})')
     p.add_argument('--nodes', type=int, metavar='N',
                    help='PRM*/RRG: samples; grid: about N vertices (spacing sqrt(free area / N))')
     p.add_argument('--spacing', type=float, metavar='H', help='grid step (m; default R/3)')
     p.add_argument('--ambush-spacing', type=float, metavar='H',
                    help='ambush-site lattice step (m; default R/3)')
-    p.add_argument('--ambush-sampling', default='lattice', choices=SITE_SAMPLINGS)
+    p.add_argument('--ambush-sampling', default=default('ambush_sampling'),
+                   choices=SITE_SAMPLINGS)
     add_site_generation_flags(p, on='on for polygon maps, off for occupancy grids',
                               rounds='16 for polygon maps, 0 for occupancy grids')
     p.add_argument('--offset-spacing', type=float, metavar='H',
                    help='spacing of the offset vertices (m; default R/4)')
-    p.add_argument('--capture', default='segment', choices=CAPTURE_RULES,
+    p.add_argument('--capture', default=default('capture'), choices=CAPTURE_RULES,
                    help='segment: an edge passing within R is caught (default); nodes: the '
                         "paper's rule, only vertices within R count")
-    p.add_argument('--robust', action='store_true',
-                   help='grow reach zones by the site spacing / sqrt(2), so that the value '
-                        'bounds an ambush anywhere (k = 1)')
-    p.add_argument('--ambushes', type=int, default=1, metavar='K', help='number of ambushes')
+    p.add_argument('--robust', action=argparse.BooleanOptionalAction, default=None,
+                   help='grow reach zones by the site spacing / sqrt(2), so that the LP value '
+                        'bounds an ambush anywhere (k = 1; default: on for occupancy grids, '
+                        'off for polygon maps)')
+    p.add_argument('--ambushes', type=int, default=default('num_ambushes'), metavar='K',
+                   help='number of ambushes')
     p.add_argument('--start', metavar='X,Y', help='start position (m); default the source segment')
     p.add_argument('--goal', metavar='X,Y', help='goal position (m); default the sink segment')
     p.add_argument('--safe-radius', type=float, metavar='M',
                    help='no ambush reward within M of start and goal (default 2R; 0 at segments)')
-    p.add_argument('--vehicle-radius', type=float, default=0.0, metavar='M',
-                   help='inflate obstacles by M (default 0)')
-    p.add_argument('--occupied-threshold', type=int, default=65, metavar='T',
-                   help='grid cells >= T (0..100) are obstacles (default 65)')
+    p.add_argument('--vehicle-radius', type=float, default=default('vehicle_radius'),
+                   metavar='M', help='inflate obstacles by M (default %(default)s)')
+    p.add_argument('--occupied-threshold', type=int, default=default('occupied_threshold'),
+                   metavar='T', help='grid cells >= T (0..100) are obstacles (default %(default)s)')
     p.add_argument('--unknown-free', action='store_true', help='treat unknown grid cells as free')
     p.add_argument('--rewards', metavar='REWARDS.yaml',
                    help='reward layer (map_server YAML, 0..100 scaled to alpha 0..1)')
     p.add_argument('--seed', type=int, help='seed of the sampling (default OS entropy)')
-    p.add_argument('--time-limit', type=float, metavar='S', help='LP time limit (s)')
+    p.add_argument('--time-limit', type=float, default=DEFAULT_TIME_LIMIT, metavar='S',
+                   help='seconds the plan may take (default %(default)s): site rounds stop in '
+                        'time and the best plan found is returned with its guarantee')
     p.add_argument('--json', action='store_true', help='print one JSON object')
     p.add_argument('--plot', metavar='OUT.png', help='write a figure like the paper\'s Fig. 8')
     p.set_defaults(run=run)
@@ -114,6 +119,7 @@ def summary(result: SampledPlan, polygon_map: bool = False) -> dict:
     return {
         'value': result.value,
         'guaranteed_value': result.guaranteed_value,
+        'lp_value': result.lp_value,
         'guarantee_attained': result.guarantee.attained,
         'num_vertices': result.num_vertices,
         'num_edges': result.num_edges,
@@ -124,7 +130,7 @@ def summary(result: SampledPlan, polygon_map: bool = False) -> dict:
         'settings': {'ambush_radius': s.ambush_radius, 'num_ambushes': s.num_ambushes,
                      'graph_type': s.graph_type, 'graph_spacing': s.graph_spacing_m,
                      'num_samples': s.num_samples, 'ambush_spacing': s.ambush_spacing_m,
-                     'capture': s.capture, 'robust': s.robust, 'seed': s.seed,
+                     'capture': s.capture, 'robust': s.robust_on(polygon_map), 'seed': s.seed,
                      'gap_sites': s.gap_sites_on(polygon_map),
                      'offset_vertices': s.offset_vertices_on(polygon_map),
                      'offset_spacing': s.offset_spacing_m,
@@ -156,8 +162,9 @@ def run(args: argparse.Namespace) -> int:
     print(f'{s.graph_type} graph: {result.num_vertices} vertices, {result.num_edges} edges; '
           f'{result.num_ambush_sites} ambush sites (R = {s.ambush_radius:g} m, '
           f'{s.capture} rule{", robust" if s.robust else ""}, k = {s.num_ambushes})')
-    print(f'game value: {result.value:.6g}   guaranteed against ambushes anywhere: '
-          f'{result.guaranteed_value:.6g} (attained {result.guarantee.attained:.6g})')
+    print(f'value against an ambush anywhere: {result.value:.6g} (attained '
+          f'{result.guarantee.attained:.6g})   LP value on the sampled sites: '
+          f'{result.lp_value:.6g}')
     print(f'certificate: upper {result.certificate.upper:.9g}, lower '
           f'{result.certificate.lower:.9g}, gap {result.certificate.gap:.2e}')
     rounds = (f', {result.site_rounds} site rounds {result.rounds_seconds:.2f} s'

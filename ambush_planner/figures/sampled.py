@@ -89,7 +89,7 @@ def draw_plan(ax: Axes, result: SampledPlan, world: PolygonEnvironment | Occupan
             ax.scatter([x], [y], marker=marker, s=40, c='#2ca02c', edgecolors='black', zorder=6)
             ax.annotate(label, (x, y), xytext=(4, 4), textcoords='offset points', fontsize=7)
     ax.set_title(title or (f'{graph.kind}, |V| = {result.num_vertices}: value '
-                           f'{result.value:.3f}, guaranteed {result.guaranteed_value:.3f}'),
+                           f'{result.value:.3f} (ambush anywhere), LP {result.lp_value:.3f}'),
                  fontsize=8)
 
 

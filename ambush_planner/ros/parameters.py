@@ -25,7 +25,8 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from ..builders import GRAPH_TYPES
-from ..sampled.settings import CAPTURE_RULES, MAX_SITE_ROUNDS, SampledGameSettings
+from ..sampled.settings import (CAPTURE_RULES, DEFAULT_TIME_LIMIT, MAX_SITE_ROUNDS,
+                                SampledGameSettings)
 
 BIG = 1e9
 #: Values of the on/off/auto parameters, and the settings they give (None: the map decides).
@@ -65,8 +66,9 @@ SPECS: dict[str, Spec] = {
                             choices=SWITCH),
     'site_rounds': Spec(-1, 'rounds of RED site generation where the routes are exposed; '
                             '-1 = 16 for polygon maps, 0 for grids', -1, MAX_SITE_ROUNDS),
-    'robust': Spec(True, 'grow reach zones by the site spacing / sqrt(2), so that the value '
-                         'bounds an ambush anywhere on the map (k = 1)'),
+    'robust': Spec('auto', 'grow reach zones by the site spacing / sqrt(2), so that the LP value '
+                           'bounds an ambush anywhere on the map (k = 1); auto = on for '
+                           'occupancy grids, off for polygon maps', choices=SWITCH),
     'vehicle_radius': Spec(0.0, 'obstacles are inflated by this radius (m)', 0.0, BIG),
     'occupied_threshold': Spec(65, 'occupancy value (0..100) from which a cell is an obstacle',
                                1, 100),
@@ -81,7 +83,9 @@ SPECS: dict[str, Spec] = {
                                read_only=True),
     'log_dir': Spec('~/.ros/ambush_planner/logs', 'directory of the MCAP run logs; empty = off',
                     read_only=True),
-    'solver_time_limit': Spec(60.0, 'seconds a plan may take before TIMEOUT', 1e-3, BIG),
+    'solver_time_limit': Spec(DEFAULT_TIME_LIMIT, 'seconds a plan may take: site rounds stop in '
+                              'time with the best plan found; TIMEOUT if the first solve does not '
+                              'end', 1e-3, BIG),
     'map_frame': Spec('map', 'frame of maps, poses and paths', read_only=True),
     'max_map_cells': Spec(16_000_000, 'maps with more cells are rejected', 1, 2**31 - 1),
     'autostart': Spec(True, 'configure and activate at start-up (false: wait for a lifecycle '
@@ -157,16 +161,25 @@ class NodeParameters:
     def settings(self, *, ambush_radius: float, num_ambushes: int,
                  seed: int | None) -> SampledGameSettings:
         """The core settings for one plan (radius and k from the request, or the parameters)."""
-        return SampledGameSettings(
-            ambush_radius=ambush_radius, num_ambushes=num_ambushes,
-            graph_type=self['graph_type'], graph_spacing=self['graph_spacing'] or None,
-            num_samples=self['num_samples'], ambush_spacing=self['ambush_spacing'] or None,
-            capture=self['capture'], gap_sites=SWITCH_SETTING[self['gap_sites']],
-            offset_vertices=SWITCH_SETTING[self['offset_vertices']],
-            site_rounds=None if self['site_rounds'] < 0 else self['site_rounds'],
-            safe_radius=None if self['safe_radius'] < 0 else self['safe_radius'],
-            vehicle_radius=self['vehicle_radius'], occupied_threshold=self['occupied_threshold'],
-            unknown_is_occupied=self['unknown_is_occupied'], robust=self['robust'], seed=seed)
+        return settings_from(self, ambush_radius=ambush_radius, num_ambushes=num_ambushes,
+                             seed=seed)
+
+
+def settings_from(values: Any, *, ambush_radius: float, num_ambushes: int,
+                  seed: int | None) -> SampledGameSettings:
+    """The core settings from parameter ``values`` (anything indexed by parameter name: the
+    node's parameters, or ``{name: spec.default}``), with radius, k and seed given."""
+    return SampledGameSettings(
+        ambush_radius=ambush_radius, num_ambushes=num_ambushes,
+        graph_type=values['graph_type'], graph_spacing=values['graph_spacing'] or None,
+        num_samples=values['num_samples'], ambush_spacing=values['ambush_spacing'] or None,
+        capture=values['capture'], gap_sites=SWITCH_SETTING[values['gap_sites']],
+        offset_vertices=SWITCH_SETTING[values['offset_vertices']],
+        site_rounds=None if values['site_rounds'] < 0 else values['site_rounds'],
+        safe_radius=None if values['safe_radius'] < 0 else values['safe_radius'],
+        vehicle_radius=values['vehicle_radius'], occupied_threshold=values['occupied_threshold'],
+        unknown_is_occupied=values['unknown_is_occupied'],
+        robust=SWITCH_SETTING[values['robust']], seed=seed)
 
 
 def check(name: str, value: Any) -> str | None:

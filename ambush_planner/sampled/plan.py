@@ -28,7 +28,7 @@ from .gaps import gap_sites, world_gaps
 from .guarantee import Guarantee, continuous_guarantee
 from .offsets import offset_points
 from .rounds import add_sites, exposed_points
-from .settings import SampledGameSettings
+from .settings import DEFAULT_TIME_LIMIT, SampledGameSettings
 from .sites import RewardField, SafeZone, ambush_sites
 from .terminals import GameGraph, attach_terminals
 from .world import Map, World, make_world
@@ -63,9 +63,11 @@ class AmbushSite(NamedTuple):
 class SampledPlan:
     """The solved sampled game.
 
-    ``value``: the LP optimum (RED's expected reward on the sampled sites). ``guaranteed_value``:
-    an upper bound on what RED gets against BLUE's routes with ambushes anywhere on the map
-    (see :mod:`~ambush_planner.sampled.guarantee`). ``routes``: BLUE's distribution, most
+    ``value`` = ``guaranteed_value``: what RED gets against BLUE's routes with ambushes
+    anywhere on the map, a sound bound from the exposure evaluator (see
+    :mod:`~ambush_planner.exposure`; ``guarantee.attained`` is an actual ambush point's take,
+    within its tolerance of it when ``guarantee.settled``). ``lp_value``: the LP optimum (RED's
+    expected reward on the sampled sites only). ``settings``: as resolved for the map. ``routes``: BLUE's distribution, most
     probable first, probabilities summing to 1 (the order of ``result.routes``). ``red``: RED's
     sites with positive probability, most probable first. ``graph``: the road graph, start and
     goal included; ``game_graph`` the LP's directed graph; ``game`` the LP data (with the
@@ -91,6 +93,12 @@ class SampledPlan:
 
     @property
     def value(self) -> float:
+        """The probability of being ambushed that holds against an ambush anywhere."""
+        return self.guarantee.value
+
+    @property
+    def lp_value(self) -> float:
+        """The LP optimum: RED's best on the sampled sites only."""
         return self.result.value
 
     @property
@@ -146,6 +154,7 @@ def build(world: Map, settings: SampledGameSettings, *,
     if rewards is not None and not isinstance(rewards, OccupancyGrid):
         raise InvalidMapError('the reward layer must be an OccupancyGrid')
     w = make_world(world, settings)
+    settings = settings.resolved(polygon_map=w.source is not None)
     if w.space.area <= 0:
         raise InvalidMapError('the map has no free space (after inflating obstacles by the '
                               f'vehicle radius {settings.vehicle_radius:g} m)')
@@ -193,13 +202,14 @@ def build(world: Map, settings: SampledGameSettings, *,
 def plan(world: Map, settings: SampledGameSettings, *,
          start: tuple[float, float] | None = None, goal: tuple[float, float] | None = None,
          rewards: OccupancyGrid | None = None, method: str = 'auto',
-         time_limit: float | None = None, start_zones: Sequence[SafeZone] | None = None,
+         time_limit: float | None = DEFAULT_TIME_LIMIT, start_zones: Sequence[SafeZone] | None = None,
          progress: ProgressCallback | None = None) -> SampledPlan:
     """Solve the sampled ambush game on ``world`` (a polygon environment or occupancy grid).
 
     ``start``/``goal`` are map-frame positions (m); for a polygon environment ``None`` means
     its source/sink segment. ``rewards`` is an optional reward layer (0..100 -> alpha 0..1).
-    ``method`` and ``time_limit`` (s) go to :func:`~ambush_planner.solve.solve`.
+    ``method`` and ``time_limit`` (s; default :data:`DEFAULT_TIME_LIMIT`, None: none) go to
+    :func:`~ambush_planner.solve.solve`.
     ``start_zones``: where RED has no reward instead of the start's safe zone (the disc of
     ``safe_radius`` around the start, or the source segment); a plan from mid-route passes
     the driven path with radius R. The goal keeps its zone. ``progress`` receives a
@@ -250,7 +260,8 @@ def plan(world: Map, settings: SampledGameSettings, *,
 def _solved(result: SampledPlan, site_round: int) -> Progress:
     certificate = result.certificate
     return Progress(SOLVED, site_round, certificate.upper, certificate.lower,
-                    f'value {result.value:.6g} ({result.result.method})')
+                    f'value {result.lp_value:.6g} ({result.result.method}), against an ambush '
+                    f'anywhere {result.value:.6g}')
 
 
 def refine_sites(built: SampledGame, result: SampledPlan) -> SampledGame | None:
@@ -262,7 +273,7 @@ def refine_sites(built: SampledGame, result: SampledPlan) -> SampledGame | None:
     def rewards_at(xy: np.ndarray) -> np.ndarray:
         return built.rewards.site_rewards(xy, margin)
 
-    points = exposed_points(result.routes, result.guarantee.worst, result.value,
+    points = exposed_points(result.routes, result.guarantee.worst, result.lp_value,
                             settings.num_ambushes, radius, rewards_at, built.world.region)
     if points.shape[0] == 0:
         return None

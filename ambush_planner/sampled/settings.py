@@ -5,6 +5,7 @@ each field); the ``*_m`` properties give the resolved values.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -21,6 +22,9 @@ SITE_SAMPLINGS = ('lattice', 'random')
 #: Rounds of site generation on polygon maps by default, and the most accepted.
 DEFAULT_SITE_ROUNDS = 16
 MAX_SITE_ROUNDS = 1000
+#: Seconds a plan may take by default (the core's :func:`~ambush_planner.sampled.plan`, the
+#: CLI's ``--time-limit`` and the node's ``solver_time_limit``).
+DEFAULT_TIME_LIMIT = 60.0
 
 
 @dataclass(frozen=True)
@@ -52,7 +56,7 @@ class SampledGameSettings:
       and the LP is solved again, at most this many times
       (:mod:`~ambush_planner.sampled.rounds`); 0: no rounds.
       For these three, ``None`` (default) means on for polygon maps (``site_rounds`` =
-      :data:`DEFAULT_SITE_ROUNDS`), off for occupancy grids.
+      :data:`DEFAULT_SITE_ROUNDS`), off for occupancy grids; :meth:`resolved` fixes them.
     - ``capture``: ``'segment'`` (default: an arc enters site k's zone when its segment comes
       within R of the site while its tail is outside; faithful to the continuous game) or
       ``'nodes'`` (the paper's rule: the arc's head is within R, its tail is not).
@@ -65,7 +69,9 @@ class SampledGameSettings:
     - ``robust``: plan against a game whose value bounds what an ambush *anywhere* gets (for
       k = 1): every reach zone grows by the site lattice's covering radius
       ``ambush_spacing / sqrt(2)``, sites cover the map's margin too, and a site's reward is
-      the largest within that radius. Slightly pessimistic; needs lattice sites.
+      the largest within that radius. Slightly pessimistic; needs lattice sites. ``None``
+      (default): on for occupancy grids with lattice sites, off for polygon maps (where gap
+      sites, offset vertices and site rounds make the plain game exact).
     - ``guarantee_spacing``: the smallest cell side delta (m) down to which the continuous
       guarantee is refined (see :mod:`~ambush_planner.exposure`); default R / 1024.
     - ``seed``: seeds PRM*/RRG and random sites (``None``: fresh OS entropy).
@@ -88,7 +94,7 @@ class SampledGameSettings:
     vehicle_radius: float = 0.0
     occupied_threshold: int = DEFAULT_OCCUPIED_THRESHOLD
     unknown_is_occupied: bool = True
-    robust: bool = False
+    robust: bool | None = None
     guarantee_spacing: float | None = None
     seed: int | None = None
 
@@ -117,14 +123,14 @@ class SampledGameSettings:
                 if value < 0:
                     raise InvalidSettingsError(f'{name} must be >= 0 m, got {value!r}')
                 object.__setattr__(self, name, value)
-        for name in ('unknown_is_occupied', 'robust'):
-            if not isinstance(getattr(self, name), bool):
-                raise InvalidSettingsError(f'{name} must be a bool, got {getattr(self, name)!r}')
-        for name in ('gap_sites', 'offset_vertices'):
+        if not isinstance(self.unknown_is_occupied, bool):
+            raise InvalidSettingsError('unknown_is_occupied must be a bool, got '
+                                       f'{self.unknown_is_occupied!r}')
+        for name in ('gap_sites', 'offset_vertices', 'robust'):
             if getattr(self, name) is not None and not isinstance(getattr(self, name), bool):
                 raise InvalidSettingsError(f'{name} must be a bool or None, got '
                                            f'{getattr(self, name)!r}')
-        if self.robust and self.ambush_sampling != 'lattice':
+        if self.robust is True and self.ambush_sampling != 'lattice':
             raise InvalidSettingsError('robust planning needs ambush_sampling = lattice (random '
                                        'sites do not cover the map within a known radius)')
         if self.seed is not None:
@@ -164,6 +170,20 @@ class SampledGameSettings:
         return self.offset_spacing if self.offset_spacing is not None \
             else self.ambush_radius / 4
 
+    def resolved(self, polygon_map: bool) -> SampledGameSettings:
+        """These settings with every map-dependent default (``None``) fixed for a polygon map
+        (``polygon_map``) or an occupancy grid."""
+        return dataclasses.replace(
+            self, gap_sites=self.gap_sites_on(polygon_map),
+            offset_vertices=self.offset_vertices_on(polygon_map),
+            site_rounds=self.site_rounds_for(polygon_map), robust=self.robust_on(polygon_map))
+
+    def robust_on(self, polygon_map: bool) -> bool:
+        """Whether the plan is robust on a polygon map (``polygon_map``) or a grid."""
+        if self.robust is not None:
+            return self.robust
+        return not polygon_map and self.ambush_sampling == 'lattice'
+
     def gap_sites_on(self, polygon_map: bool) -> bool:
         """Whether RED gets the gap sites on a polygon map (``polygon_map``) or a grid."""
         return polygon_map if self.gap_sites is None else self.gap_sites
@@ -188,6 +208,12 @@ class SampledGameSettings:
         """What the graph builders need of these settings."""
         return GraphSpec(kind=self.graph_type, spacing=self.graph_spacing_m,
                          num_samples=self.num_samples, step=self.rrg_step_m)
+
+
+def default(name: str) -> object:
+    """The default of the :class:`SampledGameSettings` field ``name`` (the one set of defaults
+    the CLI and the node take theirs from)."""
+    return {f.name: f.default for f in dataclasses.fields(SampledGameSettings)}[name]
 
 
 def _length(value: object, name: str) -> float:

@@ -159,8 +159,8 @@ class Study:
                            'build_seconds': 0.0, 'solve_seconds': 0.0, 'rounds_seconds': 0.0,
                            'seconds': time.perf_counter() - started}
         return base | {'num_vertices': result.num_vertices, 'num_edges': result.num_edges,
-                       'num_sites': result.num_ambush_sites, 'value': result.value,
-                       'ratio': result.value * l_r, 'guaranteed_value': result.guaranteed_value,
+                       'num_sites': result.num_ambush_sites, 'value': result.lp_value,
+                       'ratio': result.lp_value * l_r, 'guaranteed_value': result.guaranteed_value,
                        'guaranteed_ratio': result.guaranteed_value * l_r,
                        'attained_value': result.guarantee.attained,
                        'attained_ratio': result.guarantee.attained * l_r,

@@ -75,3 +75,16 @@ def test_the_parameter_file_and_the_documented_table_come_from_the_declarations(
     assert with_table(doc) == doc
     declared = yaml.safe_load(parameter_file())['/**']['ros__parameters']
     assert declared == {name: spec.default for name, spec in SPECS.items()}
+
+
+def test_the_node_defaults_are_the_cores():
+    """One set of defaults: the parameters' defaults give exactly the core's default settings
+    (pure: no node), and the node's time limit is the core's."""
+    from ambush_planner.ros.parameters import settings_from
+    from ambush_planner.sampled import SampledGameSettings
+    from ambush_planner.sampled.settings import DEFAULT_TIME_LIMIT
+    defaults = {name: spec.default for name, spec in SPECS.items()}
+    radius = defaults['ambush_radius']
+    assert settings_from(defaults, ambush_radius=radius, num_ambushes=defaults['num_ambushes'],
+                         seed=None) == SampledGameSettings(ambush_radius=radius)
+    assert defaults['solver_time_limit'] == DEFAULT_TIME_LIMIT
