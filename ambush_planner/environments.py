@@ -142,3 +142,21 @@ def random_environment(rng: np.random.Generator, width: float = 10.0, height: fl
             raise InvalidMapError(f'could not place {num_holes} holes in a {width} x {height} '
                                   f'rectangle; use fewer or smaller holes')
     return rectangle(width, height, [[list(c) for c in h.exterior.coords[:-1]] for h in holes])
+
+
+def rasterize(env: PolygonEnvironment, resolution: float, frame_id: str = 'map'):
+    """``env`` as an :class:`~ambush_planner.occupancy.OccupancyGrid` of ``resolution`` (m per
+    cell) over its bounding box: a cell is occupied (100) when its centre is not in the free
+    space, free (0) otherwise. The origin is the box's lower-left corner."""
+    import shapely
+
+    from .occupancy import OccupancyGrid
+    x0, y0, x1, y1 = env.free_space.bounds
+    width = max(int(math.ceil((x1 - x0) / resolution - 1e-9)), 1)
+    height = max(int(math.ceil((y1 - y0) / resolution - 1e-9)), 1)
+    xs = x0 + (np.arange(width) + 0.5) * resolution
+    ys = y0 + (np.arange(height) + 0.5) * resolution
+    gx, gy = np.meshgrid(xs, ys)
+    free = shapely.contains_xy(env.free_space, gx, gy)
+    return OccupancyGrid(data=np.where(free, 0, 100).astype(np.int8), resolution=resolution,
+                         origin=(x0, y0, 0.0), frame_id=frame_id)

@@ -115,3 +115,12 @@ def test_the_cli_plans_what_the_core_plans_with_its_defaults(capsys, tmp_path, k
     for mine, theirs in zip(doc['routes'], core.routes):
         assert mine['probability'] == pytest.approx(theirs.probability, abs=1e-12)
         assert np.allclose(mine['points'], theirs.points)
+
+
+def test_a_long_plan_reports_its_stages_on_stderr(capsys):
+    from ambush_planner.cli.sample import stderr_progress
+    from ambush_planner.progress import SITE_ROUND, Progress
+    stderr_progress(quiet=0.0)(Progress(SITE_ROUND, 3, detail='120 sites'))
+    stderr_progress(quiet=1e9)(Progress(SITE_ROUND, 4, detail='130 sites'))
+    err = capsys.readouterr().err
+    assert f'{SITE_ROUND} 3: 120 sites' in err and '130 sites' not in err

@@ -7,11 +7,14 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import math
+import sys
+import time
 from pathlib import Path
 
 from ..errors import InvalidSettingsError
 from ..occupancy import OccupancyGrid
 from ..polygon import PolygonEnvironment
+from ..progress import Progress
 from ..builders import GRAPH_TYPES
 from ..sampled import SampledGameSettings, SampledPlan, make_world, plan
 from ..sampled.settings import CAPTURE_RULES, DEFAULT_TIME_LIMIT, SITE_SAMPLINGS, default
@@ -145,13 +148,31 @@ def summary(result: SampledPlan, polygon_map: bool = False) -> dict:
     }
 
 
+#: A plan running longer than this (s) reports its stages on stderr.
+QUIET_SECONDS = 5.0
+
+
+def stderr_progress(quiet: float = QUIET_SECONDS):
+    """A progress callback that prints each stage to stderr once the plan has run ``quiet``
+    seconds, so that a long plan says what it is doing."""
+    started = time.perf_counter()
+
+    def report(progress: Progress) -> None:
+        elapsed = time.perf_counter() - started
+        if elapsed >= quiet:
+            round_ = f' {progress.round}' if progress.round else ''
+            print(f'[{elapsed:6.1f} s] {progress.stage}{round_}: {progress.detail}',
+                  file=sys.stderr, flush=True)
+    return report
+
+
 def run(args: argparse.Namespace) -> int:
     world = read_map(args.map)
     rewards = OccupancyGrid.from_yaml(args.rewards) if args.rewards else None
     settings = settings_from(args, world)
     result = plan(world, settings, start=parse_point(args.start, 'start'),
                   goal=parse_point(args.goal, 'goal'), rewards=rewards,
-                  time_limit=args.time_limit)
+                  time_limit=args.time_limit, progress=stderr_progress())
     if args.plot:
         from ..figures.sampled import save_plans
         save_plans([result], world, args.plot, columns=1, width=7.0)

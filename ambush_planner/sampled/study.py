@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from ..critical_graph import ambush_cut
-from ..environments import paper_example, random_environment
+from ..environments import paper_example, random_environment, rasterize
 from ..errors import NoPathError
 from ..polygon import PolygonEnvironment
 from .plan import plan
@@ -169,6 +169,125 @@ class Study:
                        'solve_seconds': result.solve_seconds,
                        'rounds_seconds': result.rounds_seconds,
                        'seconds': time.perf_counter() - started}
+
+
+#: Columns of the exactness study (:func:`exactness_rows`).
+EXACTNESS_FIELDS = ('environment', 'radius', 'map', 'l_R', 'optimum', 'value', 'attained',
+                    'lp_value', 'exposure_ratio', 'guarantee_ratio', 'settled', 'num_vertices',
+                    'site_rounds', 'robust', 'seconds')
+
+
+@dataclass(frozen=True)
+class ExactnessConfig:
+    """The exactness study: ``num_environments`` random 10 x 6 m polygon maps (seeded by
+    ``seed``), each planned with the default settings as a polygon map (source and sink
+    segments) and rasterized at ``resolution`` (m) as an occupancy grid (start and goal at
+    mid-left and mid-right, ``margin`` m from the sides; safe discs 2R), for each R of
+    ``radii``."""
+
+    num_environments: int = 50
+    radii: tuple[float, ...] = (0.5, 0.8, 1.2)
+    resolution: float = 0.05
+    margin: float = 0.075
+    seed: int = 2024
+
+
+def exactness_rows(config: ExactnessConfig, progress: Callable[[str], None] = lambda m: None,
+                   done: set[tuple] | None = None) -> Iterator[dict]:
+    """One row per plan: its value against an ambush anywhere (``value``, the guarantee) and
+    the best actual ambush point (``attained``) against the polygon's optimum ``1/l_R``
+    (``exposure_ratio = attained * l_R``) and against each other (``guarantee_ratio =
+    value / attained``), with the plan's wall time. ``done`` keys ``(environment, radius,
+    map)`` are skipped."""
+    done = done or set()
+    for e in range(config.num_environments):
+        env = random_environment(np.random.default_rng([config.seed, e]))
+        grid = rasterize(env, config.resolution)
+        x0, y0, x1, y1 = env.free_space.bounds
+        middle = 0.5 * (y0 + y1)
+        terminals = {'start': (x0 + config.margin, middle), 'goal': (x1 - config.margin, middle)}
+        for radius in config.radii:
+            l_r = ambush_cut(env, radius).l_R
+            for kind, world, where in (('polygon', env, {}), ('grid', grid, terminals)):
+                if (e, float(radius), kind) in done:
+                    continue
+                started = time.perf_counter()
+                try:
+                    result = plan(world, SampledGameSettings(ambush_radius=radius, seed=0),
+                                  **where)
+                except NoPathError:
+                    continue
+                seconds = time.perf_counter() - started
+                g = result.guarantee
+                row = {'environment': e, 'radius': radius, 'map': kind, 'l_R': l_r,
+                       'optimum': 1 / l_r, 'value': result.value, 'attained': g.attained,
+                       'lp_value': result.lp_value, 'exposure_ratio': g.attained * l_r,
+                       'guarantee_ratio': g.value / g.attained if g.attained > 0
+                       else float('nan'), 'settled': g.settled,
+                       'num_vertices': result.num_vertices, 'site_rounds': result.site_rounds,
+                       'robust': result.settings.robust, 'seconds': seconds}
+                progress(f'env {e} R = {radius:g} {kind}: exposure x l_R = '
+                         f'{row["exposure_ratio"]:.4f}, guarantee / exposure = '
+                         f'{row["guarantee_ratio"]:.4f} ({seconds:.1f} s)')
+                yield row
+
+
+def run_exactness(config: ExactnessConfig, csv_path: Path,
+                  progress: Callable[[str], None] = lambda m: None,
+                  resume: bool = False) -> list[dict]:
+    """:func:`exactness_rows` into ``csv_path`` as they come (``resume`` keeps the rows there)."""
+    rows = read_rows(csv_path) if resume and csv_path.exists() else []
+    done = {(int(r['environment']), float(r['radius']), r['map']) for r in rows}
+    csv_path.parent.mkdir(parents=True, exist_ok=True)
+    with open(csv_path, 'a' if rows else 'w', newline='') as out:
+        writer = csv.DictWriter(out, fieldnames=EXACTNESS_FIELDS)
+        if not rows:
+            writer.writeheader()
+        for row in exactness_rows(config, progress, done):
+            writer.writerow(row)
+            out.flush()
+            rows.append({k: str(v) for k, v in row.items()})
+    return rows
+
+
+@dataclass(frozen=True)
+class ExactnessSummary:
+    """The exactness study at one map kind and R: worst and mean ratios, shares, times."""
+
+    map: str
+    radius: float
+    plans: int
+    mean_exposure_ratio: float
+    max_exposure_ratio: float
+    exposure_within: float            # share with exposure_ratio <= 1.02
+    max_guarantee_ratio: float
+    guarantee_within: float           # share with guarantee_ratio <= 1.05
+    sound: float                      # share with value >= attained (always 1)
+    mean_seconds: float
+    max_seconds: float
+
+
+def summarise_exactness(rows: list[dict]) -> list[ExactnessSummary]:
+    """Per map kind and R (in that order)."""
+    out = []
+    for kind in ('polygon', 'grid'):
+        for radius in sorted({float(r['radius']) for r in rows}):
+            group = [r for r in rows if r['map'] == kind and float(r['radius']) == radius]
+            if not group:
+                continue
+            exp = np.array([float(r['exposure_ratio']) for r in group])
+            gua = np.array([float(r['guarantee_ratio']) for r in group])
+            sec = np.array([float(r['seconds']) for r in group])
+            out.append(ExactnessSummary(
+                map=kind, radius=radius, plans=len(group), mean_exposure_ratio=float(exp.mean()),
+                max_exposure_ratio=float(exp.max()),
+                exposure_within=float(np.mean(exp <= 1.02 + 1e-9)),
+                max_guarantee_ratio=float(np.nanmax(gua)),
+                guarantee_within=float(np.mean(gua <= 1.05 + 1e-9)),
+                sound=float(np.mean([float(r['value']) >= float(r['attained']) - 1e-12
+                                     for r in group])),
+                mean_seconds=float(sec.mean()), max_seconds=float(sec.max())))
+    return out
 
 
 @dataclass(frozen=True)
