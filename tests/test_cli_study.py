@@ -4,6 +4,8 @@ from __future__ import annotations
 import csv
 import json
 
+import pytest
+
 from ambush_planner.cli import main
 from ambush_planner.sampled.study import StudyConfig, Study
 
@@ -38,3 +40,22 @@ def test_study_options_are_validated(tmp_path, capsys):
     assert main(['study', '--quick', '--out', str(tmp_path), '--grid-divisors', '1,x']) == 2
     assert '--grid-divisors' in capsys.readouterr().err
     assert main(['study', '--quick', '--out', str(tmp_path), '--environments', '0']) == 2
+
+
+def test_the_exactness_study_writes_rows_a_figure_and_a_table(capsys, tmp_path):
+    """One environment at R = 1.2 m: a polygon plan and its rasterized grid's, each with its
+    value bracketed (guarantee / exposure within 5 %) and the polygon's exposure exactly
+    1/l_R."""
+    import csv
+    from ambush_planner.cli import main
+    assert main(['study', '--exactness', '--environments', '1', '--radii', '1.2',
+                 '--out', str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert 'polygon' in out and 'grid' in out
+    with open(tmp_path / 'exactness.csv', newline='') as f:
+        rows = {r['map']: r for r in csv.DictReader(f)}
+    assert set(rows) == {'polygon', 'grid'}
+    assert float(rows['polygon']['exposure_ratio']) == pytest.approx(1.0, abs=1e-9)
+    for row in rows.values():
+        assert 1.0 - 1e-12 <= float(row['guarantee_ratio']) <= 1.05
+    assert (tmp_path / 'exactness.png').read_bytes()[:4] == b'\x89PNG'

@@ -8,7 +8,8 @@ from dataclasses import asdict, replace
 from pathlib import Path
 
 from ..errors import InvalidSettingsError
-from ..sampled.study import (BELOW, WITHIN, Study, StudyConfig, converged_level, summarise)
+from ..sampled.study import (BELOW, WITHIN, ExactnessConfig, Study, StudyConfig, converged_level,
+                             run_exactness, summarise, summarise_exactness)
 from .site_flags import add_site_generation_flags
 
 
@@ -33,6 +34,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help='ambush sites every R/F (default 3)')
     p.add_argument('--robust', action='store_true', help='plan robustly (sample --robust)')
     add_site_generation_flags(p, on='on', rounds='16')
+    p.add_argument('--exactness', action='store_true',
+                   help='the exactness study instead: default plans on random polygon maps and '
+                        'their rasterized grids, exposure / optimum and guarantee / exposure')
+    p.add_argument('--radii', metavar='R,R,...',
+                   help='--exactness: the radii R (m; default 0.5,0.8,1.2)')
     p.add_argument('--skip-example', action='store_true', help='only the random environments')
     p.add_argument('--resume', action='store_true',
                    help='keep the rows already in DIR/study.csv and run only the missing ones')
@@ -74,7 +80,35 @@ def config_from(args: argparse.Namespace) -> StudyConfig:
     return replace(config, **changes)
 
 
+def run_exactness_study(args: argparse.Namespace) -> int:
+    """``study --exactness``: rows to DIR/exactness.csv, the figure DIR/exactness.png, a table."""
+    changes: dict = {}
+    if args.environments is not None:
+        changes['num_environments'] = _positive(args.environments, '--environments')
+    if args.radii:
+        changes['radii'] = tuple(_numbers(args.radii, '--radii', float))
+    config = replace(ExactnessConfig(), **changes)
+    out = Path(args.out)
+    rows = run_exactness(config, out / 'exactness.csv',
+                         progress=lambda message: print(message, file=sys.stderr, flush=True),
+                         resume=args.resume)
+    from ..figures.sampled import save_exactness_figure
+    figure = save_exactness_figure(rows, out / 'exactness.png')
+    print(f'  {"map":7} {"R":>4} {"plans":>5} {"timed out":>9} {"exposure x l_R":>14} '
+          f'{"max":>6} {"<= 1.02":>7} {"guarantee / exposure max":>24} {"<= 1.05":>7} '
+          f'{"mean s":>6} {"max s":>6}')
+    for s in summarise_exactness(rows):
+        print(f'  {s.map:7} {s.radius:4g} {s.plans:5d} {s.timed_out:9d} '
+              f'{s.mean_exposure_ratio:14.3f} {s.max_exposure_ratio:6.3f} '
+              f'{s.exposure_within:7.0%} {s.max_guarantee_ratio:24.4f} {s.guarantee_within:7.0%} '
+              f'{s.mean_seconds:6.1f} {s.max_seconds:6.1f}')
+    print(f'wrote {out / "exactness.csv"}, {figure}')
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
+    if args.exactness:
+        return run_exactness_study(args)
     config = config_from(args)
     out = Path(args.out)
     study = Study(config, out / 'study.csv',

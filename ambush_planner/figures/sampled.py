@@ -210,3 +210,34 @@ def _boxes(ax: Axes, rows: list[dict], column: str, builder: str) -> None:
 
 def _radius(rows: list[dict]) -> str:
     return f'{float(rows[0]["radius"]):g} m'
+
+
+def save_exactness_figure(rows: list[dict], path: str | Path, dpi: int = 100) -> Path:
+    """The exactness study (:func:`~ambush_planner.sampled.study.exactness_rows`): per plan,
+    exposure / optimum (top) and guarantee / exposure (bottom), polygon maps and their
+    rasterized grids, one colour per R; the goals (1.02 and 1.05) dashed."""
+    path = Path(path)
+    fig = Figure(figsize=(8, 6))
+    FigureCanvasAgg(fig)
+    radii = sorted({float(r['radius']) for r in rows})
+    colours = ['#1f77b4', '#ff7f0e', '#2ca02c', '#9467bd', '#8c564b']
+    panels = (('exposure_ratio', 1.02, 'exposure / polygon optimum 1/l_R'),
+              ('guarantee_ratio', 1.05, 'guarantee / exposure'))
+    for i, (column, goal, ylabel) in enumerate(panels):
+        ax = fig.add_subplot(2, 1, i + 1)
+        for j, (kind, marker) in enumerate((('polygon', 'o'), ('grid', 's'))):
+            for k, radius in enumerate(radii):
+                group = [r for r in rows if r['map'] == kind and float(r['radius']) == radius
+                         and r[column] not in ('', 'nan')]
+                x = [int(r['environment']) + 0.15 * (3 * j + k - 2) for r in group]
+                ax.scatter(x, [float(r[column]) for r in group], s=12, marker=marker,
+                           facecolors=colours[k % len(colours)] if kind == 'polygon' else 'none',
+                           edgecolors=colours[k % len(colours)],
+                           label=f'{kind}, R = {radius:g} m')
+        ax.axhline(goal, color=RED_COLOUR, linestyle='--', linewidth=1, label=f'goal {goal:g}')
+        ax.set_ylabel(ylabel, fontsize=8)
+        ax.set_xlabel('environment', fontsize=8)
+        ax.legend(fontsize=6, ncol=4)
+    fig.tight_layout()
+    save_png(fig, path, dpi)
+    return path

@@ -20,7 +20,7 @@ import numpy as np
 
 from ..critical_graph import ambush_cut
 from ..environments import paper_example, random_environment, rasterize
-from ..errors import NoPathError
+from ..errors import NoPathError, SolverTimeout
 from ..polygon import PolygonEnvironment
 from .plan import plan
 from .settings import SampledGameSettings
@@ -217,6 +217,15 @@ def exactness_rows(config: ExactnessConfig, progress: Callable[[str], None] = la
                                   **where)
                 except NoPathError:
                     continue
+                except SolverTimeout:        # the first solve did not end: no plan, say so
+                    nan = float('nan')
+                    progress(f'env {e} R = {radius:g} {kind}: timed out')
+                    yield {'environment': e, 'radius': radius, 'map': kind, 'l_R': l_r,
+                           'optimum': 1 / l_r, 'value': nan, 'attained': nan, 'lp_value': nan,
+                           'exposure_ratio': nan, 'guarantee_ratio': nan, 'settled': False,
+                           'num_vertices': 0, 'site_rounds': 0, 'robust': None,
+                           'seconds': time.perf_counter() - started}
+                    continue
                 seconds = time.perf_counter() - started
                 g = result.guarantee
                 row = {'environment': e, 'radius': radius, 'map': kind, 'l_R': l_r,
@@ -257,6 +266,7 @@ class ExactnessSummary:
     map: str
     radius: float
     plans: int
+    timed_out: int                    # runs whose first solve did not end within the limit
     mean_exposure_ratio: float
     max_exposure_ratio: float
     exposure_within: float            # share with exposure_ratio <= 1.02
@@ -275,12 +285,17 @@ def summarise_exactness(rows: list[dict]) -> list[ExactnessSummary]:
             group = [r for r in rows if r['map'] == kind and float(r['radius']) == radius]
             if not group:
                 continue
+            all_sec = np.array([float(r['seconds']) for r in group])
+            group = [r for r in group if r['value'] not in ('nan', '') and
+                     not np.isnan(float(r['value']))]
+            if not group:
+                continue
             exp = np.array([float(r['exposure_ratio']) for r in group])
             gua = np.array([float(r['guarantee_ratio']) for r in group])
-            sec = np.array([float(r['seconds']) for r in group])
+            sec = all_sec
             out.append(ExactnessSummary(
-                map=kind, radius=radius, plans=len(group), mean_exposure_ratio=float(exp.mean()),
-                max_exposure_ratio=float(exp.max()),
+                map=kind, radius=radius, plans=len(group), timed_out=len(all_sec) - len(group),
+                mean_exposure_ratio=float(exp.mean()), max_exposure_ratio=float(exp.max()),
                 exposure_within=float(np.mean(exp <= 1.02 + 1e-9)),
                 max_guarantee_ratio=float(np.nanmax(gua)),
                 guarantee_within=float(np.mean(gua <= 1.05 + 1e-9)),
