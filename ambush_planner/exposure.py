@@ -47,7 +47,7 @@ START_SPACING = 0.5
 #: about this far apart meet nothing; see the module docstring).
 MIN_SPACING = 1 / 16384
 #: Cells are refined while their bound exceeds the best attained value by more than this.
-TOLERANCE = 1e-6
+TOLERANCE = 1e-9
 #: Route segments are cut into pieces no longer than this (in units of R) for the pair test.
 PIECE = 0.25
 #: Most pairs of (route, piece) examined by the pair test at one level, and most (route,

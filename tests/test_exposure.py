@@ -28,7 +28,7 @@ def test_two_parallel_routes_exactly(gap, expected):
     e = exposure(routes, 1.0, REGION)
     assert e.settled
     assert e.attained == pytest.approx(expected, abs=1e-12)
-    assert e.value == pytest.approx(expected, abs=1e-5)
+    assert e.value == pytest.approx(expected, abs=1e-9)
 
 
 def test_three_routes_meeting_at_one_point_only():
@@ -62,7 +62,7 @@ def test_sound_against_dense_random_ambushes():
     points = rng.uniform([-5, -10], [15, 10], size=(200_000, 2))
     assert route_exposure(routes, points, 0.8).max() <= e.value + 1e-12
     assert e.attained <= e.value
-    assert e.settled and e.value - e.attained <= 1e-5
+    assert e.settled and e.value - e.attained <= 1e-9
 
 
 ENVIRONMENTS = [0, 1, 3, 5]
@@ -79,7 +79,7 @@ def test_continuous_games_routes_have_exposure_one_over_l_r(index):
     e = exposure(routes, 0.8, env.free_space.envelope)
     assert e.settled
     assert e.attained == pytest.approx(1 / game.l_R, abs=1e-12)
-    assert e.value == pytest.approx(1 / game.l_R, abs=1e-5)
+    assert e.value == pytest.approx(1 / game.l_R, abs=1e-9)
 
 
 @pytest.mark.parametrize('index', ENVIRONMENTS)

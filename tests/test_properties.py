@@ -185,4 +185,4 @@ def test_random_polygon_environments_never_crash(seed, radius, holes):
     check_plan(result)
     assert result.guaranteed_value >= float(continuous.value) - 1e-9
     # Gap sites (on by default here): RED holds the cut's C_ik, so the LP value is not below.
-    assert result.value >= float(continuous.value) - 1e-9
+    assert result.lp_value >= float(continuous.value) - 1e-9

@@ -83,8 +83,8 @@ def test_gap_sites_keep_the_value_from_falling_below_one_over_l_r(seed):
     common = dict(ambush_radius=radius, graph_spacing=radius / 8, **PLAIN)
     lattice = plan(env, SampledGameSettings(gap_sites=False, **common))
     with_gaps = plan(env, SampledGameSettings(**common))
-    assert lattice.value < truth - 0.02
-    assert with_gaps.value >= truth - 1e-9
+    assert lattice.lp_value < truth - 0.02
+    assert with_gaps.lp_value >= truth - 1e-9
     assert with_gaps.num_ambush_sites > lattice.num_ambush_sites
 
 
@@ -97,4 +97,4 @@ def test_grids_get_gap_sites_only_when_asked():
     default = plan(grid, SampledGameSettings(**common), **kwargs)
     asked = plan(grid, SampledGameSettings(gap_sites=True, **common), **kwargs)
     assert asked.game.site_xy.shape[0] > default.game.site_xy.shape[0]
-    assert asked.value >= default.value - 1e-9
+    assert asked.lp_value >= default.lp_value - 1e-9

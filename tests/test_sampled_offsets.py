@@ -80,8 +80,8 @@ def test_offsets_reach_one_over_l_r_where_a_coarse_grid_cannot(seed):
     common = dict(ambush_radius=radius, graph_spacing=radius / 3, site_rounds=0)
     grid = plan(env, SampledGameSettings(offset_vertices=False, **common))
     offsets = plan(env, SampledGameSettings(**common))
-    assert grid.value > truth * 1.05
-    assert offsets.value == pytest.approx(truth)
+    assert grid.lp_value > truth * 1.05
+    assert offsets.lp_value == pytest.approx(truth)
     assert offsets.num_vertices > grid.num_vertices
 
 

@@ -36,7 +36,7 @@ def test_guaranteed_value_never_below_the_continuous_value(graph_type, seed):
     result = plan(env, SampledGameSettings(ambush_radius=radius, graph_type=graph_type,
                                            seed=seed, site_rounds=0, **SMALL[graph_type]))
     assert result.guaranteed_value >= truth - 1e-9
-    assert result.value >= truth - 1e-9          # gap sites: never below 1/l_R
+    assert result.lp_value >= truth - 1e-9          # gap sites: never below 1/l_R
     assert result.guarantee.attained <= result.guaranteed_value
     assert result.certificate.closes()
     assert sum(p for p, _ in result.routes) == pytest.approx(1.0)
@@ -52,7 +52,7 @@ def test_robust_plans_value_bounds_every_continuous_ambush(seed):
     robust = plan(env, SampledGameSettings(ambush_radius=radius, graph_spacing=0.4, robust=True,
                                            **lattice))
     # An actual ambush point's reward never beats the robust LP value (for k = 1) ...
-    assert robust.guarantee.attained <= robust.value + 1e-9
+    assert robust.guarantee.attained <= robust.lp_value + 1e-9
     assert robust.value >= truth - 1e-9
     # ... and robust routes are no easier to ambush than plain ones (on the same graph).
     assert robust.guarantee.attained <= plain.guarantee.attained + 1e-9
@@ -237,7 +237,7 @@ def test_build_then_solve_elsewhere_equals_plan():
     built = build(env, settings)
     assert built.game.num_arcs == built.game_graph.num_arcs and built.build_seconds >= 0
     split = finish_plan(built, solve(built.game, 'lp'))
-    assert split.value == pytest.approx(plan(env, settings, method='lp').value)
+    assert split.lp_value == pytest.approx(plan(env, settings, method='lp').lp_value)
     assert split.guaranteed_value >= 1 / ambush_cut(env, 0.7).l_R - 1e-9
 
 

@@ -65,12 +65,12 @@ def test_rounds_bring_the_exposure_down_to_the_value():
     once = plan(env, SampledGameSettings(ambush_radius=radius, site_rounds=0))
     rounds = plan(env, SampledGameSettings(ambush_radius=radius))
     # Without rounds the LP's optimum passes two routes within R of a point no site holds.
-    assert once.value == pytest.approx(truth) and once.guarantee.attained > truth * 1.5
+    assert once.lp_value == pytest.approx(truth) and once.guarantee.attained > truth * 1.5
     assert rounds.site_rounds >= 1 and rounds.rounds_seconds > 0
     assert rounds.num_ambush_sites > once.num_ambush_sites
     assert rounds.value == pytest.approx(truth)
     assert rounds.guarantee.attained == pytest.approx(truth)
-    assert rounds.value >= once.value - 1e-9           # rounds only add sites
+    assert rounds.lp_value >= once.lp_value - 1e-9          # rounds only add sites
 
 
 def test_a_round_that_runs_out_of_time_leaves_the_last_plan(monkeypatch):
@@ -88,4 +88,4 @@ def test_a_round_that_runs_out_of_time_leaves_the_last_plan(monkeypatch):
     env = corridor_with_hole()
     result = plan(env, SampledGameSettings(ambush_radius=0.8), time_limit=1000.0)
     assert len(calls) == 2 and calls[0] == 1000.0 and 0 < calls[1] <= ROUNDS_SHARE * 1000.0
-    assert result.site_rounds == 0 and result.value == pytest.approx(0.25)
+    assert result.site_rounds == 0 and result.lp_value == pytest.approx(0.25)
