@@ -23,9 +23,7 @@ def test_the_shipped_log_replays_with_zero_mismatches(capsys):
     assert len(doc['plans']) == 5 and len(doc['plan_route_calls']) >= 3
     assert len(doc['dispatches']) == 7 and doc['draw_sequence']['ok']
     for plan in doc['plans']:
-        # The published value is the exposure's bound; a log recorded when it was the LP value
-        # (equal on these plans: 1/3) agrees to rounding.
-        assert plan['replayed_value'] == pytest.approx(plan['value'], abs=1e-12)
+        assert plan['replayed_value'] == plan['value']             # bit for bit
 
 
 def test_the_shipped_log_is_small():

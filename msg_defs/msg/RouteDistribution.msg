@@ -2,8 +2,8 @@
 # and RED's optimal ambush strategy. What RED may learn; never a realization.
 std_msgs/Header header
 string plan_id                   # unique id of this plan; DispatchRoute names it
-float64 game_value               # optimal value: probability (expected reward) that BLUE is ambushed
-float64 guaranteed_value         # upper bound on what an ambush anywhere in the map achieves (>= game_value)
+float64 game_value               # the value: probability (expected reward) that an ambush anywhere catches BLUE
+float64 guaranteed_value         # the exposure evaluator's bound on an ambush anywhere (game_value is this bound)
 float64 certificate_gap          # upper - lower bound of the duality certificate (<= 1e-7 when optimal)
 uint32 num_ambushes              # k, the number of ambush teams RED places
 float64 ambush_radius            # reach R of each ambush, metres

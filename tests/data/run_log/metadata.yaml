@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 11413650531
+    nanoseconds: 19306200318
   starting_time:
-    nanoseconds_since_epoch: 1797630320198130943
+    nanoseconds_since_epoch: 1797632895016814183
   message_count: 25
   topics_with_message_count:
   - topic_metadata:
@@ -143,149 +143,149 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-12aaa2d0.mcap
+  - 000001_plan_0001-6724cc9e.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-0eeaf057.mcap
+  - 000005_plan_0002-166f1a0d.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
   - 000008_dispatch_000004.mcap
   - 000009_mission_mission-0001_000001.mcap
-  - 000010_plan_0003-d1ef0756.mcap
+  - 000010_plan_0003-b6252b01.mcap
   - 000011_dispatch_000005.mcap
   - 000012_mission_mission-0001_000002.mcap
-  - 000013_plan_0004-04bef2cf.mcap
+  - 000013_plan_0004-935a0284.mcap
   - 000014_dispatch_000006.mcap
   - 000015_mission_mission-0001_000003.mcap
   - 000016_mission_mission-0001_000004.mcap
-  - 000017_plan_0005-8a12b757.mcap
+  - 000017_plan_0005-4f2e8bd0.mcap
   - 000018_plan_route_000003.mcap
   - 000019_dispatch_000007.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797630319689037113
+      nanoseconds_since_epoch: 1797632894597449012
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-12aaa2d0.mcap
+  - path: 000001_plan_0001-6724cc9e.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797630320198130943
+      nanoseconds_since_epoch: 1797632895016814183
     duration:
-      nanoseconds: 4552969156
+      nanoseconds: 1274910499
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797630321185350658
+      nanoseconds_since_epoch: 1797632896013211345
     duration:
-      nanoseconds: 3569750643
+      nanoseconds: 302632279
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797630325793341428
+      nanoseconds_since_epoch: 1797632897352167679
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797630325813068967
+      nanoseconds_since_epoch: 1797632897370860948
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-0eeaf057.mcap
+  - path: 000005_plan_0002-166f1a0d.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797630320198130943
+      nanoseconds_since_epoch: 1797632895016814183
     duration:
-      nanoseconds: 5943734089
+      nanoseconds: 2515272099
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797630325832303110
+      nanoseconds_since_epoch: 1797632897388152429
     duration:
-      nanoseconds: 314915961
+      nanoseconds: 157251974
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797630326177451937
+      nanoseconds_since_epoch: 1797632897566178084
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000008_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797630327195256668
+      nanoseconds_since_epoch: 1797632898584901287
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000009_mission_mission-0001_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797630327495756158
+      nanoseconds_since_epoch: 1797632898876778540
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000010_plan_0003-d1ef0756.mcap
+  - path: 000010_plan_0003-b6252b01.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797630320198130943
+      nanoseconds_since_epoch: 1797632895016814183
     duration:
-      nanoseconds: 7458335904
+      nanoseconds: 4050978004
     message_count: 2
   - path: 000011_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797630327673754180
+      nanoseconds_since_epoch: 1797632899075505399
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000012_mission_mission-0001_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797630327677283498
+      nanoseconds_since_epoch: 1797632899095202561
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000013_plan_0004-04bef2cf.mcap
+  - path: 000013_plan_0004-935a0284.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797630320198130943
+      nanoseconds_since_epoch: 1797632895016814183
     duration:
-      nanoseconds: 9784591692
+      nanoseconds: 6461796104
     message_count: 3
   - path: 000014_dispatch_000006.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797630329988830938
+      nanoseconds_since_epoch: 1797632901491059539
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000015_mission_mission-0001_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797630329990486252
+      nanoseconds_since_epoch: 1797632901511391301
     duration:
       nanoseconds: 0
     message_count: 0
   - path: 000016_mission_mission-0001_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797630331004342349
+      nanoseconds_since_epoch: 1797632902521516894
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000017_plan_0005-8a12b757.mcap
+  - path: 000017_plan_0005-4f2e8bd0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797630329846401766
+      nanoseconds_since_epoch: 1797632901355129433
     duration:
-      nanoseconds: 1731904754
+      nanoseconds: 12904812087
     message_count: 3
   - path: 000018_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797630331037433284
+      nanoseconds_since_epoch: 1797632902549770709
     duration:
-      nanoseconds: 542029273
+      nanoseconds: 11723385999
     message_count: 2
   - path: 000019_dispatch_000007.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797630331611781474
+      nanoseconds_since_epoch: 1797632914323014501
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797630319689037113'
-    ambush_planner.ended_ns: '1797630331680171073'
+    ambush_planner.started_ns: '1797632894597449012'
+    ambush_planner.ended_ns: '1797632914362866472'
   ros_distro: ''
