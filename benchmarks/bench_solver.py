@@ -1,6 +1,6 @@
-"""Benchmark of issue 8: the fast exact solver against the one-shot LP, side by side.
+"""The fast exact solver against the one-shot LP, side by side.
 
-The instances are the issue's: an 8-connected grid over a 10 x 10 m map with three rectangular
+The instances: an 8-connected grid over a 10 x 10 m map with three rectangular
 holes, ambush sites on a lattice, R = 1.3 m, the paper's node capture rule, built through the
 product path (``ambush_planner.sampled.plan.build``, the same code ``plan()`` runs); and
 ``city``, the same builder on the shipped demo map (60 x 40 m, depot to bank, R = 4 m) at
@@ -74,8 +74,8 @@ class Instance:
     city: tuple[float, float] | None = None
 
 
-#: The issue's instances, the 50k one, and two in the hard regime (sites every R / 13: RED's
-#: optimum spreads over 100-450 sites, see the README section *The fast exact solver*); and
+#: The grid instances, the 50k one, and two in the hard regime (sites every R / 13: RED's
+#: optimum spreads over 100-450 sites, see docs/solver.md); and
 #: the 50k / 10k one on the shipped CIT map (depot to bank, R = 4 m, sites every R / 9).
 INSTANCES = {i.name: i for i in (Instance('small', 30, 30), Instance('medium', 60, 40),
                                  Instance('large', 100, 50), Instance('huge', 244, 100),

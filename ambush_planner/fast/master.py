@@ -162,7 +162,7 @@ class RestrictedMaster:
         but HiGHS recomputes its weights exactly after new rows: ~0.1 s per re-solve on a
         50k-vertex game even when it then takes five iterations (Devex: ~0.01 s); in the hard
         regime re-solves take thousands of iterations, and Devex throughout made a replan 3×
-        slower. See the README section *The fast exact solver*.
+        slower. See docs/solver.md.
         """
         highs = self._highs
         short = self._last_iterations is not None and self._last_iterations < DEVEX_BELOW

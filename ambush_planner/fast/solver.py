@@ -50,7 +50,7 @@ class FastOptions:
     - ``sites_per_round``: most overloaded sites added per round.
     - ``max_rounds``: master/oracle rounds before giving up on generation and solving the
       one-shot LP (games whose optimal RED strategy spreads over hundreds of sites converge
-      slowly; see the README section *The fast exact solver*).
+      slowly; see docs/solver.md).
     - ``gap``: the loop stops when the oracles' bounds are within ``gap * max(1, |value|)``.
     - ``highs_tolerance``: HiGHS's primal/dual feasibility tolerance in the master.
     - ``fallback``: solve the one-shot LP when generation does not finish (else raise

@@ -62,16 +62,19 @@ def test_a_changed_map_cell_that_does_not_change_the_plan_still_fails_the_digest
     assert failed(report) == {('plan', report.plans[0].ident, 'map digest')}
 
 
-def test_a_dispatched_path_outside_the_support_is_caught(tmp_path):
-    session = copy_session(tmp_path / 'log')
-    path_file = next(session.glob('*_dispatch_000001.mcap'))
-
+def with_first_dispatch_moved(session):
+    """``session`` with a pose of its first dispatched path moved 1 m off its route."""
     def moved(topic: str, data: bytes) -> bytes:
         msg = deserialize_message(data, Path)
         msg.poses[1].pose.position.y += 1.0
         return serialize_message(msg)
 
-    rewrite(path_file, moved)
+    rewrite(next(session.glob('*_dispatch_000001.mcap')), moved)
+    return session
+
+
+def test_a_dispatched_path_outside_the_support_is_caught(tmp_path):
+    session = with_first_dispatch_moved(copy_session(tmp_path / 'log'))
     assert ('dispatch', '1', "path in the plan's support") in failed(replay(read_log(session)))
 
 
@@ -207,15 +210,7 @@ def test_a_log_whose_value_was_raised_is_reported_better(tmp_path):
 
 
 def test_a_tampered_draw_fails_both_checks(tmp_path):
-    session = copy_session(tmp_path / 'log')
-    path_file = next(session.glob('*_dispatch_000001.mcap'))
-
-    def moved(topic: str, data: bytes) -> bytes:
-        msg = deserialize_message(data, Path)
-        msg.poses[1].pose.position.y += 1.0
-        return serialize_message(msg)
-
-    rewrite(path_file, moved)
+    session = with_first_dispatch_moved(copy_session(tmp_path / 'log'))
     for check in ('exact', 'equivalent'):
         assert ('dispatch', '1', "path in the plan's support") in failed(
             replay(read_log(session), check=check))
