@@ -6,8 +6,9 @@ environments like the paper's benchmark (Section IV.B): a rectangle crossed from
 side (source) to its right side (sink) around a few random, non-overlapping polygonal holes.
 
 Occupancy grids (:class:`~ambush_planner.occupancy.OccupancyGrid`, with a start and a goal):
-:func:`rasterize` turns an environment into one, and :func:`district` draws a city district
-(blocks, streets and squares) of a few kilometres.
+:func:`rasterize` turns an environment into one, :func:`block_city` draws a seeded city of a
+few hundred 1 m cells, and :func:`district` a city district (blocks, streets and squares) of a
+few kilometres.
 """
 from __future__ import annotations
 
@@ -182,6 +183,32 @@ def rasterize(environment: PolygonEnvironment, resolution: float, *,
 
     return GridMap(grid, start if start is not None else inside(environment.source),
                    goal if goal is not None else inside(environment.sink))
+
+
+def block_city(width: int = 200, height: int = 200, seed: int = 0) -> GridMap:
+    """A seeded city of ``width`` x ``height`` 1 m cells: blocks of buildings 18-32 m apart
+    between streets 4-8 m wide, one block in 20 unknown (-1) rather than occupied, and a free
+    12 m yard around the start (3 m from the left edge) and the goal (3 m from the right edge),
+    both at mid-height."""
+    rng = np.random.default_rng(seed)
+    data = np.zeros((height, width), dtype=np.int8)
+
+    def cuts(size: int) -> list[int]:
+        out = [0]
+        while out[-1] < size - 25:
+            out.append(out[-1] + int(rng.integers(18, 32)))
+        return out + [size]
+
+    xs, ys = cuts(width), cuts(height)
+    for x0, x1 in zip(xs[:-1], xs[1:]):
+        for y0, y1 in zip(ys[:-1], ys[1:]):
+            gap = int(rng.integers(4, 9))           # street width (cells)
+            value = -1 if rng.random() < 0.05 else 100
+            data[y0 + gap // 2:y1 - (gap + 1) // 2, x0 + gap // 2:x1 - (gap + 1) // 2] = value
+    start, goal = (3.0, height / 2), (width - 3.0, height / 2)
+    for x, y in (start, goal):
+        data[int(y) - 6:int(y) + 6, max(int(x) - 6, 0):int(x) + 6] = 0
+    return GridMap(OccupancyGrid(data, 1.0), start, goal)
 
 
 def _cuts(rng: np.random.Generator, side: float, blocks: tuple[float, float],

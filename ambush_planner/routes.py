@@ -73,6 +73,61 @@ class RouteDistribution:
         return self.routes[self.sample_index(rng)]
 
 
+class _ResidualFlow:
+    """The flow still to decompose, with each vertex's outgoing arcs (flow below ``tolerance``
+    counts as zero)."""
+
+    def __init__(self, num_vertices: int, tails: np.ndarray, heads: np.ndarray,
+                 flow: np.ndarray, tolerance: float) -> None:
+        self.f = np.where(np.asarray(flow, dtype=float) > tolerance, flow, 0.0).astype(float)
+        self.heads, self.tolerance = heads, tolerance
+        order = np.argsort(tails, kind='stable')
+        starts = np.searchsorted(tails[order], np.arange(num_vertices + 1))
+        self.out_arcs = [order[starts[v]:starts[v + 1]] for v in range(num_vertices)]
+
+    def best_out(self, v: int) -> int:
+        """The arc out of ``v`` carrying the most flow, or -1 if none carries any."""
+        arcs = self.out_arcs[v]
+        if arcs.size == 0:
+            return -1
+        best = arcs[int(np.argmax(self.f[arcs]))]
+        return int(best) if self.f[best] > self.tolerance else -1
+
+    def subtract(self, arcs: list[int]) -> float:
+        """Take the bottleneck of ``arcs`` off each of them; returns it."""
+        f = self.f
+        amount = float(f[arcs].min())
+        f[arcs] -= amount
+        f[arcs] = np.where(f[arcs] > self.tolerance, f[arcs], 0.0)
+        return amount
+
+    def walk(self, source: int, sink: int) -> list[int]:
+        """Arcs of a path from ``source`` to ``sink`` along the largest flow, cancelling the
+        cycles met on the way and dropping dead-end residue; empty if the sink is not reached."""
+        vertices, arcs, position = [source], [], {source: 0}
+        while vertices[-1] != sink:
+            arc = self.best_out(vertices[-1])
+            if arc < 0:                       # dead end: drop the residue that led here
+                if not arcs:
+                    return []
+                self.f[arcs[-1]] = 0.0
+                del position[vertices.pop()]
+                arcs.pop()
+                continue
+            head = int(self.heads[arc])
+            if head in position:              # a cycle: cancel it and walk on from its start
+                start = position[head]
+                self.subtract(arcs[start:] + [arc])
+                for v in vertices[start + 1:]:
+                    del position[v]
+                del vertices[start + 1:], arcs[start:]
+                continue
+            position[head] = len(vertices)
+            vertices.append(head)
+            arcs.append(arc)
+        return arcs
+
+
 def decompose_flow(num_vertices: int, tails: np.ndarray, heads: np.ndarray,
                    source: int, sink: int, flow: np.ndarray,
                    tolerance: float = FLOW_TOLERANCE) -> RouteDistribution:
@@ -82,51 +137,13 @@ def decompose_flow(num_vertices: int, tails: np.ndarray, heads: np.ndarray,
     a path reaching the sink is peeled off with its bottleneck. Flow residue that cannot reach the
     sink (solver noise below ``tolerance`` scale) is dropped, and probabilities are renormalised.
     """
-    f = np.where(np.asarray(flow, dtype=float) > tolerance, flow, 0.0).astype(float)
-    order = np.argsort(tails, kind='stable')
-    starts = np.searchsorted(tails[order], np.arange(num_vertices + 1))
-    out_arcs = [order[starts[v]:starts[v + 1]] for v in range(num_vertices)]
-
-    def best_out(v: int) -> int:
-        arcs = out_arcs[v]
-        if arcs.size == 0:
-            return -1
-        best = arcs[int(np.argmax(f[arcs]))]
-        return int(best) if f[best] > tolerance else -1
-
-    def subtract(arcs: list[int]) -> float:
-        amount = float(f[arcs].min())
-        f[arcs] -= amount
-        f[arcs] = np.where(f[arcs] > tolerance, f[arcs], 0.0)
-        return amount
-
+    residual = _ResidualFlow(num_vertices, tails, heads, flow, tolerance)
     found: dict[tuple[int, ...], float] = {}
-    while best_out(source) >= 0:
-        vertices, arcs, position = [source], [], {source: 0}
-        while vertices[-1] != sink:
-            arc = best_out(vertices[-1])
-            if arc < 0:                       # dead end: drop the residue that led here
-                if not arcs:
-                    break
-                f[arcs[-1]] = 0.0
-                del position[vertices.pop()]
-                arcs.pop()
-                continue
-            head = int(heads[arc])
-            if head in position:              # a cycle: cancel it and walk on from its start
-                start = position[head]
-                subtract(arcs[start:] + [arc])
-                for v in vertices[start + 1:]:
-                    del position[v]
-                del vertices[start + 1:], arcs[start:]
-                continue
-            position[head] = len(vertices)
-            vertices.append(head)
-            arcs.append(arc)
-        if vertices[-1] == sink and arcs:
+    while residual.best_out(source) >= 0:
+        arcs = residual.walk(source, sink)
+        if arcs:
             key = tuple(arcs)
-            found[key] = found.get(key, 0.0) + subtract(arcs)
-
+            found[key] = found.get(key, 0.0) + residual.subtract(arcs)
     total = sum(found.values())
     if total <= 0:
         return RouteDistribution(())

@@ -1,6 +1,6 @@
 """The hard regime and city scale: the one-shot LP and the fast solver side by side, one run.
 
-Instances (all built through the product path, ``ambush_planner.sampled.plan.build``):
+Instances (all built through the product path, ``ambush_planner.sampled.planner.build``):
 
 - ``r6-<seed>``: a random 10 x 6 m map (2-6 holes, :func:`~ambush_planner.environments.
   random_environment`, rasterized at 2.5 cm), R = 0.8 m, grid and sites every R / 6, the
@@ -42,7 +42,7 @@ from ambush_planner.fast.sparse import ZERO, sparsify
 from ambush_planner.game import AmbushGame
 from ambush_planner.lp import solve_lp
 from ambush_planner.sampled import SampledGameSettings
-from ambush_planner.sampled.plan import build
+from ambush_planner.sampled.planner import build
 from bench_solver import INSTANCES, peak_mib, run_script, setup
 
 RADIUS = 0.8                      # m, the r6 maps

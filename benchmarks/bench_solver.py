@@ -2,7 +2,7 @@
 
 The instances: an 8-connected grid over a 10 x 10 m map with three rectangular
 holes, ambush sites on a lattice, R = 1.3 m, the paper's node capture rule, built through the
-product path (``ambush_planner.sampled.plan.build``, the same code ``plan()`` runs); and
+product path (``ambush_planner.sampled.planner.build``, the same code ``plan()`` runs); and
 ``city``, the same builder on the shipped demo map (60 x 40 m, depot to bank, R = 4 m) at
 50k vertices and 10k sites. Every solve runs in a child process of its own, so its peak
 memory (``VmHWM``) is its own.
@@ -43,13 +43,13 @@ from ambush_planner.errors import SolverError, SolverTimeout
 from ambush_planner.fast import FastOptions, WarmStart, solve_fast
 from ambush_planner.fast.master import RestrictedMaster
 from ambush_planner.fast.oracles import ShortestPaths
+from ambush_planner.figures.sampled import save_plans
 from ambush_planner.game import AmbushGame
 from ambush_planner.lp import solve_lp
 from ambush_planner.occupancy import OccupancyGrid
 from ambush_planner.result import GameResult
 from ambush_planner.sampled import SampledGameSettings
-from ambush_planner.figures.sampled import save_plans
-from ambush_planner.sampled.plan import build, plan
+from ambush_planner.sampled.planner import build, plan
 from ambush_planner.solution import finish
 
 SIDE = 10.0                       # m

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from shapely.geometry import Point, box
 
-from ambush_planner.continuous_game import solve_continuous
-from ambush_planner.critical_graph import ambush_cut
+from ambush_planner.continuous.cut import ambush_cut
+from ambush_planner.continuous.game import solve_continuous
 from ambush_planner.environments import random_environment
 from ambush_planner.exposure import exposure, route_exposure
 from ambush_planner.sampled import RewardField, SampledGameSettings, plan

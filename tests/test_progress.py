@@ -12,7 +12,7 @@ from ambush_planner.result import CERTIFICATE_TOLERANCE
 from ambush_planner.sampled import SampledGameSettings, build, plan
 from ambush_planner.solvers import solve
 
-from .test_sampled_safe_zones import GOAL, START, two_ways_round
+from .sampled.test_safe_zones import GOAL, START, two_ways_round
 
 
 def rewards() -> OccupancyGrid:

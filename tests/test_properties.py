@@ -167,7 +167,7 @@ def test_bad_terminals_are_refused_with_their_reason(case, role, defect):
           suppress_health_check=[HealthCheck.too_slow])
 @given(st.integers(0, 2**32 - 1), st.floats(0.6, 2.0), st.integers(0, 4))
 def test_random_polygon_environments_never_crash(seed, radius, holes):
-    from ambush_planner.continuous_game import solve_continuous
+    from ambush_planner.continuous.game import solve_continuous
     from ambush_planner.environments import random_environment
     from ambush_planner.sampled import SampledGameSettings, plan
     env = random_environment(np.random.default_rng(seed), num_holes=holes)

@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import argparse
 
-from ..continuous_game import ContinuousGameResult, solve_continuous
-from ..critical_graph import check_radius, critical_graph
+from ..continuous.cut import check_radius, critical_graph
+from ..continuous.game import ContinuousGameResult, solve_continuous
 from ..polygon import PolygonEnvironment
 from .output import print_json
 

@@ -31,7 +31,7 @@ from ..lp import solve_lp
 from ..progress import SOLVER_ROUND, Progress, ProgressCallback
 from ..result import CERTIFICATE_TOLERANCE, GameResult
 from ..solution import finish
-from .master import RestrictedMaster
+from .master import MasterSolution, RestrictedMaster
 from .oracles import ShortestPaths, overloaded_sites, top_k_sum
 from .seed import multiplicative_weights
 from .sparse import sparsify
@@ -130,17 +130,7 @@ def _generate(game: AmbushGame, opts: FastOptions, warm_start: WarmStart | None,
     master = RestrictedMaster(game, tolerance=opts.highs_tolerance)
     stats: dict = {'start': 'cold' if warm_start is None else 'warm'}
     clock = time.perf_counter()
-    if warm_start is None:
-        seed = multiplicative_weights(game, paths, master.by_arc, rounds=opts.seed_rounds,
-                                      num_sites=opts.seed_sites)
-        master.add_arcs(seed.arcs)
-        master.add_sites(seed.sites)
-    else:
-        first = paths.best_reply(master.by_arc.T @ warm_start.red)
-        master.add_arcs(np.concatenate([warm_start.arcs, first.arcs]))
-        master.add_sites(warm_start.sites)
-    if master.num_sites < k:                  # z is free: the master needs k rows to be bounded
-        master.add_sites(np.flatnonzero(~master.site_mask)[:k - master.num_sites])
+    _seed_master(game, paths, master, opts, warm_start)
     stats['seed_seconds'] = time.perf_counter() - clock
     totals = {'iterations': 0, 'simplex_iterations': 0, 'master_seconds': 0.0,
               'oracle_seconds': 0.0}
@@ -171,15 +161,8 @@ def _generate(game: AmbushGame, opts: FastOptions, warm_start: WarmStart | None,
         if reply.cost > best_lower:
             best_lower, best_red = reply.cost, solution.red
         totals['oracle_seconds'] += time.perf_counter() - clock
-        _LOG.debug('round %d: master %.9g (%d arcs, %d sites, %d simplex its, %.3f s), '
-                   'bounds [%.9g, %.9g], %d overloaded sites', totals['iterations'],
-                   solution.objective, master.num_arcs, master.num_sites,
-                   solution.simplex_iterations, solution.seconds, best_lower, best_upper,
-                   overloaded.size)
-        if progress is not None:
-            progress(Progress(SOLVER_ROUND, totals['iterations'], float(best_upper),
-                              float(best_lower), f'{master.num_arcs} arcs, {master.num_sites} '
-                              'site rows in the master'))
+        _report_round(totals['iterations'], master, solution, (best_lower, best_upper),
+                      overloaded.size, progress)
         if best_upper - best_lower <= tolerance:
             break
         if totals['iterations'] >= opts.max_rounds:
@@ -197,6 +180,38 @@ def _generate(game: AmbushGame, opts: FastOptions, warm_start: WarmStart | None,
     stats.update(totals, master_arcs=master.num_arcs, master_sites=master.num_sites,
                  lower=best_lower, upper=best_upper)
     return best_flow, best_red, 0.5 * (best_lower + best_upper), stats
+
+
+def _seed_master(game: AmbushGame, paths: ShortestPaths, master: RestrictedMaster,
+                 opts: FastOptions, warm_start: WarmStart | None) -> None:
+    """The master's first arcs and site rows: the multiplicative-weights seed, or the warm
+    start's support plus BLUE's best reply to its RED strategy; at least ``k`` site rows."""
+    if warm_start is None:
+        seed = multiplicative_weights(game, paths, master.by_arc, rounds=opts.seed_rounds,
+                                      num_sites=opts.seed_sites)
+        master.add_arcs(seed.arcs)
+        master.add_sites(seed.sites)
+    else:
+        first = paths.best_reply(master.by_arc.T @ warm_start.red)
+        master.add_arcs(np.concatenate([warm_start.arcs, first.arcs]))
+        master.add_sites(warm_start.sites)
+    k = game.num_ambushes
+    if master.num_sites < k:                  # z is free: the master needs k rows to be bounded
+        master.add_sites(np.flatnonzero(~master.site_mask)[:k - master.num_sites])
+
+
+def _report_round(round_: int, master: RestrictedMaster, solution: MasterSolution,
+                  bounds: tuple[float, float], overloaded: int,
+                  progress: ProgressCallback | None) -> None:
+    """One round in the debug log and, if asked, as progress (value bounds, master size)."""
+    lower, upper = bounds
+    _LOG.debug('round %d: master %.9g (%d arcs, %d sites, %d simplex its, %.3f s), '
+               'bounds [%.9g, %.9g], %d overloaded sites', round_, solution.objective,
+               master.num_arcs, master.num_sites, solution.simplex_iterations,
+               solution.seconds, lower, upper, overloaded)
+    if progress is not None:
+        progress(Progress(SOLVER_ROUND, round_, float(upper), float(lower),
+                          f'{master.num_arcs} arcs, {master.num_sites} site rows in the master'))
 
 
 def _remaining(deadline: float | None) -> float | None:

@@ -18,8 +18,8 @@ from matplotlib.patches import Circle
 from matplotlib.patches import Polygon as PolygonPatch
 from shapely.geometry import LineString
 
-from ..continuous_game import ContinuousGameResult
-from ..critical_graph import AmbushCut
+from ..continuous.cut import AmbushCut
+from ..continuous.game import ContinuousGameResult
 from ..polygon import PolygonEnvironment
 
 SOURCE_COLOUR = '#4fa3e0'

@@ -20,7 +20,7 @@ from matplotlib.patches import Circle
 
 from ..occupancy import OccupancyGrid
 from ..polygon import PolygonEnvironment
-from ..sampled.plan import SampledPlan
+from ..sampled.planner import SampledPlan
 from .continuous import ROUTE_COLOUR, draw_environment
 
 RED_COLOUR = '#d62728'

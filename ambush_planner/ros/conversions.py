@@ -25,17 +25,13 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from ..occupancy import OccupancyGrid
 from ..polygon import PolygonEnvironment
-from ..runlog.messages import occupancy_grid as occupancy_grid_from_msg
 from ..runlog.messages import path_points, pose_xy
-from ..runlog.messages import polygon_environment as polygon_environment_from_msg
-from ..runlog.messages import yaw as yaw_from_quaternion
 from ..sampled import SampledPlan
 from .mission import Mission
 
-__all__ = ['markers_msg', 'mission_state_msg', 'occupancy_grid_from_msg', 'occupancy_grid_msg',
-           'path_msg', 'path_points', 'polygon_environment_from_msg', 'polygon_map_msg',
-           'pose_stamped', 'pose_xy', 'quaternion_from_yaw', 'route_distribution_msg',
-           'yaw_from_quaternion']
+__all__ = ['markers_msg', 'mission_state_msg', 'occupancy_grid_msg', 'path_msg', 'path_points',
+           'polygon_map_msg', 'pose_stamped', 'pose_xy', 'quaternion_from_yaw',
+           'route_distribution_msg']
 
 
 def quaternion_from_yaw(yaw: float) -> Quaternion:

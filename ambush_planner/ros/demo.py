@@ -204,11 +204,70 @@ def drive_mission(client: Client, grid: OccupancyGrid, meta: dict, map_publisher
                         after=np.array(van.trail[mark:]).reshape(-1, 2))
 
 
+def start_node(domain_id: int, radius: float, log_dir: Path, out: Path) -> subprocess.Popen:
+    """``ambush_planner_node`` in its own process, its output in ``out / 'node.log'``."""
+    with open(out / 'node.log', 'w') as node_log:
+        return subprocess.Popen(
+            [sys.executable, '-m', 'ambush_planner.ros.start', '--ros-args',
+             '-p', f'ambush_radius:={radius}', '-p', f"log_dir:='{log_dir}'"],
+            env=local_ros_env(domain_id), stdout=node_log, stderr=subprocess.STDOUT)
+
+
+def stop_node(node: subprocess.Popen) -> None:
+    """SIGINT (the node closes its run log), then SIGKILL after 30 s."""
+    node.send_signal(signal.SIGINT)
+    try:
+        node.wait(30)
+    except subprocess.TimeoutExpired:
+        node.kill()
+
+
+def plan_route(client: Client, meta: dict, timeout: float):
+    """``~/plan_route`` from the demo's start to its goal, asked again while the node has no map
+    yet; returns the response."""
+    started = time.monotonic()
+    request = PlanRoute.Request(start=_pose(meta['start']), goal=_pose(meta['goal']))
+    while True:
+        response = client.call(PlanRoute, f'{NODE}/plan_route', request, timeout)
+        if response.error_code != PlanRoute.Response.NO_MAP or \
+                time.monotonic() - started > timeout:
+            return response
+        time.sleep(0.1)
+
+
+def print_plan(d, seconds: float) -> None:
+    """The plan's value, size, most probable routes and RED's support."""
+    print(f'      plan {d.plan_id} in {seconds:.1f} s: '
+          f'{d.num_vertices} vertices, {d.num_edges} edges, {d.num_ambush_sites} sites')
+    print(f'      value {d.game_value:.4f}: the probability that an ambush anywhere on the map '
+          f'catches the van (LP certificate gap {d.certificate_gap:.1e})')
+    shown = min(10, len(d.routes))
+    print(f'      BLUE: {len(d.routes)} routes; the {shown} most probable:')
+    for i, route in enumerate(d.routes[:shown]):
+        points = path_points(route.path)
+        length = float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
+        print(f'        route {i + 1:3d}: p = {route.probability:.4f}, {length:6.1f} m')
+    print(f'      RED: {len(d.ambush_strategy)} ambush sites with positive probability')
+
+
+def dispatch(client: Client, plan_id: str, count: int, timeout: float) -> list[np.ndarray]:
+    """``count`` calls of ``~/dispatch`` for ``plan_id``; the realized paths' points."""
+    dispatched = []
+    for _ in range(count):
+        r = client.call(DispatchRoute, f'{NODE}/dispatch',
+                        DispatchRoute.Request(plan_id=plan_id), timeout)
+        points = path_points(r.path)
+        dispatched.append(points)
+        print(f'        path with p = {r.probability:.4f}, {len(points)} poses')
+    return dispatched
+
+
 def run(out: Path, dispatches: int, radius: float | None, timeout: float) -> int:
     grid, meta = demo_map()
     radius = radius or float(meta['ambush_radius'])
     out.mkdir(parents=True, exist_ok=True)
     log_dir = out / 'logs'
+    figure, mission_figure = out / 'distribution.png', out / 'mission.png'
     x0, y0, x1, y1 = grid.bounds
     print(f'ambush_planner demo: city district {x1 - x0:g} x {y1 - y0:g} m, '
           f'{meta["start_name"]} {tuple(meta["start"])} -> {meta["goal_name"]} '
@@ -216,11 +275,7 @@ def run(out: Path, dispatches: int, radius: float | None, timeout: float) -> int
     with DomainLease() as lease:
         print(f'[1/7] starting ambush_planner_node (ROS_DOMAIN_ID={lease.domain_id}, '
               'localhost discovery)')
-        node_log = open(out / 'node.log', 'w')
-        node = subprocess.Popen(
-            [sys.executable, '-m', 'ambush_planner.ros.start', '--ros-args',
-             '-p', f'ambush_radius:={radius}', '-p', f"log_dir:='{log_dir}'"],
-            env=local_ros_env(lease.domain_id), stdout=node_log, stderr=subprocess.STDOUT)
+        node = start_node(lease.domain_id, radius, log_dir, out)
         client = Client(lease.domain_id)
         try:
             print('[2/7] publishing the demo map on /map (transient local)')
@@ -228,40 +283,16 @@ def run(out: Path, dispatches: int, radius: float | None, timeout: float) -> int
             publisher.publish(occupancy_grid_msg(grid, client.node.get_clock().now().to_msg()))
             print('[3/7] calling ~/plan_route ...', flush=True)
             started = time.monotonic()
-            request = PlanRoute.Request(start=_pose(meta['start']), goal=_pose(meta['goal']))
-            while True:
-                response = client.call(PlanRoute, f'{NODE}/plan_route', request, timeout)
-                if response.error_code != PlanRoute.Response.NO_MAP or \
-                        time.monotonic() - started > timeout:
-                    break
-                time.sleep(0.1)
+            response = plan_route(client, meta, timeout)
             if response.error_code != PlanRoute.Response.NONE:
                 print(f'plan_route failed (code {response.error_code}): {response.error_msg}',
                       file=sys.stderr)
                 return 1
             d = response.distribution
-            print(f'      plan {d.plan_id} in {time.monotonic() - started:.1f} s: '
-                  f'{d.num_vertices} vertices, {d.num_edges} edges, {d.num_ambush_sites} sites')
-            print(f'      game value {d.game_value:.4f}: the probability that RED ambushes BLUE '
-                  f'(certificate gap {d.certificate_gap:.1e}); against an ambush anywhere on '
-                  f'the map at most {d.guaranteed_value:.4f}')
-            shown = min(10, len(d.routes))
-            print(f'      BLUE: {len(d.routes)} routes; the {shown} most probable:')
-            for i, route in enumerate(d.routes[:shown]):
-                points = path_points(route.path)
-                length = float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
-                print(f'        route {i + 1:3d}: p = {route.probability:.4f}, {length:6.1f} m')
-            print(f'      RED: {len(d.ambush_strategy)} ambush sites with positive probability')
+            print_plan(d, time.monotonic() - started)
             print(f'[4/7] dispatching {dispatches} realized paths of plan {d.plan_id} '
                   '(drawn from OS entropy, returned to the caller):')
-            dispatched = []
-            for _ in range(dispatches):
-                r = client.call(DispatchRoute, f'{NODE}/dispatch',
-                                DispatchRoute.Request(plan_id=d.plan_id), timeout)
-                points = path_points(r.path)
-                dispatched.append(points)
-                print(f'        path with p = {r.probability:.4f}, {len(points)} poses')
-            figure = out / 'distribution.png'
+            dispatched = dispatch(client, d.plan_id, dispatches, timeout)
             save_distribution_figure(
                 grid, [(r.probability, path_points(r.path)) for r in d.routes],
                 [Site(s.position.x, s.position.y, s.radius, s.probability)
@@ -269,18 +300,12 @@ def run(out: Path, dispatches: int, radius: float | None, timeout: float) -> int
                 f'value {d.game_value:.4f} (P[ambushed]), R = {d.ambush_radius:g} m, '
                 f'{len(d.routes)} routes, {len(d.ambush_strategy)} RED sites; dashed: dispatched',
                 figure)
-            mission_figure = out / 'mission.png'
             trace = drive_mission(client, grid, meta, publisher, timeout)
             save_mission_figure(grid, trace, meta, 'A mission: the street ahead closes, the '
                                 'node replans from where the van is', mission_figure)
         finally:
             client.close()
-            node.send_signal(signal.SIGINT)
-            try:
-                node.wait(30)
-            except subprocess.TimeoutExpired:
-                node.kill()
-            node_log.close()
+            stop_node(node)
     logs = sorted(log_dir.rglob('*.mcap')) if log_dir.exists() else []
     print(f'      figures: {figure}, {mission_figure}')
     print(f'      node log: {out / "node.log"}')

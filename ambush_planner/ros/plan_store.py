@@ -25,7 +25,7 @@ from ..occupancy import OccupancyGrid
 from ..polygon import PolygonEnvironment
 from ..routes import equal_point_counts, sample_index
 from ..sampled import SafeZone, SampledPlan
-from ..sampled.plan import PlannedRoute
+from ..sampled.planner import PlannedRoute
 
 #: Plans kept for ``~/dispatch`` by id (the oldest are forgotten first), and a bound on their
 #: total route points: a stored plan holds its routes and its message, ~400 bytes per route

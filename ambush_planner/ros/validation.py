@@ -17,7 +17,7 @@ from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 from ..errors import AmbushPlannerError, InvalidMapError
 from ..occupancy import OccupancyGrid
 from ..polygon import MAX_VERTICES, PolygonEnvironment
-from . import conversions
+from ..runlog import messages
 
 #: Default cap on the cells of an accepted occupancy grid (the ``max_map_cells`` parameter).
 DEFAULT_MAX_CELLS = 16_000_000
@@ -38,7 +38,7 @@ def check_origin(origin: Pose) -> float:
     p = origin.position
     if not all(math.isfinite(v) for v in (p.x, p.y, p.z)):
         raise InvalidMapError(f'map origin position is not finite: ({p.x}, {p.y}, {p.z})')
-    return conversions.yaw_from_quaternion(origin.orientation, 'map origin orientation')
+    return messages.yaw(origin.orientation, 'map origin orientation')
 
 
 def occupancy_grid_from_msg(msg: OccupancyGridMsg, *, map_frame: str | None = None,
@@ -62,7 +62,7 @@ def occupancy_grid_from_msg(msg: OccupancyGridMsg, *, map_frame: str | None = No
         raise InvalidMapError(f'{what} resolution {resolution!r} m/cell is not finite or below '
                               f'{MIN_RESOLUTION:g}')
     check_origin(info.origin)
-    return conversions.occupancy_grid_from_msg(msg)
+    return messages.occupancy_grid(msg)
 
 
 def polygon_environment_from_msg(msg: PolygonMap, *, map_frame: str | None = None,
@@ -81,7 +81,7 @@ def polygon_environment_from_msg(msg: PolygonMap, *, map_frame: str | None = Non
             raise InvalidMapError(f'polygon_map hole {i} has {len(hole.points)} vertices, needs '
                                   'at least 3')
     try:
-        return conversions.polygon_environment_from_msg(msg)
+        return messages.polygon_environment(msg)
     except AmbushPlannerError:
         raise
     except (ValueError, TypeError, ArithmeticError) as exc:   # shapely on degenerate input

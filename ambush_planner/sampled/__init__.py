@@ -5,8 +5,8 @@ with circular reach zones, the capture matrix (6), solves the LP and returns a
 :class:`SampledPlan` with BLUE's routes in map metres and a continuous guarantee.
 """
 from .guarantee import Guarantee, continuous_guarantee
-from .plan import (AmbushSite, PlannedRoute, SampledGame, SampledPlan, build, finish_plan, plan,
-                   refine_sites)
+from .planner import (AmbushSite, PlannedRoute, SampledGame, SampledPlan, build, finish_plan, plan,
+                      refine_sites)
 from .settings import CAPTURE_RULES, SITE_SAMPLINGS, SampledGameSettings
 from .sites import RewardField, SafeZone, ambush_sites
 from .world import World, make_world

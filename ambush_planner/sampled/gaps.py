@@ -34,7 +34,8 @@ import networkx as nx
 import numpy as np
 from scipy import ndimage
 
-from ..critical_graph import TOUCH_TOLERANCE, ambush_count, critical_graph, shortest_cut_path
+from ..continuous.cut import (TOUCH_TOLERANCE, ambush_count, critical_graph,
+                              shortest_cut_path)
 from ..free_space import GridFreeSpace
 from ..polygon import PolygonEnvironment
 from .world import World

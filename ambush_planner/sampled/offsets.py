@@ -2,7 +2,7 @@
 
 In the continuous game BLUE's ``l_R`` routes are pairwise ``2R`` apart, and where the cut is
 tight they are *exactly* ``2R`` apart: the greedy construction of
-:mod:`~ambush_planner.separated_routes` (the grass-fire picture of Theorem III.1) runs each
+:mod:`~ambush_planner.continuous.routes` (the grass-fire picture of Theorem III.1) runs each
 route along the boundary of what the earlier routes' ``2R``-neighbourhoods leave, so every
 route follows, piece by piece, a curve at distance ``2R j`` from some obstacle. A lattice or
 random graph approximates such routes only at very high density. These vertices put those

@@ -18,11 +18,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..critical_graph import ambush_cut
+from ..continuous.cut import ambush_cut
 from ..environments import paper_example, random_environment, rasterize
 from ..errors import NoPathError, SolverTimeout
 from ..polygon import PolygonEnvironment
-from .plan import plan
+from .planner import plan
 from .settings import SampledGameSettings
 
 #: A run is "within 5 %" when ``|value * l_R - 1| <= WITHIN``; "not 2 % below" when ``>= 1 - BELOW``.

@@ -1,4 +1,4 @@
-"""A recorded run of the real node: what ``tests/ros/test_run_log.py`` records and replays, and
+"""A recorded run of the real node: what ``tests/ros/test_recorder.py`` records and replays, and
 what made the shipped log ``tests/data/run_log/``.
 
 Regenerate the shipped log (small: keep it under 200 KB) with::

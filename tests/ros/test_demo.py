@@ -1,15 +1,51 @@
-"""The demo's simulated van and its closure (no DDS): what ``scripts/demo`` relies on."""
+"""The main job, ``scripts/demo``, end to end over DDS; its simulated van and its closure."""
 from __future__ import annotations
 
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
+import pytest
 
 from ambush_planner.demo_map import demo_map
 from ambush_planner.figures.demo import MissionTrace, save_mission_figure
 from ambush_planner.ros.demo import CLOSURE_X, SPEED, SimulatedVan, closure_ahead
 from ambush_planner.ros.mission import route_blocked
+from ambush_planner.runlog.reader import read_log
 from ambush_planner.sampled import SampledGameSettings
 
+ROOT = Path(__file__).resolve().parents[2]
+
 ROUTE = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]])
+
+
+def test_the_main_job_plans_one_third_dispatches_drives_a_mission_and_logs_it(tmp_path):
+    """``scripts/demo`` (after the venv set-up it runs ``python -m ambush_planner.ros.demo``).
+
+    The value is exactly 1/3: the district's three east-west streets between the depot and
+    the bank are more than 2R = 8 m apart, so one ambush disc meets at most one of them (RED
+    gets at most 1/3 against BLUE's even split over three street-disjoint classes of routes)
+    and RED's three sites, one per street, meet every route (BLUE cannot do better than 1/3).
+    """
+    assert '-m ambush_planner.ros.demo "$@"' in (ROOT / 'scripts' / 'demo').read_text()
+    out = tmp_path / 'demo'
+    done = subprocess.run([sys.executable, '-m', 'ambush_planner.ros.demo', '--out', str(out),
+                           '--dispatches', '3'], capture_output=True, text=True, timeout=900)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert '      value 0.3333: the probability that an ambush anywhere' in done.stdout
+    assert 'RED: 3 ambush sites with positive probability' in done.stdout
+    assert 'succeeded after 1 replan(s)' in done.stdout, done.stdout
+    for figure in ('distribution.png', 'mission.png'):
+        assert (out / figure).stat().st_size > 10_000
+    log = read_log(out / 'logs')
+    first = log.plans[0].distribution.value
+    assert abs(first.game_value - 1 / 3) <= 1e-9 and first.certificate_gap <= 1e-7
+    assert sum(r.probability for r in first.routes) == pytest.approx(1.0)
+    asked = [d.info for d in log.dispatches if d.info.service == 'dispatch']
+    assert len(asked) == 3 and all(d.plan_id == first.plan_id for d in asked)
+    assert [m.info.event for m in log.missions][-1] == 'SUCCEEDED'
+    assert any(p.info.mission_id for p in log.plans[1:])      # the replan from the van
 
 
 def test_the_van_drives_speed_times_dt_along_its_route_and_halts():

@@ -7,7 +7,7 @@ from rclpy.serialization import deserialize_message, serialize_message
 
 from ambush_planner.environments import paper_example
 from ambush_planner.errors import InvalidMapError
-from ambush_planner.ros import conversions
+from ambush_planner.ros import conversions, validation
 from ambush_planner.runlog import MessageDefinitions, messages
 from ambush_planner.runlog.layout import OCCUPANCY_GRID, PATH, POLYGON_MAP
 from ambush_planner.runlog.reader import decode
@@ -28,7 +28,7 @@ def test_occupancy_grids_equal_the_nodes_conversion():
     msg = conversions.occupancy_grid_msg(corridor_map(closed=True))
     msg.info.origin.position.x, msg.info.origin.position.y = -3.25, 1.5
     ours = messages.occupancy_grid(decoded(OCCUPANCY_GRID, msg))
-    nodes = conversions.occupancy_grid_from_msg(received(msg))
+    nodes = validation.occupancy_grid_from_msg(received(msg))
     assert np.array_equal(ours.data, nodes.data) and ours.data.dtype == nodes.data.dtype
     assert (ours.resolution, ours.origin, ours.frame_id) == \
         (nodes.resolution, nodes.origin, nodes.frame_id)
@@ -37,7 +37,7 @@ def test_occupancy_grids_equal_the_nodes_conversion():
 def test_polygon_maps_equal_the_nodes_conversion():
     msg = conversions.polygon_map_msg(paper_example(), 'map')
     ours = messages.polygon_environment(decoded(POLYGON_MAP, msg))
-    assert ours.to_dict() == conversions.polygon_environment_from_msg(received(msg)).to_dict()
+    assert ours.to_dict() == validation.polygon_environment_from_msg(received(msg)).to_dict()
 
 
 def test_paths_give_their_points():

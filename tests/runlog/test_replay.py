@@ -8,8 +8,8 @@ from nav_msgs.msg import Path
 
 from ambush_planner.ros.conversions import occupancy_grid_msg
 from ambush_planner.runlog import read_log
-from ambush_planner.sampled import SampledGameSettings
 from ambush_planner.runlog.replay import Outcome, Report, compare, replay
+from ambush_planner.sampled import SampledGameSettings
 
 from ..ros.maps import corridor_map
 from .helpers import SHIPPED, copy_session, rewrite
@@ -27,7 +27,7 @@ def failed(report) -> set[tuple[str, str, str]]:
 def test_the_shipped_log_reproduces(shipped_report):
     report = shipped_report
     assert report.ok and report.mismatches == 0, failed(report)
-    assert len(report.plans) == 5 and len(report.dispatches) == 7   # see test_cli_log_info
+    assert len(report.plans) == 5 and len(report.dispatches) == 7   # see tests/cli/test_log_info.py
     assert report.draws is not None and report.draws.ok      # seeded: draws redone
     names = {c.name for r in report.plans for c in r.checks}
     assert {'map digest', 'value', 'guaranteed value', 'routes', 'ambush sites'} <= names

@@ -21,8 +21,8 @@ import shapely
 from shapely.geometry import LineString, Point, Polygon
 from shapely.ops import unary_union
 
-from .critical_graph import TOUCH_TOLERANCE
-from .polygon import ON_BOUNDARY_TOLERANCE, PolygonEnvironment
+from ..polygon import ON_BOUNDARY_TOLERANCE, PolygonEnvironment
+from .cut import TOUCH_TOLERANCE
 
 #: Relative enlargement of RED's discs in :func:`discs_separate` (see the module docstring).
 DISC_TOLERANCE = 1e-6
@@ -46,7 +46,7 @@ def disc(center: XY, radius: float, tolerance: float = DISC_TOLERANCE) -> Polygo
 
 def gap_barrier(gaps: Sequence[Point]) -> list[Polygon]:
     """Discs of radius TOUCH_TOLERANCE closing the touching gaps at ``gaps`` (midpoints from
-    :func:`~ambush_planner.critical_graph.closed_gaps`)."""
+    :func:`~ambush_planner.continuous.cut.closed_gaps`)."""
     return [g.buffer(TOUCH_TOLERANCE, quad_segs=4) for g in gaps]
 
 

@@ -15,9 +15,9 @@ from ambush_planner.environments import district, random_environment, rasterize,
 from ambush_planner.fast import solve_fast
 from ambush_planner.fast.sparse import sparsify, tight_sites
 from ambush_planner.sampled import SampledGameSettings
-from ambush_planner.sampled.plan import build
+from ambush_planner.sampled.planner import build
 
-from .fast_games import grid_game
+from ..fast_games import grid_game
 
 RADIUS = 0.8
 

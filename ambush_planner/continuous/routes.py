@@ -27,8 +27,8 @@ from shapely.geometry import LineString, Point, Polygon
 from shapely.errors import GEOSException
 from shapely.geometry.polygon import orient
 
-from .critical_graph import check_radius, closed_gaps, critical_graph
-from .polygon import PolygonEnvironment
+from ..polygon import PolygonEnvironment
+from .cut import check_radius, closed_gaps, critical_graph
 from .separation import CONTACT_TOLERANCE, crossing_components, gap_barrier
 
 #: Relative margin over ``2R`` kept between BLUE's routes (WSP separation is strict: > 2R).
@@ -145,7 +145,7 @@ def separated_routes(env: PolygonEnvironment, radius: float, max_routes: int,
                      quad_segs: int = QUAD_SEGS) -> list[LineString]:
     """Up to ``max_routes`` source -> sink routes pairwise at least ``2R (1 + margin)`` apart,
     ordered from Top to Bottom (see the module docstring). The touching gaps at ``gaps``
-    (default: all of ``env``'s, :func:`~ambush_planner.critical_graph.closed_gaps`) are closed."""
+    (default: all of ``env``'s, :func:`~.cut.closed_gaps`) are closed."""
     radius = check_radius(radius)
     separation = 2.0 * radius * (1.0 + margin)
     if gaps is None:

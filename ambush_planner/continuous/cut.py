@@ -31,8 +31,8 @@ import networkx as nx
 import shapely
 from shapely.geometry import LineString
 
-from .errors import InvalidGameError, NoPathError
-from .polygon import ON_BOUNDARY_TOLERANCE, PolygonEnvironment
+from ..errors import InvalidGameError, NoPathError
+from ..polygon import ON_BOUNDARY_TOLERANCE, PolygonEnvironment
 
 #: Gaps (metres) at most this wide count as touching: closed to BLUE, free for RED.
 TOUCH_TOLERANCE = ON_BOUNDARY_TOLERANCE

@@ -4,13 +4,13 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-from ambush_planner.continuous_game import ambush_points, red_separation, solve_continuous
-from ambush_planner.critical_graph import ambush_cut, critical_graph
+from ambush_planner.continuous.cut import ambush_cut, critical_graph
+from ambush_planner.continuous.game import ambush_points, red_separation, solve_continuous
+from ambush_planner.continuous.routes import separated_routes
+from ambush_planner.continuous.separation import discs_separate
 from ambush_planner.environments import (corridor, corridor_with_hole, hole_touching_top,
                                          paper_example, random_environment, rectangle,
                                          two_holes_in_series)
-from ambush_planner.separated_routes import separated_routes
-from ambush_planner.separation import discs_separate
 
 HAND_BUILT = [
     ('corridor', corridor(10, 6), {0.5: 6, 1.0: 3, 1.3: 3, 1.5: 2, 2.0: 2}),

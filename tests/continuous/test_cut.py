@@ -5,7 +5,7 @@ from fractions import Fraction
 import pytest
 from shapely.geometry import Point
 
-from ambush_planner.critical_graph import (BOTTOM, TOP, TOUCH_TOLERANCE, ambush_count,
+from ambush_planner.continuous.cut import (BOTTOM, TOP, TOUCH_TOLERANCE, ambush_count,
                                            ambush_cut, check_radius, critical_graph,
                                            edge_segment, shortest_cut_path)
 from ambush_planner.environments import (corridor, corridor_with_hole, hole_touching_top,

@@ -99,7 +99,7 @@ def test_the_cli_plans_what_the_core_plans_with_its_defaults(capsys, tmp_path, k
         corridor(8.0, 4.0).to_json(path)
         world, terminals, extra = corridor(8.0, 4.0), {}, []
     else:
-        path = Path(__file__).resolve().parents[1] / 'ambush_planner' / 'data' / 'demo_city.yaml'
+        path = Path(__file__).resolve().parents[2] / 'ambush_planner' / 'data' / 'demo_city.yaml'
         world, terminals = OccupancyGrid.from_yaml(path), {'start': (3.0, 20.0), 'goal': (57.0, 20.0)}
         extra = ['--start', '3,20', '--goal', '57,20']
     radius = 0.8 if kind == 'polygon' else 4.0

@@ -2,8 +2,8 @@
 import json
 from importlib.resources import files
 
-from ambush_planner.continuous_game import solve_continuous
-from ambush_planner.critical_graph import critical_graph
+from ambush_planner.continuous.cut import critical_graph
+from ambush_planner.continuous.game import solve_continuous
 from ambush_planner.environments import hole_touching_top, paper_example
 from ambush_planner.figures.continuous import figure, save_figure
 from ambush_planner.polygon import PolygonEnvironment

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import shapely
 
-from ambush_planner.critical_graph import ambush_cut
+from ambush_planner.continuous.cut import ambush_cut
 from ambush_planner.environments import corridor, corridor_with_hole, random_environment
 from ambush_planner.free_space import GridFreeSpace, PolygonFreeSpace
 from ambush_planner.sampled import SampledGameSettings, plan

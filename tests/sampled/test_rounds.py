@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 from shapely.geometry import box
 
-from ambush_planner.critical_graph import ambush_cut
+from ambush_planner.continuous.cut import ambush_cut
 from ambush_planner.environments import corridor_with_hole
 from ambush_planner.errors import SolverTimeout
 from ambush_planner.sampled import SampledGameSettings, build, plan
+from ambush_planner.sampled.planner import ROUNDS_SHARE
 from ambush_planner.sampled.rounds import MAX_NEW_SITES, add_sites, exposed_points
-from ambush_planner.sampled.plan import ROUNDS_SHARE
 
 REGION = box(0, 0, 10, 6)
 
@@ -74,7 +74,7 @@ def test_rounds_bring_the_exposure_down_to_the_value():
 
 
 def test_a_round_that_runs_out_of_time_leaves_the_last_plan(monkeypatch):
-    module = sys.modules['ambush_planner.sampled.plan']
+    module = sys.modules['ambush_planner.sampled.planner']
     real = module.solve
     calls = []
 

@@ -8,7 +8,7 @@ import pytest
 
 from ambush_planner.cli import main
 
-from .games import fig1_graph
+from ..games import fig1_graph
 
 
 @pytest.fixture

@@ -5,7 +5,7 @@ import json
 
 import yaml
 
-from .runlog.helpers import SHIPPED, copy_session, run_cli
+from ..runlog.helpers import SHIPPED, copy_session, run_cli
 
 
 

@@ -8,8 +8,8 @@ from importlib.resources import files
 import numpy as np
 import pytest
 
-from ambush_planner.critical_graph import ambush_cut
-from ambush_planner.environments import corridor, random_environment
+from ambush_planner.continuous.cut import ambush_cut
+from ambush_planner.environments import block_city, corridor, random_environment
 from ambush_planner.errors import (GoalOccupiedError, GoalOutsideMapError, InvalidSettingsError,
                                    NoPathError, SolverTimeout, StartOccupiedError,
                                    StartOutsideMapError)
@@ -31,7 +31,7 @@ def test_guaranteed_value_never_below_the_continuous_value(graph_type, seed):
     env = random_environment(np.random.default_rng(seed), num_holes=3)
     radius = 0.8
     truth = 1 / ambush_cut(env, radius).l_R
-    # No site rounds (they only add sites; tests/test_sampled_rounds.py has them): PRM*'s long
+    # No site rounds (they only add sites; tests/sampled/test_rounds.py has them): PRM*'s long
     # edges with the offset vertices make each round's LP slow.
     result = plan(env, SampledGameSettings(ambush_radius=radius, graph_type=graph_type,
                                            seed=seed, site_rounds=0, **SMALL[graph_type]))
@@ -242,22 +242,15 @@ def test_build_then_solve_elsewhere_equals_plan():
 
 
 def test_a_200_by_200_cell_map_with_r_10_cells_plans_end_to_end():
-    """The README's large-map timing case (benchmarks/sampled_large_map.py), checked here."""
-    import importlib.util
-    from pathlib import Path
-    path = Path(__file__).resolve().parent.parent / 'benchmarks' / 'sampled_large_map.py'
-    spec = importlib.util.spec_from_file_location('sampled_large_map', path)
-    bench = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(bench)
-    grid = bench.synthetic_city()
-    assert (grid.width, grid.height) == (200, 200) and bench.RADIUS == 10 * grid.resolution
-    result = plan(grid, SampledGameSettings(ambush_radius=bench.RADIUS, seed=0),
-                  start=bench.START, goal=bench.GOAL)
+    """The large-map timing case of docs/sampled.md (benchmarks/sampled_large_map.py)."""
+    grid, start, goal = block_city(200, 200)
+    radius = 10 * grid.resolution
+    result = plan(grid, SampledGameSettings(ambush_radius=radius, seed=0), start=start, goal=goal)
     assert result.num_vertices > 1000 and result.certificate.gap <= 1e-7
     assert 0 < result.value <= 1 and result.guaranteed_value >= result.value - 1e-9
     free = grid.free_mask(65, True, 0.0)
     for _, points in result.routes:
-        assert np.allclose(points[0], bench.START) and np.allclose(points[-1], bench.GOAL)
+        assert np.allclose(points[0], start) and np.allclose(points[-1], goal)
         t = np.linspace(0, 1, 20)
         dense = points[:-1, None, :] + t[None, :, None] * (points[1:] - points[:-1])[:, None, :]
         rows, cols = grid.world_to_cell(dense[..., 0].ravel(), dense[..., 1].ravel())

@@ -27,11 +27,11 @@ from ambush_planner.fast import FastOptions, WarmStart, solve_fast
 from ambush_planner.fast.master import DEVEX_BELOW, PRICING_CHOOSE, PRICING_DEVEX, RestrictedMaster
 from ambush_planner.fast.oracles import ShortestPaths
 from ambush_planner.sampled import SampledGameSettings
-from ambush_planner.sampled.plan import build
+from ambush_planner.sampled.planner import build
 from ambush_planner.solvers import METHODS
 
-from .fast_games import HOLES, grid_game
-from .games import fig1_graph, random_graph
+from ..fast_games import HOLES, grid_game
+from ..games import fig1_graph, random_graph
 
 
 def assert_same_optimum(fast, reference):

@@ -10,8 +10,8 @@ from rclpy.serialization import serialize_message
 
 from ambush_planner.ros.conversions import occupancy_grid_msg
 
-from .ros.maps import corridor_map
-from .runlog.helpers import SHIPPED, copy_session, rewrite, run_cli
+from ..ros.maps import corridor_map
+from ..runlog.helpers import SHIPPED, copy_session, rewrite, run_cli
 
 
 
@@ -19,7 +19,7 @@ def test_the_shipped_log_replays_with_zero_mismatches(capsys):
     code, out, _ = run_cli(capsys, 'replay', str(SHIPPED), '--json')
     doc = json.loads(out)
     assert code == 0 and doc['ok'] and doc['mismatches'] == 0
-    # five plans and seven draws (see tests/test_cli_log_info.py), the replan with its safe zones
+    # five plans and seven draws (see tests/cli/test_log_info.py), the replan with its safe zones
     assert len(doc['plans']) == 5 and len(doc['plan_route_calls']) >= 3
     assert len(doc['dispatches']) == 7 and doc['draw_sequence']['ok']
     for plan in doc['plans']:

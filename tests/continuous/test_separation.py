@@ -4,9 +4,9 @@ import math
 import pytest
 from shapely.geometry import LineString, Point
 
+from ambush_planner.continuous.separation import (DISC_TOLERANCE, check_routes, crossing_components,
+                                                  disc, discs_separate)
 from ambush_planner.environments import corridor, corridor_with_hole
-from ambush_planner.separation import (DISC_TOLERANCE, check_routes, crossing_components,
-                                       disc, discs_separate)
 
 
 @pytest.mark.parametrize('radius', [1e-3, 0.5, 1.3, 250.0])

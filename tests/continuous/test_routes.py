@@ -3,12 +3,12 @@ import numpy as np
 import pytest
 from shapely.geometry import LineString, Point
 
-import ambush_planner.separated_routes as separated
-from ambush_planner.continuous_game import solve_continuous
-from ambush_planner.critical_graph import TOUCH_TOLERANCE, ambush_cut, closed_gaps, critical_graph
+import ambush_planner.continuous.routes as separated
+from ambush_planner.continuous.cut import TOUCH_TOLERANCE, ambush_cut, closed_gaps, critical_graph
+from ambush_planner.continuous.game import solve_continuous
+from ambush_planner.continuous.routes import neighbourhood, separated_routes, upper_chain
+from ambush_planner.continuous.separation import check_routes
 from ambush_planner.environments import corridor, paper_example, random_environment, rectangle
-from ambush_planner.separated_routes import neighbourhood, separated_routes, upper_chain
-from ambush_planner.separation import check_routes
 
 
 def test_routes_are_top_to_bottom_and_in_free_space():

@@ -3,18 +3,18 @@
 RED ambushes a point; BLUE, travelling from the source to the sink in the free space, is
 caught when its path comes within distance ``R`` of it (closed discs: distance <= R). The
 value (RED's capture probability) is ``1 / l_R`` with ``l_R`` the ambush cardinality of an
-ambush-minimal cut (:mod:`ambush_planner.critical_graph`).
+ambush-minimal cut (:mod:`ambush_planner.continuous.cut`).
 
 - RED: on each cut segment ``A_i B_i`` with count ``n_i = ceil(|s_i| / 2R)``, the points
   ``C_ik = A_i + (2k - 1) / (2 n_i) (B_i - A_i)``, ``k = 1..n_i``, the midpoints of ``n_i``
   equal sub-segments no longer than ``2R``; each is ambushed with probability ``1 / l_R``.
   (The paper writes ``n_i = floor(|s_i| / 2R) + 1``; that is the same except when ``|s_i|`` is
   an exact multiple ``2R m``, where ``m`` closed discs already cover the segment.)
-- BLUE: routes pairwise more than ``2R`` apart (:mod:`ambush_planner.separated_routes`),
+- BLUE: routes pairwise more than ``2R`` apart (:mod:`ambush_planner.continuous.routes`),
   each taken with probability ``1 / routes_found``. One ambush catches at most one of them,
   so they hold RED to ``1 / routes_found``; with ``l_R`` of them the game is solved.
 
-Both strategies are checked geometrically (:mod:`ambush_planner.separation`).
+Both strategies are checked geometrically (:mod:`ambush_planner.continuous.separation`).
 """
 from __future__ import annotations
 
@@ -25,9 +25,9 @@ from fractions import Fraction
 import networkx as nx
 from shapely.geometry import LineString, Point
 
-from .critical_graph import AmbushCut, ambush_cut, closed_gaps, critical_graph
-from .polygon import PolygonEnvironment
-from .separated_routes import separated_routes
+from ..polygon import PolygonEnvironment
+from .cut import AmbushCut, ambush_cut, closed_gaps, critical_graph
+from .routes import separated_routes
 from .separation import (XY, RouteCheck, SeparationReport, check_routes, discs_separate,
                          gap_barrier)
 
@@ -47,7 +47,7 @@ def red_separation(env: PolygonEnvironment, cut: AmbushCut,
                    gaps: Sequence[Point] = ()) -> SeparationReport:
     """Check RED's strategy: the closed discs at :func:`ambush_points`, with the touching gaps
     at ``gaps`` closed (BLUE cannot pass a gap of width <= TOUCH_TOLERANCE), separate the
-    source from the sink (see :func:`ambush_planner.separation.discs_separate`)."""
+    source from the sink (see :func:`ambush_planner.continuous.separation.discs_separate`)."""
     return discs_separate(env, ambush_points(cut), cut.radius, gap_barrier(gaps))
 
 

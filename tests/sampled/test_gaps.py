@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ambush_planner.critical_graph import ambush_count, ambush_cut
+from ambush_planner.continuous.cut import ambush_count, ambush_cut
 from ambush_planner.environments import corridor_with_hole, random_environment, two_holes_in_series
 from ambush_planner.free_space import GridFreeSpace
 from ambush_planner.geometry import point_segment_distance
