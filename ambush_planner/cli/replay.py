@@ -19,6 +19,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from ..errors import InvalidSettingsError
 from ..runlog import read_log
 from ..runlog.replay import CHECKS, Report, ReplayReport, replay
 from .output import print_json
@@ -91,6 +92,9 @@ def _line(r: Report) -> str:
 def run(args: argparse.Namespace) -> int:
     log = read_log(args.log)
     if args.publish:
+        if not (args.rate >= 0 and args.timeout > 0):
+            raise InvalidSettingsError(f'--rate must be >= 0 and --timeout > 0 (got --rate '
+                                       f'{args.rate:g}, --timeout {args.timeout:g})')
         from ..ros.log_player import publish               # rclpy only for --publish
         report = publish(log, rate=args.rate, timeout=args.timeout)
     else:

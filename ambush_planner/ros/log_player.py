@@ -66,6 +66,17 @@ def timeline(log: RunLog) -> list[Event]:
     return sorted(events, key=lambda e: e.time_ns)
 
 
+def waits(events: list[Event], rate: float) -> list[float]:
+    """Seconds to wait before each event: the logged gap from the one before, divided by
+    ``rate`` (0: no waiting); the first event is played at once."""
+    if rate < 0:
+        raise ValueError(f'the playback rate must be >= 0, not {rate:g}')
+    if rate == 0:
+        return [0.0] * len(events)
+    times = [e.time_ns for e in events]
+    return [(b - a) / 1e9 / rate for a, b in zip(times[:1] + times[:-1], times)]
+
+
 def logged_request(entry: ExchangeEntry) -> PlanRoute.Request:
     """The request of a logged call, as an rclpy message (from its CDR bytes)."""
     for m in entry.file.of_type(PLAN_ROUTE_EVENT):
@@ -151,13 +162,11 @@ def publish(log: RunLog, *, rate: float = 1.0, timeout: float = 60.0) -> ReplayR
     """Play ``log`` into the live node and compare (see the module docstring)."""
     report = ReplayReport(source=str(log.source), mode='live')
     events = timeline(log)
+    pauses = waits(events, rate)
     player = Player(timeout)
     try:
-        previous = events[0].time_ns if events else 0
-        for event in events:
-            if rate > 0:                                  # the logged gap, after the last action
-                player.sleep((event.time_ns - previous) / 1e9 / rate)
-            previous = event.time_ns
+        for event, pause in zip(events, pauses):
+            player.sleep(pause)                           # the logged gap, after the last action
             if event.map is not None:
                 player.publish_map(event.map)
             else:

@@ -47,6 +47,7 @@ from nav_msgs.srv import GetPlan
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
+from rclpy.publisher import Publisher
 from rclpy.qos import qos_profile_sensor_data
 from rclpy.service import Service
 from rclpy.signals import SignalHandlerOptions
@@ -545,14 +546,23 @@ class AmbushPlannerNode(LifecycleNode):
         stamp = self.get_clock().now()
         self.health.note_mission(mission.mission_id, mission.state.name, mission.message,
                                  mission.replans)
-        self._state_pub.publish(conversions.mission_state_msg(mission, self.map_frame,
-                                                              stamp.to_msg()))
+        self._publish(self._state_pub, conversions.mission_state_msg(mission, self.map_frame,
+                                                                     stamp.to_msg()))
         logged = self._recorder.mission(mission, event or mission.state.name, stop,
                                        stamp.nanoseconds)
         if stop:
-            self._path_pub.publish(conversions.path_msg(np.zeros((0, 2)), self.map_frame,
-                                                        stamp.to_msg()))
+            self._publish(self._path_pub, conversions.path_msg(np.zeros((0, 2)), self.map_frame,
+                                                               stamp.to_msg()))
         return logged
+
+    def _publish(self, publisher: Publisher, msg: object) -> None:
+        """Publish, unless a signal has already shut the context down (the node is stopping:
+        the run log still records what happened)."""
+        try:
+            publisher.publish(msg)
+        except RCLError:
+            if self.context.ok():
+                raise
 
     # --- planning ----------------------------------------------------------------------------
     def _inputs(self, start: tuple[float, float], goal: tuple[float, float], radius: float,

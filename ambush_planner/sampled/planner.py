@@ -67,8 +67,9 @@ class SampledPlan:
     anywhere on the map, a sound bound from the exposure evaluator (see
     :mod:`~ambush_planner.exposure`; ``guarantee.attained`` is an actual ambush point's take,
     within its tolerance of it when ``guarantee.settled``). ``lp_value``: the LP optimum (RED's
-    expected reward on the sampled sites only). ``settings``: as resolved for the map. ``routes``: BLUE's distribution, most
-    probable first, probabilities summing to 1 (the order of ``result.routes``). ``red``: RED's
+    expected reward on the sampled sites only). ``settings``: as resolved for the map.
+    ``routes``: BLUE's distribution, most probable first, probabilities summing to 1 (the order
+    of ``result.routes``). ``red``: RED's
     sites with positive probability, most probable first. ``graph``: the road graph, start and
     goal included; ``game_graph`` the LP's directed graph; ``game`` the LP data (with the
     sites the site rounds added; ``site_rounds`` of them ran, taking ``rounds_seconds``).

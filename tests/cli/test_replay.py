@@ -92,3 +92,26 @@ def test_offline_replay_does_not_import_rclpy():
     done = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
                           timeout=120)
     assert done.returncode == 0, done.stderr
+
+
+def test_publish_waits_the_logged_gaps_divided_by_the_rate():
+    """``--publish --rate R``: each map and request of the shipped log is played the logged gap
+    after the one before, divided by R (0: no waiting)."""
+    from ambush_planner.ros.log_player import timeline, waits
+    from ambush_planner.runlog import read_log
+    events = timeline(read_log(SHIPPED))
+    times = [e.time_ns for e in events]
+    assert len(events) >= 5 and times == sorted(times)
+    gaps = [0.0] + [(b - a) / 1e9 for a, b in zip(times, times[1:])]
+    assert waits(events, 1.0) == gaps
+    assert waits(events, 4.0) == [g / 4 for g in gaps]
+    assert waits(events, 0.0) == [0.0] * len(events)
+    assert sum(waits(events, 0.5)) == pytest.approx((times[-1] - times[0]) / 1e9 * 2)
+    with pytest.raises(ValueError, match='rate'):
+        waits(events, -1.0)
+
+
+@pytest.mark.parametrize('flags', [['--rate', '-1'], ['--timeout', '0']])
+def test_publish_refuses_a_negative_rate_or_no_timeout(capsys, flags):
+    code, _, err = run_cli(capsys, 'replay', str(SHIPPED), '--publish', *flags)
+    assert code == 2 and '--rate must be >= 0 and --timeout > 0' in err

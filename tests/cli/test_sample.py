@@ -20,7 +20,11 @@ def test_json_document_on_the_demo_city(capsys, tmp_path):
     doc = json.loads(capsys.readouterr().out)
     assert {'value', 'guaranteed_value', 'num_vertices', 'num_edges', 'num_ambush_sites',
             'solve_seconds', 'routes', 'red', 'certificate'} <= set(doc)
-    assert doc['guaranteed_value'] >= doc['value'] - 1e-9
+    # Exactly 1/3, what the node hands out on the same map (one set of defaults): three
+    # east-west streets more than 2R = 8 m apart join the depot to the bank, no ambush disc
+    # meets two of them, and one RED site per street meets every route.
+    assert doc['value'] == pytest.approx(1 / 3, abs=1e-9)
+    assert doc['guaranteed_value'] == doc['value']
     assert sum(r['probability'] for r in doc['routes']) == pytest.approx(1.0)
     assert all(r['points'][0] == [3.0, 20.0] and r['points'][-1] == [57.0, 20.0]
                for r in doc['routes'])

@@ -1,7 +1,8 @@
 """A load-generating client process: N client nodes, each planning and dispatching in a loop.
 
 Run by the fault suite as ``python -m tests.ros.load_client --clients N --seconds S`` with
-ROS_DOMAIN_ID set; prints one JSON line: calls made, calls answered, error codes, latencies.
+ROS_DOMAIN_ID set; prints one JSON line: calls made, calls answered, error codes, latencies
+(with ``--announce``, first a line ``in flight`` once a measured plan_route call is sent).
 Every call has its own timeout, so an unanswered call is counted, never waited on forever.
 
 Each client first makes one cheap warm-up call per service, retried until answered
@@ -64,7 +65,8 @@ class Stats:
             self.max_latency = max(self.max_latency, latency)
 
 
-def client_loop(context: Context, index: int, seconds: float, timeout: float, stats: Stats) -> None:
+def client_loop(context: Context, index: int, seconds: float, timeout: float, stats: Stats,
+                announce: threading.Event | None = None) -> None:
     node = rclpy.create_node(f'load_client_{index}', context=context)
     executor = SingleThreadedExecutor(context=context)
     executor.add_node(node)
@@ -84,6 +86,9 @@ def client_loop(context: Context, index: int, seconds: float, timeout: float, st
         count += 1
         t0 = time.monotonic()
         future = client.call_async(request)
+        if announce is not None and kind == 'plan' and not announce.is_set():
+            announce.set()
+            print('in flight', flush=True)           # a plan_route call was just sent
         executor.spin_until_future_complete(future, timeout_sec=timeout)
         code = future.result().error_code if future.done() else None
         stats.record(kind, code, time.monotonic() - t0, f'client {index} call {count}')
@@ -107,12 +112,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('--clients', type=int, default=10)
     parser.add_argument('--seconds', type=float, default=20.0)
     parser.add_argument('--timeout', type=float, default=120.0)
+    parser.add_argument('--announce', action='store_true',
+                        help="print 'in flight' when the first measured plan_route call is sent")
     args = parser.parse_args(argv)
+    announce = threading.Event() if args.announce else None
     context = Context()
     rclpy.init(context=context)
     stats = Stats()
     threads = [threading.Thread(target=client_loop,
-                                args=(context, i, args.seconds, args.timeout, stats))
+                                args=(context, i, args.seconds, args.timeout, stats, announce))
                for i in range(args.clients)]
     for t in threads:
         t.start()

@@ -26,7 +26,8 @@ class Vehicle:
     poses and goals and records the paths, states and distributions it receives, each path with
     the monotonic time it arrived."""
 
-    def __init__(self, client: RosClient, node: str = NODE, namespace: str = '') -> None:
+    def __init__(self, client: RosClient, node: str = NODE, namespace: str = '',
+                 pose_topic: str = 'vehicle_pose') -> None:
         self.client = client
         self.paths: list[tuple[float, np.ndarray]] = []
         self.states: list[MissionState] = []
@@ -36,7 +37,7 @@ class Vehicle:
         n.create_subscription(MissionState, f'{node}/mission_state', self.states.append, EVERY)
         n.create_subscription(RouteDistribution, f'{node}/route_distribution',
                               self.distributions.append, LATCHED)
-        self._pose = n.create_publisher(PoseWithCovarianceStamped, f'{namespace}/vehicle_pose', 10)
+        self._pose = n.create_publisher(PoseWithCovarianceStamped, f'{namespace}/{pose_topic}', 10)
         self._goal = n.create_publisher(PoseStamped, f'{namespace}/goal_pose', 10)
 
     def _on_path(self, msg: Path) -> None:

@@ -3,6 +3,7 @@ over DDS. The node must answer every call with its error code and keep serving."
 from __future__ import annotations
 
 import json
+import select
 import signal
 import subprocess
 import sys
@@ -174,9 +175,13 @@ def test_a_client_killed_mid_call_does_not_disturb_the_node(start_node, client, 
     node = start_node(parameters=dict(PARAMETERS, graph_spacing=0.15))
     MapPublisher(client).publish(occupancy_grid_msg(corridor_map(scale=2)))
     victim = subprocess.Popen(
-        [sys.executable, '-m', 'tests.ros.load_client', '--clients', '3', '--seconds', '30'],
-        cwd=ROOT, env=local_ros_env(domain_id), stdout=subprocess.DEVNULL)
-    time.sleep(4.0)                      # its calls are in flight: a slow solve is running
+        [sys.executable, '-m', 'tests.ros.load_client', '--clients', '3', '--seconds', '30',
+         '--announce'], cwd=ROOT, env=local_ros_env(domain_id), stdout=subprocess.PIPE,
+        text=True)
+    # Killed just after it sent a plan_route call on the fine map (a solve of seconds): the
+    # call is in flight, its answer goes to a client that is gone.
+    ready, _, _ = select.select([victim.stdout], [], [], 180)
+    assert ready and victim.stdout.readline().strip() == 'in flight'
     victim.send_signal(signal.SIGKILL)
     victim.wait()
     response = plan_when_map_arrives(client, plan_request(start=(1.0, 9.0)), timeout=120)

@@ -10,11 +10,13 @@ from ambush_planner_msgs.srv import CancelMission, DispatchRoute, PlanRoute
 from nav_msgs.srv import GetPlan
 from rcl_interfaces.srv import SetParameters
 from rclpy.parameter import Parameter
+from visualization_msgs.msg import Marker, MarkerArray
 
 from ambush_planner.occupancy import OccupancyGrid
 from ambush_planner.ros.conversions import occupancy_grid_msg, path_points
+from ambush_planner.runlog.reader import read_log
 
-from .harness import wait_for_map
+from .harness import LATCHED, wait_for_map
 from .maps import GOAL, RESOLUTION, START, corridor_map, crosses, in_free_space
 from .missions import NODE, PARAMETERS, MapStream, Vehicle
 from .test_node import MapPublisher, plan_request, pose
@@ -59,6 +61,24 @@ def test_a_goal_starts_a_mission_from_the_vehicle_pose_and_arrival_ends_it(missi
     d = next(d for d in van.distributions if d.plan_id == state.plan_id)
     assert any(np.array_equal(path_points(r.path), path) for r in d.routes)
     assert d.game_value == pytest.approx(1 / 3, abs=1e-7)       # three corridors, from START
+    # ~/markers (latched) draws that plan: a line per route, as wide as its probability times
+    # R, a disc of radius R per RED site, and the safe zones at its ends.
+    markers = []
+    client.node.create_subscription(MarkerArray, f'{NODE}/markers', markers.append, LATCHED)
+    assert client.spin_until(lambda: markers), 'nothing on ~/markers'
+    shown = {}
+    for m in markers[-1].markers[1:]:                            # after the DELETEALL
+        shown.setdefault(m.ns, []).append(m)
+    routes, sites = shown['routes'], shown['ambush_sites']
+    assert markers[-1].markers[0].action == Marker.DELETEALL and len(shown['safe_zones']) == 2
+    assert len(routes) == len(d.routes) and len(sites) == len(d.ambush_strategy)
+    for line, route in zip(routes, d.routes):
+        ends = path_points(route.path)[[0, -1]]
+        assert [[q.x, q.y] for q in (line.points[0], line.points[-1])] == ends.tolist()
+        assert line.scale.x == pytest.approx(max(0.02, route.probability * d.ambush_radius))
+    for disc, site in zip(sites, d.ambush_strategy):
+        assert (disc.pose.position.x, disc.pose.position.y) == (site.position.x, site.position.y)
+        assert disc.scale.x == pytest.approx(2 * d.ambush_radius)
     van.at(GOAL + np.array([0.5, 0.0]))                          # within goal_tolerance (1 m)
     done = van.wait_for_state(S.SUCCEEDED)
     assert done.mission_id == state.mission_id
@@ -105,6 +125,50 @@ def test_a_republished_unchanged_map_triggers_nothing(mission, start_node):
     assert client.spin_until(lambda: 'map accepted (version 2)' in node.output(), 10)
     assert 'version 3' not in node.output()                      # the ten repeats: nothing
     van.wait_for_state(S.DRIVING, replans=1)
+
+
+def test_with_replan_on_map_update_off_a_changed_map_is_not_replanned_on(start_node, client,
+                                                                         tmp_path):
+    """The run log records each mission plan with the map version it was planned on: with
+    ``replan_on_map_update`` off, the closure (map version 2) gets no plan; turned back on at
+    run time, the next change (version 3, reopened) gets the replan."""
+    logs = tmp_path / 'mission_logs'
+    node = start_node(parameters={**PARAMETERS, 'replan_on_map_update': False,
+                                  'log_dir': str(logs)})
+    stream = MapStream(client)
+    stream.publish()
+    van = Vehicle(client)
+    van.wait_until_heard(START)
+    van.go_to(GOAL)
+    van.wait_for_paths(1)
+    stream.grid, _ = close_corridor_of(van.paths[0][1])
+    stream.publish()
+    assert client.spin_until(lambda: 'map accepted (version 2)' in node.output(), 30)
+    request = SetParameters.Request(parameters=[
+        Parameter('replan_on_map_update', value=True).to_parameter_msg()])
+    assert client.call(SetParameters, f'{NODE}/set_parameters', request).results[0].successful
+    stream.grid = corridor_map()
+    stream.publish()
+    van.wait_for_paths(2)
+    van.wait_for_state(S.DRIVING, replans=1)
+    # SIGINT while the mission drives: a clean exit, the mission's end recorded.
+    assert node.stop() == 0 and 'Traceback' not in node.output(), node.output()
+    log = read_log(logs)
+    plans = [p.info for p in log.plans if p.info.mission_id]
+    assert [p.world_version for p in plans] == [1, 3], [p.world_version for p in plans]
+    assert log.missions[-1].info.event == 'CANCELED'
+
+
+def test_vehicle_pose_topic_names_where_the_pose_comes_from(start_node, client):
+    """``vehicle_pose_topic: amcl_pose`` (amcl's own topic): the node listens there, and the
+    mission starts from the pose published there."""
+    start_node(parameters={**PARAMETERS, 'vehicle_pose_topic': 'amcl_pose'})
+    MapStream(client).publish()
+    van = Vehicle(client, pose_topic='amcl_pose')
+    van.wait_until_heard((1.0, 9.0))                             # the node subscribed to it
+    van.go_to(GOAL)
+    path = van.wait_for_paths(1)
+    assert np.allclose(path[0], (1.0, 9.0)) and np.allclose(path[-1], GOAL)
 
 
 def test_an_operator_query_changes_nothing_the_vehicle_receives(mission):

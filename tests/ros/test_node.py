@@ -14,12 +14,13 @@ from rcl_interfaces.srv import SetParameters
 from rclpy.parameter import Parameter
 from scipy.stats import chisquare
 
+from ambush_planner.continuous.cut import ambush_cut
 from ambush_planner.environments import paper_example
 from ambush_planner.routes import with_point_count
 from ambush_planner.ros.conversions import (occupancy_grid_msg, path_points, polygon_map_msg,
                                             pose_stamped)
 
-from .harness import LATCHED, RosClient
+from .harness import LATCHED, DiagnosticsListener, RosClient
 from .maps import GOAL, RADIUS, ROADBLOCK, START, corridor_map, crosses, in_free_space
 
 NODE = '/ambush_planner'
@@ -71,7 +72,6 @@ def test_plan_route_returns_a_certified_distribution(planner):
     d = response.distribution
     probabilities = np.array([r.probability for r in d.routes])
     assert probabilities.sum() == pytest.approx(1.0, abs=1e-9)
-    assert 0 < d.game_value <= 1
     assert d.game_value == pytest.approx(1 / 3, abs=1e-7)        # three corridors
     assert d.certificate_gap <= 1e-7
     assert d.guaranteed_value >= d.game_value
@@ -235,6 +235,51 @@ def test_parameters_are_validated_on_set(planner):
     assert not set_param('site_rounds', -2).successful
 
 
+def solver_values(statuses: dict) -> dict:
+    return {v.key: v.value for v in statuses['solver'].values}
+
+
+def test_equal_requests_get_one_plan_and_a_repeat_the_stored_one(planner):
+    """Plans are deterministic given their inputs: equal requests sent at once get one plan,
+    and a later equal request is answered from the plan store (no new plan)."""
+    _, client, _ = planner
+    diagnostics = DiagnosticsListener(client)
+    first = plan_when_map_arrives(client, plan_request())
+    assert first.error_code == PlanRoute.Response.NONE, first.error_msg
+    service = client.client(PlanRoute, f'{NODE}/plan_route')
+    burst = [service.call_async(plan_request(k=2)) for _ in range(3)]
+    assert client.spin_until(lambda: all(f.done() for f in burst), 120)
+    answers = [f.result() for f in burst]
+    assert all(a.error_code == PlanRoute.Response.NONE for a in answers)
+    assert len({a.distribution.plan_id for a in answers}) == 1
+    assert answers[0].distribution.plan_id != first.distribution.plan_id
+    assert answers[0].distribution.game_value == pytest.approx(2 / 3, abs=1e-7)  # 2 of 3
+    again = client.call(PlanRoute, f'{NODE}/plan_route', plan_request())
+    assert again.distribution.plan_id == first.distribution.plan_id
+    assert again.distribution.routes == first.distribution.routes
+    diagnostics.latest(client)                       # a report made after every answer:
+    assert solver_values(diagnostics.latest(client))['plans'] == '2'
+
+
+def test_a_map_over_max_map_cells_is_refused_and_a_smaller_one_kept(start_node, client):
+    """``max_map_cells``: the corridor map has 64 x 40 = 2,560 cells; under a cap of 2,000 it is
+    refused (with the cap in the reason) and the node keeps serving the last good map."""
+    start_node(parameters=dict(PARAMETERS, max_map_cells=2000))
+    diagnostics = DiagnosticsListener(client)
+    maps = MapPublisher(client)
+    small = corridor_map()
+    small = type(small)(data=small.data[:, :48].copy(), resolution=small.resolution,
+                        frame_id='map')                       # 48 x 40 = 1,920 cells
+    maps.publish(occupancy_grid_msg(small))
+    diagnostics.latest(client, lambda s: s['map'].message.startswith('map 48 x 40'))
+    maps.publish(occupancy_grid_msg(corridor_map()))
+    statuses = diagnostics.latest(client, lambda s: 'rejected' in s['map'].message)
+    assert 'more than the cap of 2000' in statuses['map'].message
+    response = client.call(PlanRoute, f'{NODE}/plan_route',
+                           plan_request(goal=(small.bounds[2] - 1.0, GOAL[1])))
+    assert response.error_code == PlanRoute.Response.NONE, response.error_msg
+
+
 def test_polygon_map_is_planned_on(start_node, client):
     start_node(parameters=PARAMETERS)
     env = paper_example()
@@ -247,7 +292,11 @@ def test_polygon_map_is_planned_on(start_node, client):
     goal = dst + 0.3 * (centre - dst) / np.linalg.norm(centre - dst)
     response = plan_when_map_arrives(client, plan_request(start=start, goal=goal, radius=1.3))
     assert response.error_code == PlanRoute.Response.NONE, response.error_msg
-    assert 0 < response.distribution.game_value <= 1
+    # The routes hold against an ambush anywhere: never below the continuous optimum 1/l_R
+    # (the paper's example at R = 1.3 m has l_R = 5).
+    d = response.distribution
+    assert 1 / ambush_cut(env, 1.3).l_R - 1e-9 <= d.game_value <= 1
+    assert ambush_cut(env, 1.3).l_R == 5 and d.certificate_gap <= 1e-7
 
 
 def test_dispatch_is_answered_during_a_long_solve(start_node, client):
@@ -277,6 +326,8 @@ def test_dispatch_is_answered_during_a_long_solve(start_node, client):
         client.executor.spin_once(timeout_sec=0.05)
     solve_seconds = time.monotonic() - started
     assert slow.done() and slow.result().error_code == PlanRoute.Response.NONE
-    assert solve_seconds > 2.0, f'the solve took only {solve_seconds:.2f} s: not a long solve'
-    assert len(latencies) >= 5
-    assert max(latencies) < 0.5, f'slowest dispatch {max(latencies):.3f} s during the solve'
+    # Five or more dispatches answered while the plan ran, each in a small fraction of the
+    # solve's time (a dispatch that waited for the solve would take about as long as it).
+    assert len(latencies) >= 5, f'{len(latencies)} dispatches in a {solve_seconds:.2f} s solve'
+    assert max(latencies) < solve_seconds / 4, \
+        f'slowest dispatch {max(latencies):.3f} s during a {solve_seconds:.2f} s solve'

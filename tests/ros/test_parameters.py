@@ -88,3 +88,66 @@ def test_the_node_defaults_are_the_cores():
     assert settings_from(defaults, ambush_radius=radius, num_ambushes=defaults['num_ambushes'],
                          seed=None) == SampledGameSettings(ambush_radius=radius)
     assert defaults['solver_time_limit'] == DEFAULT_TIME_LIMIT
+
+
+#: Each planning parameter, a value other than its default, the core setting it sets and how.
+PLANNING = {
+    'graph_type': ('prm', 'graph_type', 'prm'),
+    'graph_spacing': (0.7, 'graph_spacing', 0.7),
+    'num_samples': (500, 'num_samples', 500),
+    'ambush_spacing': (0.3, 'ambush_spacing', 0.3),
+    'capture': ('nodes', 'capture', 'nodes'),
+    'safe_radius': (3.0, 'safe_radius', 3.0),
+    'gap_sites': ('on', 'gap_sites', True),
+    'offset_vertices': ('off', 'offset_vertices', False),
+    'site_rounds': (4, 'site_rounds', 4),
+    'robust': ('on', 'robust', True),
+    'vehicle_radius': (0.4, 'vehicle_radius', 0.4),
+    'occupied_threshold': (50, 'occupied_threshold', 50),
+    'unknown_is_occupied': (False, 'unknown_is_occupied', False),
+}
+#: The parameters that act on the node rather than on a plan's settings, and the test over DDS
+#: that shows each one's effect.
+NODE_LEVEL = {
+    'ambush_radius': ('test_node.py',
+                      'test_request_radius_and_ambushes_override_the_parameters'),
+    'num_ambushes': ('test_node.py',
+                     'test_request_radius_and_ambushes_override_the_parameters'),
+    'seed': ('test_node.py',
+             'test_draws_from_os_entropy_differ_between_runs_and_follow_the_distribution'),
+    'replan_on_map_update': (
+        'test_missions.py', 'test_with_replan_on_map_update_off_a_changed_map_is_not_replanned_on'),
+    'goal_tolerance': ('test_missions.py',
+                       'test_a_goal_starts_a_mission_from_the_vehicle_pose_and_arrival_ends_it'),
+    'vehicle_pose_topic': ('test_missions.py',
+                           'test_vehicle_pose_topic_names_where_the_pose_comes_from'),
+    'log_dir': ('test_recorder.py',
+                'test_an_unusable_log_dir_stops_the_node_with_a_clear_message'),
+    'solver_time_limit': ('test_faults.py',
+                          'test_a_solve_past_the_time_limit_is_a_timeout'),
+    'map_frame': ('test_node.py',
+                  'test_requests_in_another_frame_are_rejected'),
+    'max_map_cells': ('test_node.py',
+                      'test_a_map_over_max_map_cells_is_refused_and_a_smaller_one_kept'),
+    'autostart': ('test_bringup.py',
+                  'test_a_lifecycle_manager_configures_activates_deactivates_and_cleans_up'),
+}
+
+
+@pytest.mark.parametrize('name', sorted(PLANNING))
+def test_each_planning_parameter_sets_its_core_setting(parameters, name):
+    value, field, expected = PLANNING[name]
+    assert value != SPECS[name].default
+    before = settings(parameters)
+    after = settings(parameters, **{name: value})
+    assert getattr(after, field) == expected != getattr(before, field)
+    changed = {f for f in before.__dataclass_fields__ if getattr(before, f) != getattr(after, f)}
+    assert changed == {field}
+
+
+def test_every_parameter_has_a_test_of_its_effect():
+    assert set(PLANNING) | set(NODE_LEVEL) == set(SPECS)
+    here = Path(__file__).parent
+    for name, where in NODE_LEVEL.items():
+        file, test = where
+        assert f'def {test}(' in (here / file).read_text(), f'{name}: {file}::{test} is gone'

@@ -172,7 +172,7 @@ def test_publish_plays_the_log_into_a_live_node(recorded, start_node, domain_id)
     session, _, _ = recorded
     start_node(parameters={**LOGGED, 'log_dir': ''})
     done = subprocess.run([sys.executable, '-m', 'ambush_planner.cli', 'replay', str(session),
-                           '--publish', '--json'], env=local_ros_env(domain_id),
+                           '--publish', '--rate', '4', '--json'], env=local_ros_env(domain_id),
                           capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stdout + done.stderr
     doc = json.loads(done.stdout)

@@ -2,6 +2,7 @@
 space, settings validation and every documented error."""
 from __future__ import annotations
 
+import dataclasses
 import math
 from importlib.resources import files
 
@@ -51,14 +52,15 @@ def test_robust_plans_value_bounds_every_continuous_ambush(seed):
     plain = plan(env, SampledGameSettings(ambush_radius=radius, graph_spacing=0.4, **lattice))
     robust = plan(env, SampledGameSettings(ambush_radius=radius, graph_spacing=0.4, robust=True,
                                            **lattice))
-    # An actual ambush point's reward never beats the robust LP value (for k = 1) ...
-    assert robust.guarantee.attained <= robust.lp_value + 1e-9
+    # No ambush point anywhere beats the robust LP value (for k = 1): the evaluator's sound
+    # upper bound on every point's take stays below it ...
+    assert robust.guarantee.attained <= robust.guaranteed_value <= robust.lp_value + 1e-9
     assert robust.value >= truth - 1e-9
     # ... and robust routes are no easier to ambush than plain ones (on the same graph).
     assert robust.guarantee.attained <= plain.guarantee.attained + 1e-9
     # With the polygon defaults (offsets, gap sites, site rounds) robust still bounds.
     default = plan(env, SampledGameSettings(ambush_radius=radius, graph_spacing=0.4, robust=True))
-    assert default.guarantee.attained <= default.lp_value + 1e-9
+    assert default.guarantee.attained <= default.guaranteed_value <= default.lp_value + 1e-9
     with pytest.raises(InvalidSettingsError, match='lattice'):
         SampledGameSettings(ambush_radius=1.0, robust=True, ambush_sampling='random')
 
@@ -119,6 +121,10 @@ def test_num_ambushes_and_reward_layer_scale_the_value():
 
 
 def test_grid_with_start_and_goal_and_node_rule():
+    """Value 1/2 under both capture rules: the wall (x 4.5-5.5 m, y 1.25-6.25 m) leaves two
+    passages 1.25 m wide and 5 m > 2R apart. One disc of R = 1 m at a passage's middle covers
+    its whole width, so RED's even split over the two passages catches every route with 1/2;
+    no disc meets both passages, so BLUE's even split holds every ambush to 1/2."""
     data = open_grid()
     data[5:25, 18:22] = 100                    # a wall in the middle, open above and below
     grid = OccupancyGrid(data, 0.25, (0.0, 0.0, 0.0), frame_id='odom')
@@ -126,7 +132,8 @@ def test_grid_with_start_and_goal_and_node_rule():
         result = plan(grid, SampledGameSettings(ambush_radius=1.0, capture=rule, safe_radius=1.5),
                       start=(1.0, 3.75), goal=(9.0, 3.75))
         assert result.frame_id == 'odom'
-        assert 0 < result.value <= 1 and result.certificate.closes()
+        assert result.value == pytest.approx(0.5, abs=1e-9) and result.certificate.closes()
+        assert result.lp_value == pytest.approx(0.5, abs=1e-9)
         assert result.num_vertices == result.graph.num_vertices > 0
         assert result.num_edges == result.graph.num_edges
 
@@ -215,9 +222,14 @@ def test_random_sites_and_seeded_plans_are_reproducible():
     settings = SampledGameSettings(ambush_radius=0.7, graph_type='prm', num_samples=150,
                                    ambush_sampling='random', seed=4)
     a, b = plan(env, settings), plan(env, settings)
-    assert a.value == b.value
+    assert (a.value, a.lp_value, a.guaranteed_value) == (b.value, b.lp_value, b.guaranteed_value)
     assert np.array_equal(a.game.site_xy, b.game.site_xy)
-    assert [len(p) for _, p in a.routes] == [len(p) for _, p in b.routes]
+    assert a.red == b.red and np.array_equal(a.result.flow, b.result.flow)
+    assert len(a.routes) == len(b.routes)
+    for (pa, xa), (pb, xb) in zip(a.routes, b.routes):
+        assert pa == pb and np.array_equal(xa, xb)
+    other = plan(env, dataclasses.replace(settings, seed=5))
+    assert not np.array_equal(other.game.site_xy, a.game.site_xy)      # the seed is used
 
 
 def test_no_rewarded_site_gives_value_zero_and_keeps_k_sites():
@@ -247,7 +259,9 @@ def test_a_200_by_200_cell_map_with_r_10_cells_plans_end_to_end():
     radius = 10 * grid.resolution
     result = plan(grid, SampledGameSettings(ambush_radius=radius, seed=0), start=start, goal=goal)
     assert result.num_vertices > 1000 and result.certificate.gap <= 1e-7
-    assert 0 < result.value <= 1 and result.guaranteed_value >= result.value - 1e-9
+    # robust on grids: no ambush point anywhere beats the LP value
+    assert result.settings.robust and result.guarantee.attained <= result.value
+    assert result.value <= result.lp_value + 1e-9
     free = grid.free_mask(65, True, 0.0)
     for _, points in result.routes:
         assert np.allclose(points[0], start) and np.allclose(points[-1], goal)
