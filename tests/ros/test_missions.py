@@ -24,16 +24,23 @@ from .test_node import MapPublisher, plan_request, pose
 S = MissionState
 
 
-@pytest.fixture
-def mission(start_node, client):
-    """A node on the three-corridor map and a vehicle at START that was sent to GOAL."""
-    node = start_node(parameters=PARAMETERS)
+def start_mission(start_node, client, **parameters):
+    """A node (``parameters`` over the missions' defaults) on the three-corridor map and a
+    vehicle at START that was sent to GOAL and has its first path."""
+    node = start_node(parameters={**PARAMETERS, **parameters})
     stream = MapStream(client)
     stream.publish()
     van = Vehicle(client)
     van.wait_until_heard(START)
     van.go_to(GOAL)
     van.wait_for_paths(1)
+    return node, stream, van
+
+
+@pytest.fixture
+def mission(start_node, client):
+    """A node on the three-corridor map and a vehicle at START that was sent to GOAL."""
+    node, stream, van = start_mission(start_node, client)
     return node, client, stream, van
 
 
@@ -133,14 +140,8 @@ def test_with_replan_on_map_update_off_a_changed_map_is_not_replanned_on(start_n
     ``replan_on_map_update`` off, the closure (map version 2) gets no plan; turned back on at
     run time, the next change (version 3, reopened) gets the replan."""
     logs = tmp_path / 'mission_logs'
-    node = start_node(parameters={**PARAMETERS, 'replan_on_map_update': False,
-                                  'log_dir': str(logs)})
-    stream = MapStream(client)
-    stream.publish()
-    van = Vehicle(client)
-    van.wait_until_heard(START)
-    van.go_to(GOAL)
-    van.wait_for_paths(1)
+    node, stream, van = start_mission(start_node, client, replan_on_map_update=False,
+                                      log_dir=str(logs))
     stream.grid, _ = close_corridor_of(van.paths[0][1])
     stream.publish()
     assert client.spin_until(lambda: 'map accepted (version 2)' in node.output(), 30)
