@@ -129,7 +129,9 @@ def test_random_occupancy_grids_plan(case, radius_cells, graph, k, robust):
                                     graph_type=graph, num_samples=150, num_ambushes=k,
                                     robust=robust, seed=1)
     try:
-        result = plan(grid, settings_, start=start, goal=goal)
+        # No time limit: the property is validity, and a loaded machine must not turn it into
+        # a timeout.
+        result = plan(grid, settings_, start=start, goal=goal, time_limit=None)
     except NoPathError as exc:
         # PRM*/RRG with 150 samples may miss the corridor; the grid never does (see above).
         assert graph != 'grid' and 'graph' in str(exc), exc
