@@ -85,6 +85,9 @@ class StoredPlan:
     #: points (its dispatched paths serialize to one size: no side channel).
     routes: tuple[PlannedRoute, ...]
     solved: weakref.ref                  # the SampledPlan it was made from, while it lives
+    #: Site rounds the plan ran (``SampledPlan.site_rounds``): the time limit may stop them
+    #: early, so a replay needs the count to solve the same game.
+    site_rounds: int = 0
     #: Done once the plan's run-log record is on disk (its exception: the record failed).
     logged: Future = field(default_factory=lambda: _done())
 
@@ -95,7 +98,7 @@ class StoredPlan:
         return cls(plan_id=plan_id, inputs=inputs, message=message, value=sampled.value,
                    method=sampled.result.method,
                    routes=tuple(r._replace(points=p) for r, p in zip(sampled.routes, padded)),
-                   solved=weakref.ref(sampled))
+                   solved=weakref.ref(sampled), site_rounds=sampled.site_rounds)
 
     def sample_index(self, rng: np.random.Generator | None = None) -> int:
         """Index of a route drawn with its probability: for the same ``rng``, the same draw as

@@ -102,9 +102,11 @@ class SolverProcess:
     def __init__(self, start: bool = True, name: str = 'ap-solver') -> None:
         self._context = multiprocessing.get_context('spawn')
         self.name = name
-        self._lock = threading.Lock()
+        self._lock = threading.Lock()    # held by the running call
+        self._state = threading.Lock()   # guards _calling and _stopped
         self._process: multiprocessing.process.BaseProcess | None = None
         self._connection: Connection | None = None
+        self._calling = False            # a call is running
         self._stopped = False            # stop() was called during the running call
         self._closed = False
         self._ready = False              # the child sent READY
@@ -144,11 +146,16 @@ class SolverProcess:
         ``progress``, the function gets ``progress=`` a callable whose reports reach
         ``progress`` here, in this thread, while the call runs."""
         with self._lock:
+            with self._state:
+                self._calling = True
             try:
                 tag, value = self._run(function, args, kwargs, timeout, progress)
                 self._recycle_if_large()
             finally:
-                self._stopped = False
+                with self._state:
+                    if self._stopped and self._process is not None:
+                        self._kill()             # stopped as the call ended: its child is dying
+                    self._calling = self._stopped = False
         if tag == RETURNED:
             return value
         raise value
@@ -157,7 +164,7 @@ class SolverProcess:
              timeout: float | None, progress: Callable[[Any], None] | None) -> tuple[str, Any]:
         """One call, with the lock held: ``(RETURNED | RAISED, value)``."""
         connection = self._ensure()
-        if self._stopped:                          # stopped while the child was starting
+        if self._take_stop():                      # stopped while the child was starting
             self._kill()
             raise SolveCancelled('the solve was cancelled (its process was stopped)')
         try:
@@ -179,12 +186,18 @@ class SolverProcess:
                     progress(value)
         except (EOFError, OSError):               # the child died, or stop() killed it
             code = self._process.exitcode if self._process is not None else None
-            stopped = self._stopped
+            stopped = self._take_stop()
             self._restart()
             if stopped:
                 raise SolveCancelled('the solve was cancelled (its process was stopped)') \
                     from None
             raise SolverError(f'the solver process died (exit code {code})') from None
+
+    def _take_stop(self) -> bool:
+        """Whether stop() was called during this call (then answered here, once)."""
+        with self._state:
+            stopped, self._stopped = self._stopped, False
+            return stopped
 
     def _wait_ready(self, connection: Connection) -> None:
         if not connection.poll(START_TIMEOUT):
@@ -213,14 +226,16 @@ class SolverProcess:
     def stop(self) -> bool:
         """Kill the child if a call is running (from any thread): that call raises
         :class:`~ambush_planner.errors.SolveCancelled` and the next call starts a new child.
-        Returns whether a call was running."""
-        if not self._lock.locked():
-            return False
-        self._stopped = True             # seen by the call if its child is still starting
-        process = self._process
-        if process is not None and process.pid is not None:
-            process.kill()
-        return True
+        Returns whether a call was running. A call that ends as it is stopped ends as it
+        would have; the stop reaches no later call."""
+        with self._state:
+            if not self._calling:
+                return False
+            self._stopped = True         # seen by the call if its child is still starting
+            process = self._process
+            if process is not None and process.pid is not None:
+                process.kill()
+            return True
 
     def _kill(self) -> None:
         if self._process is not None:

@@ -50,8 +50,9 @@ class PlanInfo:
     method that solved it (``GameResult.method``: ``uniform``, ``fast``, ``lp:highs-ds``, ...).
     ``start_zones``: the safe zones ``plan()`` had in place of the start's disc, each
     ``{"points": [[x, y], ...], "radius": r}`` (None: the start's disc); ``mission_id``: the
-    mission the plan was for (``''``: a query). Logs written before these fields read as None
-    and ``''``.
+    mission the plan was for (``''``: a query); ``site_rounds``: the site rounds the plan ran
+    (fewer than the settings allow when the time limit stopped them). Logs written before these
+    fields read as None and ``''``.
     """
 
     plan_id: str
@@ -69,6 +70,7 @@ class PlanInfo:
     solver: str
     start_zones: list[dict[str, Any]] | None = None
     mission_id: str = ''
+    site_rounds: int | None = None
 
 
 @dataclass(frozen=True)

@@ -2,16 +2,17 @@
 
 For every logged plan: the map matches the digest the node recorded, and
 :func:`~ambush_planner.sampled.plan` on the logged map(s), settings, start and goal gives the
-same value and guaranteed value (relative 1e-9), the same routes in the same order
-(probabilities and points, 1e-9) and the same ambush sites. It runs with the solver the node
-used (a default that changed between versions does not change the replay) and without a time
-limit (a solve that finished in the node does not depend on it). For every ``~/plan_route``
+same value and guaranteed value (relative 1e-9), the same number of sites in the game, the same
+routes in the same order (probabilities and points, 1e-9) and the same ambush sites. It runs
+with the solver the node used (a default that changed between versions does not change the
+replay), with the number of site rounds the node ran (its time limit may have stopped them)
+and without a time limit (a solve that finished in the node does not depend on it). For every ``~/plan_route``
 call: its response is the logged plan and its request agrees with the plan's inputs. For every
 dispatch: the path is the route of the plan it names, with that route's probability. When the
 node drew routes from a seeded generator (the ``seed`` parameter), the draws are redone in
 order and must pick the same routes.
 
-That is the ``exact`` check, which holds on the same sources, versions and platform. The
+That is the ``exact`` check, which holds on the same sources, versions and CPU kernels. The
 ``equivalent`` check asks what a safety reviewer asks of a log recorded by another version:
 each plan re-solved by the current planner has the same value (relative
 :data:`EQUIVALENT_TOLERANCE`), or a lower one (better: reported with the difference); its
@@ -160,12 +161,15 @@ LEGACY_SETTINGS: dict[str, Any] = {'gap_sites': False, 'offset_vertices': False,
 
 
 def settings_of(entry: PlanEntry) -> SampledGameSettings:
+    """The settings the plan was solved with, its site rounds set to the number it ran (the
+    node's time limit may have stopped them; replay applies none)."""
     known = {f.name for f in dataclasses.fields(SampledGameSettings)}
     unknown = sorted(set(entry.info.settings) - known)
     if unknown:
         raise AmbushPlannerError(f'the log has settings {", ".join(unknown)} that this version of '
                                  'ambush_planner does not know (logged by another version)')
-    return SampledGameSettings(**(LEGACY_SETTINGS | entry.info.settings))
+    ran = {} if entry.info.site_rounds is None else {'site_rounds': entry.info.site_rounds}
+    return SampledGameSettings(**(LEGACY_SETTINGS | entry.info.settings | ran))
 
 
 def solve_method(solver: str) -> str:
@@ -179,8 +183,9 @@ def inputs_key(entry: PlanEntry) -> str:
     """What a plan was computed from, as one string: plans with equal keys are solved once
     (plans are deterministic given their inputs)."""
     info = entry.info
-    return json.dumps([info.map_sha256, info.reward_sha256, info.settings, info.start,
-                       info.goal, info.start_zones, info.solver], sort_keys=True, default=str)
+    return json.dumps([info.map_sha256, info.reward_sha256, info.settings, info.site_rounds,
+                       info.start, info.goal, info.start_zones, info.solver], sort_keys=True,
+                      default=str)
 
 
 def resolve(entry: PlanEntry, world: Any, rewards: Any) -> SampledPlan:
@@ -197,25 +202,27 @@ def resolve(entry: PlanEntry, world: Any, rewards: Any) -> SampledPlan:
 @dataclass(frozen=True)
 class Outcome:
     """What a plan published, in comparable form: values, routes (probability, ``(N, 2)``
-    points), ambush sites (x, y, probability)."""
+    points), ambush sites (x, y, probability), the number of sites in the game."""
 
     value: float
     guaranteed_value: float
     routes: list[tuple[float, np.ndarray]]
     sites: list[tuple[float, float, float]]
+    game_sites: int
 
     @classmethod
     def of_message(cls, d: Any) -> Outcome:
         """From a ``RouteDistribution`` (decoded from a log, or an rclpy message)."""
         return cls(d.game_value, d.guaranteed_value,
                    [(w.probability, messages.path_points(w.path)) for w in d.routes],
-                   [(s.position.x, s.position.y, s.probability) for s in d.ambush_strategy])
+                   [(s.position.x, s.position.y, s.probability) for s in d.ambush_strategy],
+                   int(d.num_ambush_sites))
 
     @classmethod
     def of_plan(cls, p: SampledPlan) -> Outcome:
         return cls(p.value, p.guaranteed_value,
                    [(r.probability, np.asarray(r.points, dtype=float)) for r in p.routes],
-                   [(s.x, s.y, s.probability) for s in p.red])
+                   [(s.x, s.y, s.probability) for s in p.red], p.num_ambush_sites)
 
 
 def compare(report: Report, logged: Outcome, other: Outcome, label: str = 'replayed') -> None:
@@ -223,6 +230,10 @@ def compare(report: Report, logged: Outcome, other: Outcome, label: str = 'repla
     for name, a, b in (('value', logged.value, other.value),
                        ('guaranteed value', logged.guaranteed_value, other.guaranteed_value)):
         report.check(name, close(a, b), f'logged {a!r}, {label} {b!r}')
+    same_game = logged.game_sites == other.game_sites
+    report.check('game sites', same_game, f'{logged.game_sites} logged, {other.game_sites} {label}'
+                 + ('' if same_game else ": RED's site rounds added other sites (a time limit "
+                    'stops them)'))
     routes_ok = len(logged.routes) == len(other.routes) and all(
         abs(pa - pb) <= TOLERANCE and same_points(a, b)
         for (pa, a), (pb, b) in zip(logged.routes, other.routes))

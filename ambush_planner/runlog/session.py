@@ -38,8 +38,9 @@ DISTRIBUTIONS = ('ambush_planner', 'numpy', 'scipy', 'shapely', 'networkx', 'mca
 
 def software_versions() -> dict[str, str]:
     """Versions of Python and of the distributions that make a plan (``''``: not installed),
-    and ``ambush_planner_source``: a digest of the package's sources, which changes with the
-    code even when the version number does not (a replay notes it when it differs)."""
+    ``ambush_planner_source``: a digest of the package's sources, which changes with the code
+    even when the version number does not, and ``cpu``: :func:`cpu_kernels` (a replay notes
+    each that differs)."""
     versions = {'python': platform.python_version()}
     for name in DISTRIBUTIONS:
         try:
@@ -47,7 +48,20 @@ def software_versions() -> dict[str, str]:
         except importlib.metadata.PackageNotFoundError:
             versions[name] = ''
     versions['ambush_planner_source'] = source_digest()
+    versions['cpu'] = cpu_kernels()
     return versions
+
+
+def cpu_kernels() -> str:
+    """The machine and the vector extensions numpy dispatches to on this CPU, e.g.
+    ``x86_64 X86_V3 X86_V4``: numpy and its BLAS choose kernels by CPU, and another kernel may
+    round differently, so a degenerate LP may settle on another optimal vertex."""
+    try:
+        from numpy._core import _multiarray_umath as umath
+        found = [name for name in umath.__cpu_dispatch__ if umath.__cpu_features__.get(name)]
+    except (ImportError, AttributeError):        # numpy's layout changed: the machine alone
+        found = []
+    return ' '.join([platform.machine(), *found])
 
 
 @functools.cache

@@ -11,10 +11,11 @@ from rclpy.serialization import serialize_message
 from ambush_planner.ros.conversions import occupancy_grid_msg
 
 from ..ros.maps import corridor_map
-from ..runlog.helpers import SHIPPED, copy_session, rewrite, run_cli
+from ..runlog.helpers import (SHIPPED, SHIPPED_CHECK, copy_session, exact_on_shipped_cpu,
+                              rewrite, run_cli)
 
 
-
+@exact_on_shipped_cpu
 def test_the_shipped_log_replays_with_zero_mismatches(capsys):
     code, out, _ = run_cli(capsys, 'replay', str(SHIPPED), '--json')
     doc = json.loads(out)
@@ -30,6 +31,7 @@ def test_the_shipped_log_is_small():
     assert sum(p.stat().st_size for p in SHIPPED.iterdir()) < 200_000
 
 
+@exact_on_shipped_cpu
 def test_the_text_report_says_what_was_checked(capsys):
     code, out, _ = run_cli(capsys, 'replay', str(SHIPPED))
     assert code == 0
@@ -38,7 +40,7 @@ def test_the_text_report_says_what_was_checked(capsys):
 
 def test_a_single_plan_file_replays_on_its_own(capsys):
     plan_file = next(SHIPPED.glob('*_plan_0*.mcap'))
-    code, out, _ = run_cli(capsys, 'replay', str(plan_file))
+    code, out, _ = run_cli(capsys, 'replay', str(plan_file), '--check', SHIPPED_CHECK)
     assert code == 0 and '1 plans' in out
 
 
@@ -80,14 +82,14 @@ def test_a_file_left_half_written_by_a_crash_is_noted_not_fatal(capsys, tmp_path
     session = copy_session(tmp_path / 'log')
     (session / 'metadata.yaml').unlink()
     (session / '000099_dispatch_000099.mcap.part').write_bytes(b'\x89MCAP0\r\n')
-    code, out, _ = run_cli(capsys, 'replay', str(session))
+    code, out, _ = run_cli(capsys, 'replay', str(session), '--check', SHIPPED_CHECK)
     assert code == 0
     assert 'note: 1 file(s) were being written' in out and 'not closed cleanly' in out
 
 
 def test_offline_replay_does_not_import_rclpy():
     code = ('import sys\nfrom ambush_planner.cli import main\n'
-            f'code = main(["replay", {str(SHIPPED)!r}, "--json"])\n'
+            f'code = main(["replay", {str(SHIPPED)!r}, "--check", {SHIPPED_CHECK!r}])\n'
             'assert "rclpy" not in sys.modules, "rclpy was imported"\nsys.exit(code)\n')
     done = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
                           timeout=120)

@@ -36,8 +36,11 @@ from .maps import corridor_map
 from .missions import Vehicle
 from .test_node import NODE, PARAMETERS, MapPublisher, plan_request, plan_when_map_arrives, pose
 
-#: The node's parameters in the scenario (PARAMETERS of test_node, with a run log).
-LOGGED = {key: value for key, value in PARAMETERS.items() if key != 'log_dir'}
+#: The node's parameters in the scenario (PARAMETERS of test_node, with a run log), with a time
+#: limit no busy test machine reaches: a live node the log is played into then runs the site
+#: rounds the logging node ran (the log records them; offline replay runs that many).
+LOGGED = {**{key: value for key, value in PARAMETERS.items() if key != 'log_dir'},
+          'solver_time_limit': 600.0}
 
 
 @dataclass

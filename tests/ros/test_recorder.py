@@ -77,6 +77,13 @@ def test_the_log_holds_every_plan_and_dispatch_the_client_saw(recorded):
                                for p in entry.path.value.poses], points)
 
 
+def test_the_log_records_the_site_rounds_each_plan_ran(recorded):
+    log = read_log(recorded[0])
+    rounds = {p.map.type: p.info.site_rounds for p in log.plans}
+    assert rounds[OCCUPANCY_GRID] == 0              # off by default on occupancy grids
+    assert rounds[POLYGON_MAP] >= 1                 # on for polygon maps; the count that ran
+
+
 def test_the_log_holds_the_mission_its_routes_and_the_replan_s_safe_zones(recorded):
     session, seen, _ = recorded
     log = read_log(session)

@@ -75,6 +75,21 @@ def test_stop_kills_a_running_call_which_raises_cancelled(solver):
     assert solver.pid != child
 
 
+def test_a_stop_as_a_call_ends_reaches_no_later_call(solver, monkeypatch):
+    child = solver.call(os.getpid)
+    recycle = solver._recycle_if_large
+
+    def stopped_as_it_ends():                        # another thread's stop() lands here
+        assert solver.stop()
+        recycle()
+
+    monkeypatch.setattr(solver, '_recycle_if_large', stopped_as_it_ends)
+    assert solver.call(math.sqrt, 9.0) == 3.0        # the call ends as it would have
+    monkeypatch.undo()
+    assert solver.call(os.getpid) != child           # on a new child: the stopped one is gone
+    assert solver.call(math.sqrt, 4.0) == 2.0
+
+
 def test_stop_without_a_running_call_does_nothing(solver):
     child = solver.call(os.getpid)
     assert solver.stop() is False

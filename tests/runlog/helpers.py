@@ -5,12 +5,26 @@ import shutil
 from collections.abc import Callable
 from pathlib import Path
 
+import pytest
 from mcap.reader import make_reader
 from mcap.writer import CompressionType, Writer
 
 from ambush_planner.cli import main
+from ambush_planner.runlog import read_log
+from ambush_planner.runlog.session import cpu_kernels
 
 SHIPPED = Path(__file__).resolve().parents[1] / 'data' / 'run_log'
+
+#: Whether this CPU runs the vector kernels the shipped log was recorded with: replay is bit for
+#: bit only there (an LP with several optimal flows may settle on another vertex elsewhere).
+ON_SHIPPED_CPU = read_log(SHIPPED).files[0].versions.get('cpu') == cpu_kernels()
+#: The check the shipped log passes on this CPU.
+SHIPPED_CHECK = 'exact' if ON_SHIPPED_CPU else 'equivalent'
+#: Marks a test of the bit-for-bit replay of the shipped log (``tests/ros/test_recorder.py``
+#: checks it on any CPU, with a log recorded there).
+exact_on_shipped_cpu = pytest.mark.skipif(
+    not ON_SHIPPED_CPU, reason=f'the shipped log was recorded with other CPU kernels than '
+    f'{cpu_kernels()!r}: re-record it with python -m tests.ros.scenario tests/data/run_log')
 
 
 def run_cli(capsys, *argv: str) -> tuple[int, str, str]:

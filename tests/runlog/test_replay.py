@@ -1,6 +1,8 @@
 """Replay in the core: the shipped log reproduces; changed logs are caught, check by check."""
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
 from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
@@ -12,7 +14,7 @@ from ambush_planner.runlog.replay import Outcome, Report, compare, replay
 from ambush_planner.sampled import SampledGameSettings
 
 from ..ros.maps import corridor_map
-from .helpers import SHIPPED, copy_session, rewrite
+from .helpers import SHIPPED, SHIPPED_CHECK, copy_session, exact_on_shipped_cpu, rewrite
 
 
 @pytest.fixture(scope='module')
@@ -24,6 +26,7 @@ def failed(report) -> set[tuple[str, str, str]]:
     return {(r.kind, r.ident, c.name) for r in report.reports for c in r.checks if not c.ok}
 
 
+@exact_on_shipped_cpu
 def test_the_shipped_log_reproduces(shipped_report):
     report = shipped_report
     assert report.ok and report.mismatches == 0, failed(report)
@@ -58,7 +61,7 @@ def test_a_changed_map_cell_that_does_not_change_the_plan_still_fails_the_digest
         return serialize_message(msg)
 
     rewrite(first_plan_file(session), one_cell)
-    report = replay(read_log(session))
+    report = replay(read_log(session), check=SHIPPED_CHECK)
     assert failed(report) == {('plan', report.plans[0].ident, 'map digest')}
 
 
@@ -86,14 +89,31 @@ def test_a_dispatch_without_its_plan_is_a_mismatch(tmp_path):
     assert any('draws were not redone' in n for n in report.notes)
 
 
-def test_compare_sees_a_changed_probability(shipped_report):
+@pytest.mark.parametrize('change, check', [
+    (lambda o: {'routes': [(p + 1e-6, pts) for p, pts in o.routes]}, 'routes'),
+    (lambda o: {'game_sites': o.game_sites + 1}, 'game sites')])
+def test_compare_sees_a_changed_probability_or_game(change, check):
     log = read_log(SHIPPED)
     logged = Outcome.of_message(log.plans[0].distribution.value)
-    other = Outcome(logged.value, logged.guaranteed_value,
-                    [(p + 1e-6, pts) for p, pts in logged.routes], logged.sites)
     report = Report('plan', 'x', '')
-    compare(report, logged, other)
-    assert [c.name for c in report.checks if not c.ok] == ['routes']
+    compare(report, logged, dataclasses.replace(logged, **change(logged)))
+    assert [c.name for c in report.checks if not c.ok] == [check]
+
+
+def test_a_plan_replays_with_the_site_rounds_it_ran():
+    """The node's time limit may stop RED's site rounds early: the log records how many ran,
+    and replay (which applies no time limit) runs that many."""
+    from ambush_planner.runlog.layout import POLYGON_MAP
+    from ambush_planner.runlog.replay import inputs_key, resolve, world_of
+    from ambush_planner.runlog import messages
+
+    polygon = next(p for p in read_log(SHIPPED).plans if p.map.type == POLYGON_MAP)
+    assert polygon.info.site_rounds >= 2
+    cut = dataclasses.replace(polygon, info=dataclasses.replace(polygon.info, site_rounds=1))
+    replayed = resolve(cut, world_of(cut), messages.occupancy_grid(cut.rewards.value))
+    assert replayed.site_rounds == 1
+    assert replayed.num_ambush_sites < polygon.distribution.value.num_ambush_sites
+    assert inputs_key(cut) != inputs_key(polygon)                 # not one cached re-solve
 
 
 def test_a_replay_on_other_sources_says_so(monkeypatch):
@@ -114,8 +134,8 @@ def test_settings_a_log_predates_replay_as_that_version_ran_them():
     from ambush_planner import AmbushPlannerError
     from ambush_planner.runlog.replay import LEGACY_SETTINGS, settings_of
 
-    def entry(**settings):
-        return SimpleNamespace(info=SimpleNamespace(settings=settings))
+    def entry(ran=None, **settings):                 # ran: the site rounds the log records
+        return SimpleNamespace(info=SimpleNamespace(settings=settings, site_rounds=ran))
 
     old = settings_of(entry(ambush_radius=1.0))
     assert (old.gap_sites, old.offset_vertices, old.site_rounds) == (False, False, 0)
@@ -124,6 +144,7 @@ def test_settings_a_log_predates_replay_as_that_version_ran_them():
                             site_rounds=None))
     assert new.gap_sites_on(True) and new.offset_vertices_on(True) and new.site_rounds_for(True)
     assert set(LEGACY_SETTINGS) <= set(SampledGameSettings.__dataclass_fields__)
+    assert settings_of(entry(ran=2, ambush_radius=1.0, site_rounds=None)).site_rounds == 2
     with pytest.raises(AmbushPlannerError, match='does not know'):
         settings_of(entry(ambush_radius=1.0, future_setting=1))
 

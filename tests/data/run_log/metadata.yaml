@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 19306200318
+    nanoseconds: 12450031092
   starting_time:
-    nanoseconds_since_epoch: 1797632895016814183
+    nanoseconds_since_epoch: 1797706709520889422
   message_count: 25
   topics_with_message_count:
   - topic_metadata:
@@ -143,149 +143,149 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-6724cc9e.mcap
+  - 000001_plan_0001-276923da.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-166f1a0d.mcap
+  - 000005_plan_0002-fe8066a2.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
   - 000008_dispatch_000004.mcap
   - 000009_mission_mission-0001_000001.mcap
-  - 000010_plan_0003-b6252b01.mcap
+  - 000010_plan_0003-6a5e64f4.mcap
   - 000011_dispatch_000005.mcap
   - 000012_mission_mission-0001_000002.mcap
-  - 000013_plan_0004-935a0284.mcap
+  - 000013_plan_0004-b0c122be.mcap
   - 000014_dispatch_000006.mcap
   - 000015_mission_mission-0001_000003.mcap
   - 000016_mission_mission-0001_000004.mcap
-  - 000017_plan_0005-4f2e8bd0.mcap
+  - 000017_plan_0005-560defe4.mcap
   - 000018_plan_route_000003.mcap
   - 000019_dispatch_000007.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797632894597449012
+      nanoseconds_since_epoch: 1797706709278627188
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-6724cc9e.mcap
+  - path: 000001_plan_0001-276923da.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797632895016814183
+      nanoseconds_since_epoch: 1797706709520889422
     duration:
-      nanoseconds: 1274910499
+      nanoseconds: 1082324882
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797632896013211345
+      nanoseconds_since_epoch: 1797706710522927040
     duration:
-      nanoseconds: 302632279
+      nanoseconds: 99829690
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797632897352167679
+      nanoseconds_since_epoch: 1797706711646441399
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797632897370860948
+      nanoseconds_since_epoch: 1797706711657139605
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-166f1a0d.mcap
+  - path: 000005_plan_0002-fe8066a2.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797632895016814183
+      nanoseconds_since_epoch: 1797706709520889422
     duration:
-      nanoseconds: 2515272099
+      nanoseconds: 2220977777
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797632897388152429
+      nanoseconds_since_epoch: 1797706711666545868
     duration:
-      nanoseconds: 157251974
+      nanoseconds: 82898349
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797632897566178084
+      nanoseconds_since_epoch: 1797706711759590338
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000008_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797632898584901287
+      nanoseconds_since_epoch: 1797706712773802092
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000009_mission_mission-0001_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797632898876778540
+      nanoseconds_since_epoch: 1797706713058410953
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000010_plan_0003-b6252b01.mcap
+  - path: 000010_plan_0003-6a5e64f4.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797632895016814183
+      nanoseconds_since_epoch: 1797706709520889422
     duration:
-      nanoseconds: 4050978004
+      nanoseconds: 3611068905
     message_count: 2
   - path: 000011_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797632899075505399
+      nanoseconds_since_epoch: 1797706713135206472
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000012_mission_mission-0001_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797632899095202561
+      nanoseconds_since_epoch: 1797706713144100341
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000013_plan_0004-935a0284.mcap
+  - path: 000013_plan_0004-b0c122be.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797632895016814183
+      nanoseconds_since_epoch: 1797706709520889422
     duration:
-      nanoseconds: 6461796104
+      nanoseconds: 5949165947
     message_count: 3
   - path: 000014_dispatch_000006.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797632901491059539
+      nanoseconds_since_epoch: 1797706715471844520
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000015_mission_mission-0001_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797632901511391301
+      nanoseconds_since_epoch: 1797706715479716567
     duration:
       nanoseconds: 0
     message_count: 0
   - path: 000016_mission_mission-0001_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797632902521516894
+      nanoseconds_since_epoch: 1797706716484790049
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000017_plan_0005-4f2e8bd0.mcap
+  - path: 000017_plan_0005-560defe4.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797632901355129433
+      nanoseconds_since_epoch: 1797706715416899866
     duration:
-      nanoseconds: 12904812087
+      nanoseconds: 6514833878
     message_count: 3
   - path: 000018_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797632902549770709
+      nanoseconds_since_epoch: 1797706716506932237
     duration:
-      nanoseconds: 11723385999
+      nanoseconds: 5435153733
     message_count: 2
   - path: 000019_dispatch_000007.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797632914323014501
+      nanoseconds_since_epoch: 1797706721970920514
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797632894597449012'
-    ambush_planner.ended_ns: '1797632914362866472'
+    ambush_planner.started_ns: '1797706709278627188'
+    ambush_planner.ended_ns: '1797706721998268214'
   ros_distro: ''
