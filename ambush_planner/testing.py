@@ -9,7 +9,7 @@
 directory of sessions) with the installed planner and checks it with the ``equivalent`` check
 by default (:mod:`ambush_planner.runlog.replay`): same or better value and guarantee, a closed
 certificate, every dispatch a valid draw of its logged plan. ``check='exact'`` asks for the
-same routes, bit for bit (same sources, versions and platform).
+same routes, bit for bit (same sources, versions and CPU kernels).
 """
 from __future__ import annotations
 

@@ -6,11 +6,11 @@ same value and guaranteed value (relative 1e-9), the same number of sites in the
 routes in the same order (probabilities and points, 1e-9) and the same ambush sites. It runs
 with the solver the node used (a default that changed between versions does not change the
 replay), with the number of site rounds the node ran (its time limit may have stopped them)
-and without a time limit (a solve that finished in the node does not depend on it). For every ``~/plan_route``
-call: its response is the logged plan and its request agrees with the plan's inputs. For every
-dispatch: the path is the route of the plan it names, with that route's probability. When the
-node drew routes from a seeded generator (the ``seed`` parameter), the draws are redone in
-order and must pick the same routes.
+and without a time limit (a solve that finished in the node does not depend on it). For every
+``~/plan_route`` call: its response is the logged plan and its request agrees with the plan's
+inputs. For every dispatch: the path is the route of the plan it names, with that route's
+probability. When the node drew routes from a seeded generator (the ``seed`` parameter), the
+draws are redone in order and must pick the same routes.
 
 That is the ``exact`` check, which holds on the same sources, versions and CPU kernels. The
 ``equivalent`` check asks what a safety reviewer asks of a log recorded by another version:
