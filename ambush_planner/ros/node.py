@@ -7,12 +7,13 @@ parameter) and ``goal_pose`` (geometry_msgs/PoseStamped: a goal starts a mission
 map received, of either kind, is the one planned on; a map whose content did not change is
 ignored.
 
-Missions (:mod:`~ambush_planner.ros.mission`) are the only thing that publishes on
-``~/dispatched_path`` (the route the vehicle's controller follows), ``~/route_distribution``
-and ``~/markers`` (the plan it was drawn from) and ``~/mission_state``; ``~/cancel_mission``
-cancels one. Queries — ``~/plan_route``, ``~/get_plan``, ``~/dispatch`` by ``plan_id`` and the
-``~/compute_route`` action (:mod:`~ambush_planner.ros.compute_route`) — store plans and return
-what they drew to their caller, never to the vehicle.
+Missions (:mod:`~ambush_planner.ros.mission_control`, their rules in
+:mod:`~ambush_planner.ros.mission`) are the only thing that publishes on ``~/dispatched_path``
+(the route the vehicle's controller follows), ``~/route_distribution`` and ``~/markers`` (the
+plan it was drawn from) and ``~/mission_state``; ``~/cancel_mission`` cancels one. Queries —
+``~/plan_route``, ``~/get_plan``, ``~/dispatch`` by ``plan_id`` and the ``~/compute_route``
+action (:mod:`~ambush_planner.ros.compute_route`) — store plans and return what they drew to
+their caller, never to the vehicle.
 
 Solves run in child processes, one lane per kind of work (mission, queries, action); callbacks
 are coroutines that wait without holding an executor thread, so the node serves everything
@@ -37,7 +38,6 @@ from concurrent.futures import Future as ThreadFuture
 
 import numpy as np
 import rclpy
-from ambush_planner_msgs.msg import MissionState as MissionStateMsg
 from ambush_planner_msgs.msg import PolygonMap, RouteDistribution
 from ambush_planner_msgs.srv import CancelMission, DispatchRoute, PlanRoute
 from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped
@@ -47,7 +47,6 @@ from nav_msgs.srv import GetPlan
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
-from rclpy.publisher import Publisher
 from rclpy.qos import qos_profile_sensor_data
 from rclpy.service import Service
 from rclpy.signals import SignalHandlerOptions
@@ -61,18 +60,19 @@ from ..occupancy import OccupancyGrid
 from ..progress import ProgressCallback
 from ..runlog.errors import LogWriteError, RunLogError
 from ..runlog.messages import map_digest
-from ..sampled import SampledPlan, plan
+from ..sampled import SampledPlan
 from ..sampled.world import relaxed_goal
 from . import conversions, validation
 from .compute_route import NO_VEHICLE_POSE, ComputeRouteServer
 from .diagnostics import Diagnostics
 from .health import Health
-from .mission import Mission, MissionState, route_blocked
+from .mission_control import MissionControl
 from .parameters import NodeParameters
 from .plan_store import (MAX_STORED_PLANS, MAX_STORED_POINTS, PlanInputs, PlanStore,
                          ReceivedMap, StoredPlan)
 from .qos import LATCHED, RELIABLE, SERVICES
-from .request_error import E, RequestError, check_game, check_pose, error_code_of
+from .request_error import (E, RequestError, check_game, check_pose, error_code_of,
+                            log_failed_message)
 from .recorder import NullRecorder, Recorder
 from .solve_worker import SolveLane
 
@@ -138,7 +138,7 @@ class AmbushPlannerNode(LifecycleNode):
     def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
         self._serve()
         result = super().on_activate(state)             # the lifecycle publishers
-        self._state_pub.publish(MissionStateMsg(state=MissionStateMsg.IDLE))
+        self.missions.idle()
         self.get_logger().info('active: waiting for a map on "map" or "polygon_map"')
         return result
 
@@ -180,9 +180,6 @@ class AmbushPlannerNode(LifecycleNode):
         self._reward_digest = ''
         self._reward_version = 0
         self._versions = 0
-        self._vehicle: tuple[float, float] | None = None
-        self._mission: Mission | None = None
-        self._missions = 0
         self._release_due = 0                      # reports left that give memory back
         #: Requests waiting for each (lane, key) solve: the last to leave stops it.
         self._waiters: dict[tuple[int, Hashable], int] = {}
@@ -197,16 +194,15 @@ class AmbushPlannerNode(LifecycleNode):
             parameters=self.params.snapshot(), on_written=self._wake.trigger,
             on_error=self.get_logger().error) if log_dir else NullRecorder()
         self._queries = SolveLane('queries', on_done=self._wake.trigger)
-        self._mission_lane = SolveLane('mission', on_done=self._wake.trigger)
         self._action_lane = SolveLane('action', on_done=self._wake.trigger, start=False)
         self._plans = PlanStore(on_added=lambda stored: self._recorder.plan(
             stored, self.params.snapshot()))           # queued before anyone sees the plan
         self._distribution_pub = self.create_lifecycle_publisher(
             RouteDistribution, '~/route_distribution', LATCHED)
-        self._path_pub = self.create_lifecycle_publisher(Path, '~/dispatched_path', RELIABLE)
         self._markers_pub = self.create_lifecycle_publisher(MarkerArray, '~/markers', LATCHED)
-        self._state_pub = self.create_lifecycle_publisher(MissionStateMsg, '~/mission_state',
-                                                          LATCHED)
+        self.missions = MissionControl(self, self._lock,
+                                       SolveLane('mission', on_done=self._wake.trigger),
+                                       self._recorder)
         self._diagnostics = Diagnostics(self, self.health, lambda: self.active,
                                         self._refresh_health, self._group)
         self._configured = True
@@ -226,21 +222,23 @@ class AmbushPlannerNode(LifecycleNode):
         # Best effort, volatile: matches amcl's (reliable, transient local) and any odometry-
         # style publisher; only the latest pose matters.
         serving.append(self.create_subscription(
-            PoseWithCovarianceStamped, self.params['vehicle_pose_topic'], self._on_vehicle_pose,
-            qos_profile_sensor_data, callback_group=group))
-        serving.append(self.create_subscription(PoseStamped, 'goal_pose', self._on_goal_pose,
-                                                RELIABLE, callback_group=group))
+            PoseWithCovarianceStamped, self.params['vehicle_pose_topic'],
+            self.missions.on_vehicle_pose, qos_profile_sensor_data, callback_group=group))
+        serving.append(self.create_subscription(PoseStamped, 'goal_pose',
+                                                self.missions.on_goal_pose, RELIABLE,
+                                                callback_group=group))
         serving += [self.create_service(srv_type, name, callback, qos_profile=SERVICES,
                                         callback_group=group)
                     for srv_type, name, callback in (
                         (PlanRoute, '~/plan_route', self._on_plan_route),
                         (DispatchRoute, '~/dispatch', self._on_dispatch),
                         (GetPlan, '~/get_plan', self._on_get_plan),
-                        (CancelMission, '~/cancel_mission', self._on_cancel))]
+                        (CancelMission, '~/cancel_mission', self.missions.on_cancel))]
         # Waiting coroutines are polled whenever the executor wakes; a wake-up that arrives while
         # one runs in another thread polls nothing, so a steady tick bounds that race to one
         # period. The tick also starts the replans the throttle held back.
-        serving.append(self.create_timer(POLL_PERIOD, self._replan_if_due, callback_group=group))
+        serving.append(self.create_timer(POLL_PERIOD, self.missions.replan_if_due,
+                                         callback_group=group))
         self._action = ComputeRouteServer(self, self._action_lane, group)
         self._serving = serving
 
@@ -249,13 +247,7 @@ class AmbushPlannerNode(LifecycleNode):
         path while the publishers still publish), then nothing is served."""
         if not self._serving:
             return
-        with self._lock:
-            mission = self._mission
-            running = mission is not None and mission.active
-            if running:
-                mission.end(MissionState.CANCELED, 'the planner was deactivated')
-        if running:
-            self._report(mission, stop=True).result(timeout=5.0)
+        self.missions.cancel('the planner was deactivated', timeout=5.0)
         if self._action is not None:
             self._action.destroy()
             self._action = None
@@ -291,23 +283,23 @@ class AmbushPlannerNode(LifecycleNode):
             return
         self._configured = False
         self.remove_post_set_parameters_callback(self._parameters_set)
-        for lane in (self._queries, self._mission_lane, self._action_lane):
+        for lane in (self._queries, self.missions.lane, self._action_lane):
             lane.close(timeout=5.0)     # a running solve is abandoned, its request unanswered
         self._recorder.close()
         if self._diagnostics is not None:
             self._diagnostics.destroy()
             self._diagnostics = None
-        for publisher in (self._distribution_pub, self._path_pub, self._markers_pub,
-                          self._state_pub):
+        self.missions.destroy()
+        for publisher in (self._distribution_pub, self._markers_pub):
             self.destroy_lifecycle_publisher(publisher)
         self.destroy_guard_condition(self._wake)
         self._plans = PlanStore()
-        self._world = self._mission = None
+        self._world = None
 
     def _refresh_health(self) -> None:
         """What the health record reads just before a report: queues, the run log's state."""
         self.health.queued = {'queries': self._queries.queued,
-                              'mission': self._mission_lane.queued,
+                              'mission': self.missions.lane.queued,
                               'action': self._action_lane.queued}
         if self._release_due:
             self._release_due -= 1
@@ -374,199 +366,18 @@ class AmbushPlannerNode(LifecycleNode):
                                           'anywhere, so every plan has value 0 and one route')
         else:
             self.health.note_map(topic, _size_of(content), time.monotonic())
-        self._changed()
-
-    # --- missions ------------------------------------------------------------------------------
-    def _on_vehicle_pose(self, msg: PoseWithCovarianceStamped) -> None:
-        x, y = conversions.pose_xy(msg.pose)
-        if msg.header.frame_id != self.map_frame or not (math.isfinite(x) and math.isfinite(y)):
-            self.get_logger().warning(
-                f'vehicle pose ignored: frame {msg.header.frame_id!r} (not {self.map_frame!r}: '
-                'no tf in this stack) or not finite', throttle_duration_sec=5.0)
-            return
-        with self._lock:
-            self._vehicle = (x, y)
-            mission = self._mission
-            arrived = mission is not None and mission.active and mission.record((x, y))
-            if arrived:
-                mission.end(MissionState.SUCCEEDED, 'arrived')
-        if arrived:
-            self._report(mission)
-
-    def _on_goal_pose(self, msg: PoseStamped) -> None:
-        goal = conversions.pose_xy(msg)
-        with self._lock:
-            previous, vehicle = self._mission, self._vehicle
-            self._missions += 1
-            radius = float(self.params['ambush_radius'])
-            mission = Mission(
-                mission_id=f'mission-{self._missions:04d}', goal=goal,
-                origin=vehicle if vehicle is not None else goal, ambush_radius=radius,
-                num_ambushes=int(self.params['num_ambushes']),
-                goal_tolerance=float(self.params['goal_tolerance']),
-                depot_radius=self.params.settings(ambush_radius=radius, num_ambushes=1,
-                                                  seed=None).safe_radius_m(at_pose=True))
-            self._mission = mission
-        if previous is not None and previous.active:
-            previous.end(MissionState.PREEMPTED, f'replaced by {mission.mission_id}')
-            self._report(previous)
-        try:
-            check_pose(msg, 'goal', self.map_frame)
-            if vehicle is None:
-                raise RequestError(E.INVALID_REQUEST, 'no vehicle pose received yet on '
-                                                      f'{self.params["vehicle_pose_topic"]!r}')
-        except RequestError as exc:
-            self._fail(mission, exc.code, str(exc))
-            return
-        self.get_logger().info(f'{mission.mission_id}: to {goal} from {vehicle}')
-        self._report(mission)
-        self._plan_mission(mission, replan=False)
-
-    async def _on_cancel(self, request: CancelMission.Request,
-                         response: CancelMission.Response):
-        with self._lock:
-            mission = self._mission
-            running = mission is not None and mission.active
-            if running:
-                mission.end(MissionState.CANCELED, 'cancelled')
-        if running:
-            await self._until_logged(self._report(mission, stop=True))
-        response.canceled = running
-        response.mission_id = mission.mission_id if mission is not None else ''
-        return response
-
-    def _changed(self) -> None:
-        """A map or the reward map changed: the running mission replans (throttled)."""
-        with self._lock:
-            if self._mission is None or not self._mission.active:
-                return
-            if not self.params['replan_on_map_update']:
-                return
-            self._mission.throttle.changed(time.monotonic())
-        self._replan_if_due()
-
-    def _replan_if_due(self) -> None:
-        with self._lock:
-            mission = self._mission
-            if mission is None or not mission.active or \
-                    not mission.throttle.due(time.monotonic()):
-                return
-        self._plan_mission(mission, replan=True)
-
-    def _plan_mission(self, mission: Mission, replan: bool) -> None:
-        """Plan from the vehicle's latest pose to the mission's goal; the route is published when
-        the plan is done (:meth:`_on_mission_planned`)."""
-        with self._lock:
-            if mission is not self._mission or not mission.active:
-                return
-            mission.throttle.started(time.monotonic())
-            start, zones = mission.position, mission.start_zones() if replan else None
-        try:
-            inputs = self._inputs(start, mission.goal, mission.ambush_radius,
-                                  mission.num_ambushes, start_zones=zones,
-                                  mission_id=mission.mission_id)
-        except RequestError as exc:
-            with self._lock:
-                mission.throttle.finished()
-            self._mission_failed(mission, replan, exc.code, str(exc))
-            return
-        function, kwargs = self._job(inputs)
-        future = self._mission_lane.submit_latest('mission', inputs, *function, **kwargs)
-        future.add_done_callback(lambda f: self._on_mission_planned(mission, inputs, replan, f))
-
-    def _on_mission_planned(self, mission: Mission, inputs: PlanInputs, replan: bool,
-                            future: ThreadFuture) -> None:
-        with self._lock:
-            mission.throttle.finished()
-        if future.cancelled():
-            return
-        exc = future.exception()
-        if exc is not None:
-            self.health.note_solve_failed(isinstance(exc, SolverTimeout), str(exc))
-            self._mission_failed(mission, replan, error_code_of(exc), str(exc))
-            return
-        stored = self._store(inputs, future.result())
-        with self._lock:
-            if mission is not self._mission or not mission.active:
-                return                                   # ended while planning
-            index, path, record = self._draw(stored, stored.plan_id, 'mission',
-                                             mission.mission_id)
-        record.add_done_callback(
-            lambda record: self._on_mission_route_recorded(mission, stored, index, path, replan,
-                                                           record))
-
-    def _on_mission_route_recorded(self, mission: Mission, stored: StoredPlan, index: int,
-                                   path: Path, replan: bool, record: ThreadFuture) -> None:
-        """A mission's route is published once its plan and its draw are on disk; a route
-        that could not be recorded is not sent (the mission fails, or a replan keeps the
-        route already driven, as for any failed replan)."""
-        error = stored.logged.exception() or record.exception()
-        if error is not None:
-            self._plans.forget(stored.plan_id)
-            self._mission_failed(mission, replan, E.LOG_FAILED,
-                                 log_failed_message('route', error))
-            return
-        with self._lock:
-            if mission is not self._mission or not mission.active:
-                return                                   # ended while it was being recorded
-            mission.drive(stored.plan_id, stored.routes[index].points, replan)
-            self._path_pub.publish(path)
-        self.get_logger().info(f'{mission.mission_id}: route of plan {stored.plan_id} '
-                               f'(value {stored.value:.6g}) sent'
-                               + (f', replan {mission.replans}' if replan else ''))
-        self._report(mission)
-        self._replan_if_due()                            # a change may have come meanwhile
-
-    def _mission_failed(self, mission: Mission, replan: bool, code: int, message: str) -> None:
-        """A mission's plan failed. A replan's failure leaves the vehicle on its route unless
-        the current map blocks what is left of it; otherwise the mission fails (and stops)."""
-        with self._lock:
-            if mission is not self._mission or not mission.active:
-                return
-            world, rest = self._world, mission.remaining_route()
-        settings = self.params.settings(ambush_radius=mission.ambush_radius, num_ambushes=1,
-                                        seed=None)
-        keep = replan and rest is not None and world is not None and \
-            not route_blocked(world.map, rest, settings)
-        if keep:
-            mission.error_code, mission.message = code, f'replan failed: {message}'
-            self.get_logger().warning(f'{mission.mission_id}: replan failed, the route ahead is '
-                                      f'still free: {message}')
-            self._report(mission, event='REPLAN_FAILED')
-        else:
-            self._fail(mission, code, message)
-
-    def _fail(self, mission: Mission, code: int, message: str) -> None:
-        mission.end(MissionState.FAILED, message, code)
-        self.get_logger().error(f'{mission.mission_id} failed: {message}')
-        self._report(mission, stop=True)
-
-    def _report(self, mission: Mission, stop: bool = False, event: str = '') -> ThreadFuture:
-        """Publish and log the mission's state; ``stop``: also publish an empty path."""
-        stamp = self.get_clock().now()
-        self.health.note_mission(mission.mission_id, mission.state.name, mission.message,
-                                 mission.replans)
-        self._publish(self._state_pub, conversions.mission_state_msg(mission, self.map_frame,
-                                                                     stamp.to_msg()))
-        logged = self._recorder.mission(mission, event or mission.state.name, stop,
-                                       stamp.nanoseconds)
-        if stop:
-            self._publish(self._path_pub, conversions.path_msg(np.zeros((0, 2)), self.map_frame,
-                                                               stamp.to_msg()))
-        return logged
-
-    def _publish(self, publisher: Publisher, msg: object) -> None:
-        """Publish, unless a signal has already shut the context down (the node is stopping:
-        the run log still records what happened)."""
-        try:
-            publisher.publish(msg)
-        except RCLError:
-            if self.context.ok():
-                raise
+        self.missions.changed()
 
     # --- planning ----------------------------------------------------------------------------
-    def _inputs(self, start: tuple[float, float], goal: tuple[float, float], radius: float,
-                k: int, *, start_zones=None, mission_id: str = '') -> PlanInputs:
+    def latest_map(self) -> ReceivedMap | None:
+        """The map plans are made on now (None before the first)."""
+        with self._lock:
+            return self._world
+
+    def plan_inputs(self, start: tuple[float, float], goal: tuple[float, float], radius: float,
+                    k: int, *, start_zones=None, mission_id: str = '') -> PlanInputs:
+        """What a plan from ``start`` to ``goal`` (m) with R = ``radius``, k ambushes depends
+        on, on the latest maps; raises RequestError (no map, bad settings)."""
         with self._lock:
             world, rewards, rewards_version = self._world, self._rewards, self._reward_version
             reward_message = self._reward_message
@@ -582,19 +393,11 @@ class AmbushPlannerNode(LifecycleNode):
                           start_zones=start_zones, mission_id=mission_id,
                           world=world, rewards=rewards, reward_message=reward_message)
 
-    @staticmethod
-    def _job(inputs: PlanInputs, progress: ProgressCallback | None = None) -> tuple:
-        """What a lane runs for ``inputs``: ``plan`` and its arguments (in the solver process)."""
-        return (plan, inputs.world.map, inputs.settings), dict(
-            start=inputs.start, goal=inputs.goal, rewards=inputs.rewards,
-            start_zones=inputs.start_zones, time_limit=inputs.time_limit,
-            timeout=inputs.time_limit, **({'progress': progress} if progress else {}))
-
     def query_inputs(self, start, goal_pose, radius: float, k: int) -> PlanInputs:
         """Check a query (before any solve) and resolve its defaults; raises RequestError.
         ``start`` is a PoseStamped, or None for the vehicle's latest pose."""
         with self._lock:
-            world, vehicle = self._world, self._vehicle
+            world, vehicle = self._world, self.missions.vehicle
         if world is None:
             raise RequestError(E.NO_MAP, NO_MAP_MESSAGE)
         goal = check_pose(goal_pose, 'goal', self.map_frame)
@@ -604,7 +407,7 @@ class AmbushPlannerNode(LifecycleNode):
                                                 f'{self.params["vehicle_pose_topic"]!r}')
         radius, k = check_game(radius, k, (float(self.params['ambush_radius']),
                                            int(self.params['num_ambushes'])), world.map.bounds)
-        return self._inputs(start_xy, goal, radius, k)
+        return self.plan_inputs(start_xy, goal, radius, k)
 
     async def solve(self, inputs: PlanInputs, lane: SolveLane | None = None,
                     key: Hashable | None = None, progress: ProgressCallback | None = None,
@@ -618,7 +421,7 @@ class AmbushPlannerNode(LifecycleNode):
             return await self._recorded(stored)
         lane = lane or self._queries
         key = inputs if key is None else key
-        function, kwargs = self._job(inputs, progress)
+        function, kwargs = inputs.job(progress)
         waiting = (id(lane), key)
         with self._lock:
             thread_future = lane.submit(key, *function, **kwargs)
@@ -650,7 +453,7 @@ class AmbushPlannerNode(LifecycleNode):
         except AmbushPlannerError as exc:
             self.health.note_solve_failed(isinstance(exc, SolverTimeout), str(exc))
             raise RequestError(error_code_of(exc), str(exc)) from None
-        return await self._recorded(self._store(inputs, sampled))
+        return await self._recorded(self.store(inputs, sampled))
 
     async def _relax_goal(self, inputs: PlanInputs, tolerance: float) -> PlanInputs:
         """``inputs`` with the goal moved to the nearest free point within ``tolerance`` m
@@ -670,14 +473,14 @@ class AmbushPlannerNode(LifecycleNode):
     async def _recorded(self, stored: StoredPlan) -> StoredPlan:
         """``stored`` once its record is on disk; a plan whose record could not be written is
         forgotten and refused (``LOG_FAILED``)."""
-        await self._until_logged(stored.logged)
+        await self.until_logged(stored.logged)
         error = stored.logged.exception()
         if error is not None:
             self._plans.forget(stored.plan_id)
             raise RequestError(E.LOG_FAILED, log_failed_message('plan', error))
         return stored
 
-    def _store(self, inputs: PlanInputs, sampled: SampledPlan) -> StoredPlan:
+    def store(self, inputs: PlanInputs, sampled: SampledPlan) -> StoredPlan:
         """Store a new plan (requests that shared one solve share one plan); a mission's plan
         is also published. The message is built once per solve, outside any lock."""
         shared = self._plans.solved_from(sampled)
@@ -709,12 +512,16 @@ class AmbushPlannerNode(LifecycleNode):
             self.log_failure('plan_route')
             response.error_code, response.error_msg = E.UNKNOWN, f'internal error: {exc}'
         record = self._recorder.plan_route(request, response, received)
-        await self._until_logged(record)
+        await self.until_logged(record)
         if record.exception() is not None and response.error_code == E.NONE:
             response.error_code = E.LOG_FAILED
             response.error_msg = log_failed_message('answer', record.exception())
             response.distribution = RouteDistribution()
         return response
+
+    def forget(self, plan_id: str) -> None:
+        """Forget a stored plan (its record could not be written: it is not handed out)."""
+        self._plans.forget(plan_id)
 
     def log_failure(self, what: str) -> None:
         """Log the exception being handled in ``what`` with its traceback; during shutdown
@@ -725,7 +532,7 @@ class AmbushPlannerNode(LifecycleNode):
             self.get_logger().info(f'{what} abandoned: the node is shutting down')
 
     # --- drawing realizations --------------------------------------------------------------------
-    def _draw(self, stored: StoredPlan, requested: str, service: str,
+    def draw(self, stored: StoredPlan, requested: str, service: str,
               mission_id: str = '') -> tuple[int, Path, ThreadFuture]:
         """Draw one route of ``stored`` and queue its record (the run log numbers draws in draw
         order): the route's index, its path and the record's future."""
@@ -740,8 +547,8 @@ class AmbushPlannerNode(LifecycleNode):
     async def draw_for_caller(self, stored: StoredPlan, service: str) -> Path:
         """A realization of ``stored`` for the caller of ``service`` (never published), once
         its record is on disk (``LOG_FAILED`` if it cannot be written)."""
-        _, path, record = self._draw(stored, stored.plan_id, service)
-        await self._until_logged(record)
+        _, path, record = self.draw(stored, stored.plan_id, service)
+        await self.until_logged(record)
         if record.exception() is not None:
             raise RequestError(E.LOG_FAILED, log_failed_message('route', record.exception()))
         return path
@@ -762,7 +569,7 @@ class AmbushPlannerNode(LifecycleNode):
                 f'most {MAX_STORED_POINTS} route points in all)')
             return response
         try:
-            index, path, record = self._draw(stored, request.plan_id, 'dispatch')
+            index, path, record = self.draw(stored, request.plan_id, 'dispatch')
         except Exception as exc:  # noqa: BLE001 - never let a request crash the node
             self.log_failure('dispatch')
             response.error_code = DispatchRoute.Response.UNKNOWN
@@ -809,7 +616,7 @@ class AmbushPlannerNode(LifecycleNode):
     def _now_ns(self) -> int:
         return self.get_clock().now().nanoseconds
 
-    async def _until_logged(self, future: ThreadFuture) -> None:
+    async def until_logged(self, future: ThreadFuture) -> None:
         """Wait, without holding an executor thread, until the run log has written a record
         (every written file triggers ``_wake``); a failed write was reported by the log."""
         while not future.done():
@@ -842,11 +649,6 @@ def _message_size(msg: OccupancyGridMsg | PolygonMap) -> int:
     if isinstance(msg, PolygonMap):
         return len(msg.boundary.points) + sum(len(hole.points) for hole in msg.holes)
     return len(msg.data)
-
-
-def log_failed_message(what: str, error: BaseException) -> str:
-    """The message of a ``LOG_FAILED`` answer: ``what`` was not handed out, and why."""
-    return f'the {what} could not be recorded in the run log, so it is not handed out: {error}'
 
 
 class _Yield:

@@ -24,7 +24,8 @@ import numpy as np
 from ..occupancy import OccupancyGrid
 from ..polygon import PolygonEnvironment
 from ..routes import equal_point_counts, sample_index
-from ..sampled import SafeZone, SampledPlan
+from ..progress import ProgressCallback
+from ..sampled import SafeZone, SampledPlan, plan
 from ..sampled.planner import PlannedRoute
 
 #: Plans kept for ``~/dispatch`` by id (the oldest are forgotten first), and a bound on their
@@ -67,6 +68,14 @@ class PlanInputs:
     rewards: OccupancyGrid | None = field(default=None, compare=False, repr=False)
     #: The reward map's message and when it arrived (ns), for the run log.
     reward_message: tuple[object, int] | None = field(default=None, compare=False, repr=False)
+
+    def job(self, progress: ProgressCallback | None = None) -> tuple[tuple, dict[str, Any]]:
+        """What a solver lane runs for these inputs: ``plan`` with its map and settings, and
+        its keyword arguments (``progress``: its reports, in the node's process)."""
+        return (plan, self.world.map, self.settings), dict(
+            start=self.start, goal=self.goal, rewards=self.rewards,
+            start_zones=self.start_zones, time_limit=self.time_limit,
+            timeout=self.time_limit, **({'progress': progress} if progress else {}))
 
 
 @dataclass(frozen=True, eq=False)

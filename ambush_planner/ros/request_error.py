@@ -76,3 +76,8 @@ def check_game(radius: float, k: int, defaults: tuple[float, int],
         raise RequestError(E.INVALID_REQUEST, f'ambush_radius {radius} m is larger than the map '
                                               f'({x1 - x0:.3g} x {y1 - y0:.3g} m)')
     return radius, k
+
+
+def log_failed_message(what: str, error: BaseException) -> str:
+    """The message of a ``LOG_FAILED`` answer: ``what`` was not handed out, and why."""
+    return f'the {what} could not be recorded in the run log, so it is not handed out: {error}'
