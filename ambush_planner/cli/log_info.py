@@ -120,6 +120,7 @@ def summary(log: RunLog) -> dict[str, Any]:
                    'num_ambushes': p.info.settings.get('num_ambushes'),
                    'graph_type': p.info.settings.get('graph_type'),
                    'graph_seed': p.info.settings.get('seed'), 'solver': p.info.solver,
+                   'site_rounds': p.info.site_rounds,
                    'dispatches': dispatched.get(p.info.plan_id, 0),
                    **draws(p, drawn.get(p.info.plan_id, []))} for p in log.plans],
         'plan_route_calls': len(log.exchanges),
@@ -153,7 +154,8 @@ def print_summary(doc: dict[str, Any]) -> None:
               f'{p["dispatches"]}x')
         print(f'      {p["map"]}{" + reward map" if p["reward_map"] else ""}; start {p["start"]}, '
               f'goal {p["goal"]}, R {p["ambush_radius"]:g} m, k {p["num_ambushes"]}, '
-              f'{p["graph_type"]} graph, seed {p["graph_seed"]}, solver {p["solver"]}')
+              f'{p["graph_type"]} graph, seed {p["graph_seed"]}, solver {p["solver"]}'
+              + (f', {p["site_rounds"]} site rounds' if p['site_rounds'] else ''))
         if p['draw_test_p'] is not None:
             verdict = 'follow' if p['draws_follow_distribution'] else 'DO NOT FOLLOW'
             print(f'      draws per route {p["draws_per_route"]}: they {verdict} the '

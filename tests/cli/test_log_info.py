@@ -34,6 +34,8 @@ def test_the_summary_counts_plans_values_and_dispatches(capsys):
     assert doc['dispatch_seed'] == 12345 and doc['parameters']['graph_spacing'] == 0.5
     assert doc['time_span']['seconds'] > 0
     assert {p['map'].split(':')[0].split(' ')[0] for p in doc['plans']} == {'/map', '/polygon_map'}
+    # Site rounds run on polygon maps only (their default); the log says how many ran.
+    assert [bool(p['site_rounds']) for p in doc['plans']] == [False] * 4 + [True]
 
 
 def test_the_text_summary_is_readable(capsys):

@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 12450031092
+    nanoseconds: 21026917871
   starting_time:
-    nanoseconds_since_epoch: 1797706709520889422
+    nanoseconds_since_epoch: 1797709356751203131
   message_count: 25
   topics_with_message_count:
   - topic_metadata:
@@ -143,149 +143,149 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-276923da.mcap
+  - 000001_plan_0001-91f353eb.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-fe8066a2.mcap
+  - 000005_plan_0002-5fdf5708.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
   - 000008_dispatch_000004.mcap
   - 000009_mission_mission-0001_000001.mcap
-  - 000010_plan_0003-6a5e64f4.mcap
+  - 000010_plan_0003-c550d071.mcap
   - 000011_dispatch_000005.mcap
   - 000012_mission_mission-0001_000002.mcap
-  - 000013_plan_0004-b0c122be.mcap
+  - 000013_plan_0004-c7092783.mcap
   - 000014_dispatch_000006.mcap
   - 000015_mission_mission-0001_000003.mcap
   - 000016_mission_mission-0001_000004.mcap
-  - 000017_plan_0005-560defe4.mcap
+  - 000017_plan_0005-5b909a82.mcap
   - 000018_plan_route_000003.mcap
   - 000019_dispatch_000007.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797706709278627188
+      nanoseconds_since_epoch: 1797709354255160101
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-276923da.mcap
+  - path: 000001_plan_0001-91f353eb.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797706709520889422
+      nanoseconds_since_epoch: 1797709356751203131
     duration:
-      nanoseconds: 1082324882
+      nanoseconds: 987799920
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797706710522927040
+      nanoseconds_since_epoch: 1797709357658071263
     duration:
-      nanoseconds: 99829690
+      nanoseconds: 97526296
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797706711646441399
+      nanoseconds_since_epoch: 1797709358772430050
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797706711657139605
+      nanoseconds_since_epoch: 1797709358786663723
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-fe8066a2.mcap
+  - path: 000005_plan_0002-5fdf5708.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797706709520889422
+      nanoseconds_since_epoch: 1797709356751203131
     duration:
-      nanoseconds: 2220977777
+      nanoseconds: 2125043584
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797706711666545868
+      nanoseconds_since_epoch: 1797709358794972729
     duration:
-      nanoseconds: 82898349
+      nanoseconds: 87468943
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797706711759590338
+      nanoseconds_since_epoch: 1797709358894580312
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000008_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797706712773802092
+      nanoseconds_since_epoch: 1797709359908082946
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000009_mission_mission-0001_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797706713058410953
+      nanoseconds_since_epoch: 1797709360191220592
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000010_plan_0003-6a5e64f4.mcap
+  - path: 000010_plan_0003-c550d071.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797706709520889422
+      nanoseconds_since_epoch: 1797709356751203131
     duration:
-      nanoseconds: 3611068905
+      nanoseconds: 3521950166
     message_count: 2
   - path: 000011_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797706713135206472
+      nanoseconds_since_epoch: 1797709360276220731
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000012_mission_mission-0001_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797706713144100341
+      nanoseconds_since_epoch: 1797709360283878069
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000013_plan_0004-b0c122be.mcap
+  - path: 000013_plan_0004-c7092783.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797706709520889422
+      nanoseconds_since_epoch: 1797709356751203131
     duration:
-      nanoseconds: 5949165947
+      nanoseconds: 5900150456
     message_count: 3
   - path: 000014_dispatch_000006.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797706715471844520
+      nanoseconds_since_epoch: 1797709362657364919
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000015_mission_mission-0001_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797706715479716567
+      nanoseconds_since_epoch: 1797709362667179748
     duration:
       nanoseconds: 0
     message_count: 0
   - path: 000016_mission_mission-0001_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797706716484790049
+      nanoseconds_since_epoch: 1797709363672693196
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000017_plan_0005-560defe4.mcap
+  - path: 000017_plan_0005-5b909a82.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797706715416899866
+      nanoseconds_since_epoch: 1797709362595706978
     duration:
-      nanoseconds: 6514833878
+      nanoseconds: 14482188704
     message_count: 3
   - path: 000018_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797706716506932237
+      nanoseconds_since_epoch: 1797709363690419840
     duration:
-      nanoseconds: 5435153733
+      nanoseconds: 13395914376
     message_count: 2
   - path: 000019_dispatch_000007.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797706721970920514
+      nanoseconds_since_epoch: 1797709377778121002
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797706709278627188'
-    ambush_planner.ended_ns: '1797706721998268214'
+    ambush_planner.started_ns: '1797709354255160101'
+    ambush_planner.ended_ns: '1797709379158595714'
   ros_distro: ''
