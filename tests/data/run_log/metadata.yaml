@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 21026917871
+    nanoseconds: 13873414249
   starting_time:
-    nanoseconds_since_epoch: 1797709356751203131
+    nanoseconds_since_epoch: 1797709421851251299
   message_count: 25
   topics_with_message_count:
   - topic_metadata:
@@ -143,149 +143,149 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-91f353eb.mcap
+  - 000001_plan_0001-5b27c463.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-5fdf5708.mcap
+  - 000005_plan_0002-f62252c3.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
   - 000008_dispatch_000004.mcap
   - 000009_mission_mission-0001_000001.mcap
-  - 000010_plan_0003-c550d071.mcap
+  - 000010_plan_0003-74bb33dc.mcap
   - 000011_dispatch_000005.mcap
   - 000012_mission_mission-0001_000002.mcap
-  - 000013_plan_0004-c7092783.mcap
+  - 000013_plan_0004-e114330b.mcap
   - 000014_dispatch_000006.mcap
   - 000015_mission_mission-0001_000003.mcap
   - 000016_mission_mission-0001_000004.mcap
-  - 000017_plan_0005-5b909a82.mcap
+  - 000017_plan_0005-464d886c.mcap
   - 000018_plan_route_000003.mcap
   - 000019_dispatch_000007.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709354255160101
+      nanoseconds_since_epoch: 1797709418280297678
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-91f353eb.mcap
+  - path: 000001_plan_0001-5b27c463.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709356751203131
+      nanoseconds_since_epoch: 1797709421851251299
     duration:
-      nanoseconds: 987799920
+      nanoseconds: 1013472684
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709357658071263
+      nanoseconds_since_epoch: 1797709422766416077
     duration:
-      nanoseconds: 97526296
+      nanoseconds: 116810344
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709358772430050
+      nanoseconds_since_epoch: 1797709423903959822
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709358786663723
+      nanoseconds_since_epoch: 1797709423922470889
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-5fdf5708.mcap
+  - path: 000005_plan_0002-f62252c3.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709356751203131
+      nanoseconds_since_epoch: 1797709421851251299
     duration:
-      nanoseconds: 2125043584
+      nanoseconds: 2266970864
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709358794972729
+      nanoseconds_since_epoch: 1797709423951976457
     duration:
-      nanoseconds: 87468943
+      nanoseconds: 174182283
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709358894580312
+      nanoseconds_since_epoch: 1797709424139015496
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000008_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709359908082946
+      nanoseconds_since_epoch: 1797709425153933803
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000009_mission_mission-0001_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709360191220592
+      nanoseconds_since_epoch: 1797709425443691610
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000010_plan_0003-c550d071.mcap
+  - path: 000010_plan_0003-74bb33dc.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709356751203131
+      nanoseconds_since_epoch: 1797709421851251299
     duration:
-      nanoseconds: 3521950166
+      nanoseconds: 3689143632
     message_count: 2
   - path: 000011_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709360276220731
+      nanoseconds_since_epoch: 1797709425549569458
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000012_mission_mission-0001_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709360283878069
+      nanoseconds_since_epoch: 1797709425564716465
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000013_plan_0004-c7092783.mcap
+  - path: 000013_plan_0004-e114330b.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709356751203131
+      nanoseconds_since_epoch: 1797709421851251299
     duration:
-      nanoseconds: 5900150456
+      nanoseconds: 6231221989
     message_count: 3
   - path: 000014_dispatch_000006.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709362657364919
+      nanoseconds_since_epoch: 1797709428092497918
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000015_mission_mission-0001_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709362667179748
+      nanoseconds_since_epoch: 1797709428109808952
     duration:
       nanoseconds: 0
     message_count: 0
   - path: 000016_mission_mission-0001_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709363672693196
+      nanoseconds_since_epoch: 1797709429115733792
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000017_plan_0005-5b909a82.mcap
+  - path: 000017_plan_0005-464d886c.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709362595706978
+      nanoseconds_since_epoch: 1797709427964189942
     duration:
-      nanoseconds: 14482188704
+      nanoseconds: 7707619526
     message_count: 3
   - path: 000018_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709363690419840
+      nanoseconds_since_epoch: 1797709429134153107
     duration:
-      nanoseconds: 13395914376
+      nanoseconds: 6556707174
     message_count: 2
   - path: 000019_dispatch_000007.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709377778121002
+      nanoseconds_since_epoch: 1797709435724665548
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797709354255160101'
-    ambush_planner.ended_ns: '1797709379158595714'
+    ambush_planner.started_ns: '1797709418280297678'
+    ambush_planner.ended_ns: '1797709435774254259'
   ros_distro: ''
