@@ -14,6 +14,7 @@ _EXPORTS = {
     'AmbushPlannerError': 'errors', 'InvalidGameError': 'errors', 'NoPathError': 'errors',
     'SolverError': 'errors', 'SolverTimeout': 'errors',
     'FastOptions': 'fast', 'WarmStart': 'fast', 'solve_fast': 'fast',
+    'FrontPoint': 'front', 'ParetoFront': 'front', 'pareto_front': 'front',
     'AmbushGame': 'game',
     'solve_lp': 'lp',
     'network_game': 'network', 'read_node_link': 'network', 'vertex_game': 'network',

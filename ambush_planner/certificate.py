@@ -2,6 +2,10 @@
 
 Upper bound: RED's best reply to BLUE's flow (the k largest loads). Lower bound: BLUE's best
 reply to RED's marginals, a shortest source-sink path under arc costs ``D^T q`` (Dijkstra).
+
+Under a length budget ``l^T p <= L`` the upper bound holds only for a flow within the budget
+(else it is infinite), and the lower bound is Lagrangian: for any ``lambda >= 0`` every flow
+within the budget pays at least ``min_path (D^T q + lambda l) - lambda L``.
 """
 from __future__ import annotations
 
@@ -11,6 +15,9 @@ from scipy.sparse.csgraph import dijkstra
 
 from .game import AmbushGame
 from .result import Certificate
+
+#: A flow keeps the length budget L when its expected length is at most L (1 + this).
+LENGTH_TOLERANCE = 1e-9
 
 
 def red_best_reply_value(game: AmbushGame, flow: np.ndarray) -> float:
@@ -47,13 +54,28 @@ def shortest_path_costs(game: AmbushGame, arc_costs: np.ndarray) -> np.ndarray:
     return dijkstra(graph, directed=True, indices=game.source)
 
 
-def blue_best_reply_value(game: AmbushGame, red: np.ndarray) -> float:
-    """Cost of BLUE's best reply (a shortest source-sink path) against RED's marginals ``red``."""
+def blue_best_reply_value(game: AmbushGame, red: np.ndarray, length_price: float = 0.0) -> float:
+    """Cost of BLUE's best reply (a shortest source-sink path) against RED's marginals ``red``;
+    under a length budget, the Lagrangian bound with the price ``length_price`` (value per m)."""
     q = feasible_red(game, red)
-    return float(shortest_path_costs(game, game.arc_costs(q))[game.sink])
+    if not game.budgeted:
+        return float(shortest_path_costs(game, game.arc_costs(q))[game.sink])
+    price = max(float(length_price), 0.0) if np.isfinite(length_price) else 0.0
+    cheapest = float(shortest_path_costs(game, game.arc_costs(q, price))[game.sink])
+    return cheapest - price * float(game.max_length)  # type: ignore[arg-type]
 
 
-def certify(game: AmbushGame, flow: np.ndarray, red: np.ndarray) -> Certificate:
-    """Bounds ``lower <= value <= upper`` from BLUE's unit flow and RED's marginals."""
-    return Certificate(upper=red_best_reply_value(game, flow),
-                       lower=blue_best_reply_value(game, red))
+def within_budget(game: AmbushGame, flow: np.ndarray) -> bool:
+    """Whether ``flow`` keeps the game's length budget (always, without one)."""
+    if not game.budgeted:
+        return True
+    budget = float(game.max_length)  # type: ignore[arg-type]
+    return game.expected_length(flow) <= budget + LENGTH_TOLERANCE * max(1.0, budget)
+
+
+def certify(game: AmbushGame, flow: np.ndarray, red: np.ndarray,
+            length_price: float = 0.0) -> Certificate:
+    """Bounds ``lower <= value <= upper`` from BLUE's unit flow and RED's marginals (and, under
+    a length budget, its price ``length_price``)."""
+    upper = red_best_reply_value(game, flow) if within_budget(game, flow) else float('inf')
+    return Certificate(upper=upper, lower=blue_best_reply_value(game, red, length_price))

@@ -12,6 +12,10 @@ Conventions (shared by every game in the package):
   the loads of the sites chosen, so BLUE minimises the sum of the ``k`` largest loads.
   RED's mixed strategy is given by its marginals ``red[k]`` (probability that site ``k``
   holds an ambush; ``0 <= red <= 1``, ``sum(red) == k``).
+- ``arc_lengths[e]`` (optional) is the length of arc ``e`` in metres; ``max_length`` (optional)
+  is a budget L on BLUE's *expected* route length, ``sum_e arc_lengths[e] p[e] <= L``: one
+  more row of the LP. Its dual ``lambda >= 0`` (value per metre) is the *length price*: BLUE's
+  best reply then is a shortest path under ``D^T q + lambda * arc_lengths``.
 """
 from __future__ import annotations
 
@@ -45,6 +49,8 @@ class AmbushGame:
     site_xy: np.ndarray | None = None
     vertex_labels: tuple | None = None
     site_labels: tuple | None = None
+    arc_lengths: np.ndarray | None = None
+    max_length: float | None = None
     site_rewards: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -78,11 +84,41 @@ class AmbushGame:
         if k > max(capture.shape[0], 1):
             raise InvalidGameError(
                 f'num_ambushes = {k} exceeds the number of ambush sites ({capture.shape[0]})')
+        self._check_lengths()
         # The reward of a site is the largest entry of its row (all entries are alpha_k).
         rewards = np.zeros(capture.shape[0])
         if capture.nnz:
             rewards = np.asarray(capture.max(axis=1).todense()).ravel()
         object.__setattr__(self, 'site_rewards', rewards)
+
+    def _check_lengths(self) -> None:
+        if self.arc_lengths is not None:
+            lengths = np.ascontiguousarray(self.arc_lengths, dtype=np.float64)
+            if lengths.shape != self.tails.shape:
+                raise InvalidGameError(f'arc_lengths has {lengths.size} entries but the graph has '
+                                       f'{self.tails.size} arcs')
+            if lengths.size and not (np.all(np.isfinite(lengths)) and lengths.min() >= 0):
+                raise InvalidGameError('arc lengths must be finite and non-negative (m)')
+            object.__setattr__(self, 'arc_lengths', lengths)
+        if self.max_length is not None:
+            if self.arc_lengths is None:
+                raise InvalidGameError('a length budget (max_length) needs arc_lengths')
+            budget = self.max_length
+            if isinstance(budget, bool) or not isinstance(budget, (int, float, np.floating)) \
+                    or not np.isfinite(budget) or budget < 0:
+                raise InvalidGameError(f'max_length must be a finite length >= 0 m, got {budget!r}')
+            object.__setattr__(self, 'max_length', float(budget))
+
+    @property
+    def budgeted(self) -> bool:
+        """Whether BLUE's expected route length is bounded (``max_length`` is set)."""
+        return self.max_length is not None
+
+    def expected_length(self, flow: np.ndarray) -> float:
+        """BLUE's expected route length ``sum_e arc_lengths[e] flow[e]`` (m; needs arc_lengths)."""
+        if self.arc_lengths is None:
+            raise InvalidGameError('the game has no arc lengths')
+        return float(self.arc_lengths @ flow)
 
     @property
     def num_arcs(self) -> int:
@@ -96,9 +132,13 @@ class AmbushGame:
         """Weighted load ``D p`` of every site under BLUE's arc flow ``flow``."""
         return self.capture @ flow
 
-    def arc_costs(self, red: np.ndarray) -> np.ndarray:
-        """Cost ``D^T q`` of each arc for BLUE facing RED's marginals ``red``."""
-        return self.capture.T @ red
+    def arc_costs(self, red: np.ndarray, length_price: float = 0.0) -> np.ndarray:
+        """Cost ``D^T q (+ lambda * arc_lengths)`` of each arc for BLUE facing RED's marginals
+        ``red`` and, under a length budget, its price ``length_price`` (value per metre)."""
+        costs = self.capture.T @ red
+        if length_price and self.arc_lengths is not None:
+            costs = costs + length_price * self.arc_lengths
+        return costs
 
     def flow_matrix(self) -> sp.csr_matrix:
         """Node-arc incidence ``A`` (+1 at the tail, -1 at the head): ``A p = b`` is flow conservation."""

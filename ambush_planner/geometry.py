@@ -33,6 +33,11 @@ def lattice_shape(bounds: Bounds, spacing: float) -> tuple[int, int]:
             max(int(np.ceil((x1 - x0) / spacing - 1e-9)), 1))
 
 
+def polyline_length(points: np.ndarray) -> float:
+    """Length (m) of the polyline through ``points`` (``(n, 2)``)."""
+    return float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
+
+
 def point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Distance from each point ``p[i]`` to segment ``a[i] b[i]`` (broadcasting; zero-length ok)."""
     ab = b - a

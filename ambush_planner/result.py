@@ -40,7 +40,8 @@ class GameResult:
     probability that BLUE is ambushed). ``flow[e]`` is BLUE's probability of using arc ``e``
     (cycle-free: the edge marginals of ``routes``). ``red[k]`` is the probability that site ``k``
     holds an ambush (sums to ``num_ambushes``). ``exact_value`` and ``kappa`` are set by solvers
-    that know the value exactly (Theorem II.3: ``k / kappa``).
+    that know the value exactly (Theorem II.3: ``k / kappa``). ``length_price`` is the dual of a
+    length budget (value per metre of expected route length; 0 without one).
     """
 
     value: float
@@ -54,6 +55,7 @@ class GameResult:
     kappa: int | None = None
     exact_value: Fraction | None = None
     stats: dict = field(default_factory=dict)
+    length_price: float = 0.0
 
     @property
     def red_distribution(self) -> np.ndarray:

@@ -14,7 +14,7 @@ from .uniform import solve_uniform, uniform_reward
 
 def _auto(game: AmbushGame, time_limit: float | None,
           progress: ProgressCallback | None = None) -> GameResult:
-    if uniform_reward(game) is not None:
+    if uniform_reward(game) is not None and not game.budgeted:
         try:
             return solve_uniform(game)
         except InvalidGameError:              # k > kappa: the exact LP optimum decides
@@ -37,7 +37,8 @@ def solve(game: AmbushGame, method: str = 'auto', *, time_limit: float | None = 
           progress: ProgressCallback | None = None) -> GameResult:
     """Solve ``game``. Methods: ``auto`` (uniform fast path where it applies, else ``fast``),
     ``fast`` (the LP's optimum by a restricted master and global oracles, certified),
-    ``lp`` (the one-shot LP (5), the reference), ``uniform`` (Theorem II.3, exact).
+    ``lp`` (the one-shot LP (5), the reference), ``uniform`` (Theorem II.3, exact; not under a
+    length budget).
     ``progress`` receives the fast solver's rounds (:mod:`~ambush_planner.progress`)."""
     try:
         solver = METHODS[method]

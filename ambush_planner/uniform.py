@@ -95,6 +95,9 @@ def min_vertex_cut(game: AmbushGame) -> VertexCut:
 def solve_uniform(game: AmbushGame) -> GameResult:
     """Exact solution by Theorem II.3; raises InvalidGameError where it does not apply."""
     started = time.perf_counter()
+    if game.budgeted:
+        raise InvalidGameError('the uniform solver does not take a length budget (Theorem II.3 '
+                               'ignores lengths): use the fast solver or the LP')
     c = uniform_reward(game)
     if c is None:
         raise InvalidGameError('the uniform solver needs a vertex game with one reward on every '

@@ -9,10 +9,10 @@ import sys
 from collections.abc import Sequence
 
 from ..errors import AmbushPlannerError
-from . import log_info, network, polygon, replay, sample, study
+from . import front, log_info, network, polygon, replay, sample, study
 
 #: Sub-command modules; each has ``register(subparsers)`` that sets ``run`` on its parser.
-COMMANDS = [network, polygon, sample, study, replay, log_info]
+COMMANDS = [network, polygon, sample, front, study, replay, log_info]
 
 
 def build_parser() -> argparse.ArgumentParser:

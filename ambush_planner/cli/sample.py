@@ -29,6 +29,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     'reach R all over it (obstacles included), solve the LP and report BLUE\'s '
                     'routes, RED\'s sites and a guarantee that holds against ambushes anywhere. '
                     'MAP: a polygon environment (.json) or a map_server map (.yaml).')
+    add_game_arguments(p)
+    p.add_argument('--max-length-ratio', type=float, default=default('max_length_ratio'),
+                   metavar='B', help='keep the expected route length within B times the '
+                   'shortest path (B >= 1; default 0: no budget); see `ambush-planner front`')
+    p.add_argument('--json', action='store_true', help='print one JSON object')
+    p.add_argument('--plot', metavar='OUT.png', help='write a figure like the paper\'s Fig. 8')
+    p.set_defaults(run=run)
+
+
+def add_game_arguments(p: argparse.ArgumentParser) -> None:
+    """The map and the sampled game's settings (shared by ``sample`` and ``front``)."""
     p.add_argument('map', metavar='MAP')
     p.add_argument('--radius', '-R', type=float, required=True, metavar='R',
                    help='ambush radius R (m): BLUE is caught within this distance of an ambush')
@@ -69,9 +80,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument('--time-limit', type=float, default=DEFAULT_TIME_LIMIT, metavar='S',
                    help='seconds the plan may take (default %(default)s): site rounds stop in '
                         'time and the best plan found is returned with its guarantee')
-    p.add_argument('--json', action='store_true', help='print one JSON object')
-    p.add_argument('--plot', metavar='OUT.png', help='write a figure like the paper\'s Fig. 8')
-    p.set_defaults(run=run)
 
 
 def read_map(path: str | Path) -> PolygonEnvironment | OccupancyGrid:
@@ -102,7 +110,9 @@ def settings_from(args: argparse.Namespace, world: PolygonEnvironment | Occupanc
         offset_vertices=args.offsets, offset_spacing=args.offset_spacing,
         site_rounds=args.site_rounds, capture=args.capture, safe_radius=args.safe_radius,
         vehicle_radius=args.vehicle_radius, occupied_threshold=args.occupied_threshold,
-        unknown_is_occupied=not args.unknown_free, robust=args.robust, seed=args.seed)
+        unknown_is_occupied=not args.unknown_free, robust=args.robust,
+        max_length_ratio=getattr(args, 'max_length_ratio', default('max_length_ratio')),
+        seed=args.seed)
     if args.nodes is None:
         return settings
     if args.nodes < 2:
@@ -124,6 +134,9 @@ def summary(result: SampledPlan, polygon_map: bool = False) -> dict:
         'guaranteed_value': result.guaranteed_value,
         'lp_value': result.lp_value,
         'guarantee_attained': result.guarantee.attained,
+        'expected_length': result.expected_length,
+        'shortest_length': result.shortest_length,
+        'length_price': result.result.length_price,
         'num_vertices': result.num_vertices,
         'num_edges': result.num_edges,
         'num_ambush_sites': result.num_ambush_sites,
@@ -137,7 +150,8 @@ def summary(result: SampledPlan, polygon_map: bool = False) -> dict:
                      'gap_sites': s.gap_sites_on(polygon_map),
                      'offset_vertices': s.offset_vertices_on(polygon_map),
                      'offset_spacing': s.offset_spacing_m,
-                     'site_rounds': s.site_rounds_for(polygon_map)},
+                     'site_rounds': s.site_rounds_for(polygon_map),
+                     'max_length_ratio': s.max_length_ratio},
         'site_rounds': result.site_rounds,
         'rounds_seconds': result.rounds_seconds,
         'routes': [{'probability': p, 'points': pts} for p, pts in result.routes],
@@ -186,6 +200,9 @@ def run(args: argparse.Namespace) -> int:
     print(f'value against an ambush anywhere: {result.value:.6g} (attained '
           f'{result.guarantee.attained:.6g})   LP value on the sampled sites: '
           f'{result.lp_value:.6g}')
+    budget = f'; budget {s.max_length_ratio:g} x the shortest' if s.max_length_ratio else ''
+    print(f'expected route length: {result.expected_length:.2f} m (shortest path '
+          f'{result.shortest_length:.2f} m{budget})')
     print(f'certificate: upper {result.certificate.upper:.9g}, lower '
           f'{result.certificate.lower:.9g}, gap {result.certificate.gap:.2e}')
     rounds = (f', {result.site_rounds} site rounds {result.rounds_seconds:.2f} s'

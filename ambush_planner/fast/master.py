@@ -4,7 +4,8 @@ Same formulation and sign conventions as :func:`~ambush_planner.lp.solve_lp`:
 
     minimise k z + sum(u)  s.t.  D[S', E'] p - z - u <= 0,  A[:, E'] p = b,  p, u >= 0, z free
 
-over the arcs ``E'`` and the sites ``S'`` added so far (``u`` exists only for ``k > 1``). A
+over the arcs ``E'`` and the sites ``S'`` added so far (``u`` exists only for ``k > 1``), and
+under a length budget the row ``l[E']^T p <= L`` (its dual: the length price). A
 vertex row is created when the first arc touching the vertex arrives. Rows and columns are
 only ever added, so HiGHS re-solves from the previous basis (presolve off): new site rows keep
 the basis dual feasible, new arcs keep it primal feasible. The master's optimum extends to the
@@ -37,6 +38,7 @@ class MasterSolution:
 
     ``flow`` has one entry per arc of the game (0 off ``E'``); ``red`` one per site (HiGHS's
     row duals, sign-flipped, 0 off ``S'``). ``z`` is the k-th largest restricted load.
+    ``length_price``: the dual of the length budget (value per metre; 0 without one).
     """
 
     objective: float
@@ -45,6 +47,7 @@ class MasterSolution:
     red: np.ndarray
     simplex_iterations: int
     seconds: float
+    length_price: float = 0.0
 
 
 class RestrictedMaster:
@@ -66,6 +69,10 @@ class RestrictedMaster:
         self._num_cols = 0
         self._last_iterations: int | None = None
         self._add_columns(np.array([-INF]), np.array([INF]), np.array([float(game.num_ambushes)]))
+        self._budget_row = -1
+        if game.budgeted:
+            self._budget_row = int(self._add_rows(np.array([-INF]), np.array([game.max_length]),
+                                                  sp.csr_matrix((1, self._num_cols)))[0])
 
     # --- what is in the master -----------------------------------------------------------
     @property
@@ -117,10 +124,16 @@ class RestrictedMaster:
         site_rows = self._site_row[sub.indices]
         in_master = site_rows >= 0
         sub_cols = np.repeat(np.arange(arcs.size), np.diff(sub.indptr))[in_master]
-        rows = np.concatenate([self._vertex_row[g.tails[arcs]], self._vertex_row[g.heads[arcs]],
-                               site_rows[in_master]])
-        cols = np.concatenate([np.arange(arcs.size), np.arange(arcs.size), sub_cols])
-        vals = np.concatenate([np.ones(arcs.size), -np.ones(arcs.size), sub.data[in_master]])
+        rows = [self._vertex_row[g.tails[arcs]], self._vertex_row[g.heads[arcs]],
+                site_rows[in_master]]
+        cols = [np.arange(arcs.size), np.arange(arcs.size), sub_cols]
+        vals = [np.ones(arcs.size), -np.ones(arcs.size), sub.data[in_master]]
+        if self._budget_row >= 0:
+            assert g.arc_lengths is not None
+            rows.append(np.full(arcs.size, self._budget_row))
+            cols.append(np.arange(arcs.size))
+            vals.append(g.arc_lengths[arcs])
+        rows, cols, vals = np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
         entries = sp.csc_matrix((vals, (rows, cols)), shape=(self._num_rows, arcs.size))
         self._arc_col[arcs] = self._add_columns(np.zeros(arcs.size), np.full(arcs.size, INF),
                                                 np.zeros(arcs.size), entries)
@@ -187,12 +200,13 @@ class RestrictedMaster:
         red = np.zeros(self._game.num_sites)
         sites = self.sites
         red[sites] = np.clip(-duals[self._site_row[sites]], 0.0, 1.0)
+        price = max(-float(duals[self._budget_row]), 0.0) if self._budget_row >= 0 else 0.0
         info = highs.getInfo()
         self._last_iterations = int(info.simplex_iteration_count)
         return MasterSolution(objective=float(info.objective_function_value), z=float(x[0]),
                               flow=flow, red=red,
                               simplex_iterations=int(info.simplex_iteration_count),
-                              seconds=seconds)
+                              seconds=seconds, length_price=price)
 
     def reset_basis(self) -> None:
         """Forget the basis: the next :meth:`solve` starts from scratch (a numerical last resort)."""

@@ -7,7 +7,10 @@
 3. *Oracles* on the whole game (:mod:`.oracles`): RED's best reply to the master's flow adds the
    overloaded sites; BLUE's best reply (Dijkstra under ``D^T q``) to the master's duals adds
    the arcs of a cheaper path. When neither finds anything the two bounds meet: the master's
-   optimum is the full LP's.
+   optimum is the full LP's. Under a length budget the master carries the budget row, BLUE's
+   best reply prices arcs at ``D^T q + lambda l`` with the row's dual ``lambda``, and the lower
+   bound is that path's cost minus ``lambda L``; the seed includes the shortest path, so the
+   master is feasible from the start.
 
 The answer goes through :func:`~ambush_planner.solution.finish`, which certifies it
 independently. If the master stalls numerically, needs more than ``max_rounds`` rounds (games
@@ -25,7 +28,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InvalidGameError, SolverError, SolverTimeout
+from ..errors import InvalidGameError, NoPathError, SolverError, SolverTimeout
+from ..certificate import LENGTH_TOLERANCE
 from ..game import AmbushGame
 from ..lp import solve_lp
 from ..progress import SOLVER_ROUND, Progress, ProgressCallback
@@ -102,8 +106,9 @@ def solve_fast(game: AmbushGame, *, time_limit: float | None = None,
         warm_start.check_fits(game)
     deadline = None if time_limit is None else started + float(time_limit)
     try:
-        flow, red, value, stats = _generate(game, opts, warm_start, deadline, progress)
-        result = finish(game, value, flow, red, method=METHOD, started=started, stats=stats)
+        flow, red, price, value, stats = _generate(game, opts, warm_start, deadline, progress)
+        result = finish(game, value, flow, red, method=METHOD, started=started, stats=stats,
+                        length_price=price)
         if not result.certificate.closes():
             raise _Fallback('the certificate of the restricted master did not close '
                             f'(gap {result.certificate.gap:.3g})')
@@ -123,8 +128,9 @@ def solve_fast(game: AmbushGame, *, time_limit: float | None = None,
 
 def _generate(game: AmbushGame, opts: FastOptions, warm_start: WarmStart | None,
               deadline: float | None, progress: ProgressCallback | None = None
-              ) -> tuple[np.ndarray, np.ndarray, float, dict]:
-    """The seed and the master/oracle loop; returns BLUE's flow, RED's duals, the value, stats."""
+              ) -> tuple[np.ndarray, np.ndarray, float, float, dict]:
+    """The seed and the master/oracle loop; returns BLUE's flow, RED's duals, the length price,
+    the value and stats."""
     k = game.num_ambushes
     paths = ShortestPaths(game)
     master = RestrictedMaster(game, tolerance=opts.highs_tolerance)
@@ -134,7 +140,8 @@ def _generate(game: AmbushGame, opts: FastOptions, warm_start: WarmStart | None,
     stats['seed_seconds'] = time.perf_counter() - clock
     totals = {'iterations': 0, 'simplex_iterations': 0, 'master_seconds': 0.0,
               'oracle_seconds': 0.0}
-    best_lower, best_red = -np.inf, np.zeros(game.num_sites)
+    best_lower, best_red, best_price = -np.inf, np.zeros(game.num_sites), 0.0
+    budget = game.max_length if game.budgeted else 0.0
     best_upper, best_flow = np.inf, np.zeros(game.num_arcs)
     reset = False
     while True:
@@ -157,9 +164,15 @@ def _generate(game: AmbushGame, opts: FastOptions, warm_start: WarmStart | None,
         overloaded = overloaded_sites(loads, solution.z + tolerance / (2 * k), master.site_mask,
                                       opts.sites_per_round)
         # BLUE's best reply to the master's duals: a lower bound, and a path to add.
-        reply = paths.best_reply(master.by_arc.T @ solution.red)
-        if reply.cost > best_lower:
-            best_lower, best_red = reply.cost, solution.red
+        price = solution.length_price
+        costs = master.by_arc.T @ solution.red
+        if price:
+            assert game.arc_lengths is not None
+            costs = costs + price * game.arc_lengths
+        reply = paths.best_reply(costs)
+        lower = reply.cost - price * budget
+        if lower > best_lower:
+            best_lower, best_red, best_price = lower, solution.red, price
         totals['oracle_seconds'] += time.perf_counter() - clock
         _report_round(totals['iterations'], master, solution, (best_lower, best_upper),
                       overloaded.size, progress)
@@ -169,7 +182,7 @@ def _generate(game: AmbushGame, opts: FastOptions, warm_start: WarmStart | None,
             raise _Fallback(f'no convergence in {opts.max_rounds} rounds (bounds '
                             f'[{best_lower:.9g}, {best_upper:.9g}], {master.num_sites} site rows)')
         added = master.add_sites(overloaded)
-        if reply.cost < solution.objective - tolerance / 2:
+        if lower < solution.objective - tolerance / 2:
             added += master.add_arcs(reply.arcs)
         if added == 0:                          # numerical stall: one fresh solve, then give up
             if reset:
@@ -179,13 +192,21 @@ def _generate(game: AmbushGame, opts: FastOptions, warm_start: WarmStart | None,
             reset = True
     stats.update(totals, master_arcs=master.num_arcs, master_sites=master.num_sites,
                  lower=best_lower, upper=best_upper)
-    return best_flow, best_red, 0.5 * (best_lower + best_upper), stats
+    return best_flow, best_red, best_price, 0.5 * (best_lower + best_upper), stats
 
 
 def _seed_master(game: AmbushGame, paths: ShortestPaths, master: RestrictedMaster,
                  opts: FastOptions, warm_start: WarmStart | None) -> None:
     """The master's first arcs and site rows: the multiplicative-weights seed, or the warm
-    start's support plus BLUE's best reply to its RED strategy; at least ``k`` site rows."""
+    start's support plus BLUE's best reply to its RED strategy; at least ``k`` site rows; under
+    a length budget also the shortest path (raises NoPathError if even it is too long)."""
+    if game.budgeted:
+        assert game.arc_lengths is not None and game.max_length is not None
+        shortest = paths.best_reply(game.arc_lengths)
+        if shortest.cost > game.max_length * (1 + LENGTH_TOLERANCE) + LENGTH_TOLERANCE:
+            raise NoPathError(f'no path from the source to the sink within the length budget '
+                              f'{game.max_length:.6g} m (the shortest is {shortest.cost:.6g} m)')
+        master.add_arcs(shortest.arcs)
     if warm_start is None:
         seed = multiplicative_weights(game, paths, master.by_arc, rounds=opts.seed_rounds,
                                       num_sites=opts.seed_sites)

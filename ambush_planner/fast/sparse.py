@@ -6,7 +6,8 @@ module keeps the routes and solves the *route LP* over them,
 
     minimise k z + sum(u)  s.t.  L lam - z - u <= 0,  sum(lam) = 1,  lam, u >= 0, z free,
 
-where ``L[s, r]`` is the load route ``r`` puts on site ``s`` (``u`` only for k > 1), by primal
+where ``L[s, r]`` is the load route ``r`` puts on site ``s`` (``u`` only for k > 1; under a
+length budget also ``sum(len_r lam_r) <= L``, with ``len_r`` the route's length), by primal
 simplex from the slack basis, then by dual simplex over the routes the first vertex kept (on a
 3,000-vertex uniform-threat game: 489 routes -> 191 -> 94, where one dual simplex pass alone
 keeps 116 and takes twice as long). The routes' current mixture is feasible, so the optimum is
@@ -90,7 +91,7 @@ def sparsify(game: AmbushGame, result: GameResult, *, tolerance: float = 1e-10,
         sparse = RouteDistribution(tuple(picked))
     if len(sparse) < len(routes):
         flow = sparse.arc_marginals(game.num_arcs)
-        certificate = certify(game, flow, result.red)
+        certificate = certify(game, flow, result.red, result.length_price)
         if certificate.closes():
             stats.update(routes=len(sparse), tight_sites=tight_sites(game, flow))
             return dataclasses.replace(result, flow=flow, routes=sparse,
@@ -113,7 +114,8 @@ def _basic_mixture(game: AmbushGame, routes: RouteDistribution, tolerance: float
     highs.setOptionValue('simplex_strategy', strategy)
     if time_limit is not None:
         highs.setOptionValue('time_limit', float(time_limit))
-    # Columns: lam (n), z, u (s, when k > 1). Rows: the s site rows, then sum(lam) = 1.
+    # Columns: lam (n), z, u (s, when k > 1). Rows: the s site rows, sum(lam) = 1, and under a
+    # length budget sum(len_r lam_r) <= L.
     slack = k > 1
     cost = np.concatenate([np.zeros(n), [float(k)], np.ones(s) if slack else []])
     lower = np.concatenate([np.zeros(n), [-INF], np.zeros(s) if slack else []])
@@ -121,16 +123,22 @@ def _basic_mixture(game: AmbushGame, routes: RouteDistribution, tolerance: float
     blocks = [loads, -sp.csr_matrix(np.ones((s, 1)))]
     if slack:
         blocks.append(-sp.identity(s, format='csr'))
-    rows = sp.vstack([sp.hstack(blocks),
-                      sp.hstack([sp.csr_matrix(np.ones((1, n))),
-                                 sp.csr_matrix((1, cost.size - n))])], format='csc')
+    stacked = [sp.hstack(blocks), sp.hstack([sp.csr_matrix(np.ones((1, n))),
+                                             sp.csr_matrix((1, cost.size - n))])]
+    row_lower = np.concatenate([np.full(s, -INF), [1.0]])
+    row_upper = np.concatenate([np.zeros(s), [1.0]])
+    if game.budgeted:
+        assert game.arc_lengths is not None and game.max_length is not None
+        lengths = np.array([game.arc_lengths[r.arcs].sum() for r in routes])
+        stacked.append(sp.hstack([sp.csr_matrix(lengths[None, :]),
+                                  sp.csr_matrix((1, cost.size - n))]))
+        row_lower, row_upper = np.append(row_lower, -INF), np.append(row_upper, game.max_length)
+    rows = sp.vstack(stacked, format='csc')
     if failed(highs.addCols(cost.size, cost, lower, upper, 0, np.zeros(cost.size, np.int32),
                             np.zeros(0, np.int32), np.zeros(0))):
         return None
     csr = rows.tocsr()
-    row_lower = np.concatenate([np.full(s, -INF), [1.0]])
-    row_upper = np.concatenate([np.zeros(s), [1.0]])
-    if failed(highs.addRows(s + 1, row_lower, row_upper, int(csr.nnz),
+    if failed(highs.addRows(row_lower.size, row_lower, row_upper, int(csr.nnz),
                             csr.indptr[:-1].astype(np.int32), csr.indices.astype(np.int32),
                             csr.data.astype(float))):
         return None

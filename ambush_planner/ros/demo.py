@@ -30,6 +30,7 @@ from rclpy.executors import SingleThreadedExecutor
 
 from ..demo_map import demo_map
 from ..figures.demo import MissionTrace, Site, save_distribution_figure, save_mission_figure
+from ..geometry import polyline_length
 from ..occupancy import OccupancyGrid
 from .client_warm_up import settle
 from .conversions import occupancy_grid_msg, path_points, pose_stamped
@@ -245,7 +246,7 @@ def print_plan(d, seconds: float) -> None:
     print(f'      BLUE: {len(d.routes)} routes; the {shown} most probable:')
     for i, route in enumerate(d.routes[:shown]):
         points = path_points(route.path)
-        length = float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
+        length = polyline_length(points)
         print(f'        route {i + 1:3d}: p = {route.probability:.4f}, {length:6.1f} m')
     print(f'      RED: {len(d.ambush_strategy)} ambush sites with positive probability')
 

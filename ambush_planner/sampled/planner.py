@@ -17,8 +17,10 @@ from shapely.geometry import Point
 from shapely.ops import nearest_points
 
 from ..builders import RoadGraph, add_vertices, build_graph
+from ..certificate import shortest_path_costs
 from ..errors import InvalidMapError, InvalidSettingsError, SolverTimeout
 from ..game import AmbushGame
+from ..geometry import polyline_length
 from ..occupancy import OccupancyGrid
 from ..progress import GRAPH_BUILT, SITE_ROUND, SOLVED, Progress, ProgressCallback
 from ..result import Certificate, GameResult
@@ -87,10 +89,17 @@ class SampledPlan:
     guarantee_seconds: float
     site_rounds: int = 0             # rounds of site generation that added sites
     rounds_seconds: float = 0.0      # time spent in them (s)
+    shortest_length: float = 0.0     # m
 
     @property
     def graph(self) -> RoadGraph:
         return self.game_graph.graph
+
+    @property
+    def expected_length(self) -> float:
+        """BLUE's expected route length (m): the routes' lengths weighted by probability."""
+        return float(sum(route.probability * polyline_length(route.points)
+                         for route in self.routes))
 
     @property
     def value(self) -> float:
@@ -133,8 +142,9 @@ class SampledPlan:
 
 @dataclass(frozen=True, eq=False)
 class SampledGame:
-    """A built, unsolved sampled game: the LP data ``game``, its directed graph, the world
-    and the reward field (for the guarantee), and how long building took (s)."""
+    """A built, unsolved sampled game: the LP data ``game`` (with the arcs' lengths, and the
+    length budget when the settings ask for one), its directed graph, the world and the reward
+    field (for the guarantee), the shortest start-goal path (m) and how long building took (s)."""
 
     settings: SampledGameSettings
     world: World
@@ -142,6 +152,7 @@ class SampledGame:
     game: AmbushGame
     rewards: RewardField
     build_seconds: float
+    shortest_length: float
 
 
 def build(world: Map, settings: SampledGameSettings, *,
@@ -195,9 +206,12 @@ def build(world: Map, settings: SampledGameSettings, *,
     game = AmbushGame(num_vertices=gg.num_vertices, tails=gg.tails, heads=gg.heads,
                       source=gg.source, sink=gg.sink, capture=capture[used],
                       num_ambushes=settings.num_ambushes, vertex_xy=gg.vertex_xy(),
-                      site_xy=sites[used])
+                      site_xy=sites[used], arc_lengths=gg.arc_lengths())
+    shortest = float(shortest_path_costs(game, game.arc_lengths)[game.sink])
+    if settings.max_length_ratio:
+        game = dataclasses.replace(game, max_length=settings.max_length_ratio * shortest)
     return SampledGame(settings=settings, world=w, game_graph=gg, game=game, rewards=field,
-                       build_seconds=time.perf_counter() - started)
+                       build_seconds=time.perf_counter() - started, shortest_length=shortest)
 
 
 def plan(world: Map, settings: SampledGameSettings, *,
@@ -230,6 +244,21 @@ def plan(world: Map, settings: SampledGameSettings, *,
     deadline = None if time_limit is None else time.perf_counter() + ROUNDS_SHARE * time_limit
     built = build(world, settings, start=start, goal=goal, rewards=rewards,
                   start_zones=start_zones)
+    return plan_built(built, method=method, time_limit=time_limit, progress=progress,
+                      rounds_deadline=deadline)
+
+
+def plan_built(built: SampledGame, *, method: str = 'auto',
+               time_limit: float | None = DEFAULT_TIME_LIMIT,
+               progress: ProgressCallback | None = None,
+               rounds_deadline: float | None = None) -> SampledPlan:
+    """:func:`plan` from the built game on: the solve and the site rounds. The rounds end by
+    ``rounds_deadline`` (a ``time.perf_counter()`` instant; default :data:`ROUNDS_SHARE` of
+    ``time_limit`` from now)."""
+    deadline = rounds_deadline
+    if deadline is None and time_limit is not None:
+        deadline = time.perf_counter() + ROUNDS_SHARE * time_limit
+    settings = built.settings
     report = progress or (lambda _: None)
     report(Progress(GRAPH_BUILT, detail=f'{built.game_graph.graph.num_vertices} vertices, '
                     f'{built.game_graph.graph.num_edges} edges, {built.game.num_sites} sites'))
@@ -300,7 +329,8 @@ def finish_plan(built: SampledGame, result: GameResult) -> SampledPlan:
     return SampledPlan(settings=settings, result=result, game=game, game_graph=gg, routes=routes,
                        red=red, guarantee=guarantee, frame_id=built.world.frame_id,
                        build_seconds=built.build_seconds,
-                       guarantee_seconds=time.perf_counter() - started)
+                       guarantee_seconds=time.perf_counter() - started,
+                       shortest_length=built.shortest_length)
 
 
 def _root(world: World, start: np.ndarray | None) -> np.ndarray | None:

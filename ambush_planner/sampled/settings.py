@@ -72,6 +72,10 @@ class SampledGameSettings:
       the largest within that radius. Slightly pessimistic; needs lattice sites. ``None``
       (default): on for occupancy grids with lattice sites, off for polygon maps (where gap
       sites, offset vertices and site rounds make the plain game exact).
+    - ``max_length_ratio``: a budget on BLUE's expected route length, at most this times the
+      shortest start-goal path on the graph (>= 1; e.g. 1.1 allows 10 % more driving on
+      average); 0 (default): no budget. The value can only grow as the budget tightens; see
+      :mod:`~ambush_planner.front` for the whole trade-off.
     - ``guarantee_spacing``: the smallest cell side delta (m) down to which the continuous
       guarantee is refined (see :mod:`~ambush_planner.exposure`); default R / 1024.
     - ``seed``: seeds PRM*/RRG and random sites (``None``: fresh OS entropy).
@@ -95,6 +99,7 @@ class SampledGameSettings:
     occupied_threshold: int = DEFAULT_OCCUPIED_THRESHOLD
     unknown_is_occupied: bool = True
     robust: bool | None = None
+    max_length_ratio: float = 0.0
     guarantee_spacing: float | None = None
     seed: int | None = None
 
@@ -133,6 +138,11 @@ class SampledGameSettings:
         if self.robust is True and self.ambush_sampling != 'lattice':
             raise InvalidSettingsError('robust planning needs ambush_sampling = lattice (random '
                                        'sites do not cover the map within a known radius)')
+        ratio = finite_float(self.max_length_ratio, 'max_length_ratio', InvalidSettingsError)
+        if ratio != 0 and ratio < 1:
+            raise InvalidSettingsError('max_length_ratio must be 0 (no length budget) or >= 1 (a '
+                                       f'multiple of the shortest path), got {ratio!r}')
+        object.__setattr__(self, 'max_length_ratio', ratio)
         if self.seed is not None:
             _integer(self.seed, 'seed', 0)
         if self.site_rounds is not None:

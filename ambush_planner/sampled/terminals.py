@@ -67,6 +67,10 @@ class GameGraph:
         xy[:self.graph.num_vertices] = self.graph.xy
         return xy
 
+    def arc_lengths(self) -> np.ndarray:
+        """Length (m) of the segment BLUE drives along each arc."""
+        return np.linalg.norm(self.points[self.seg_b] - self.points[self.seg_a], axis=1)
+
     def route_points(self, arcs: np.ndarray) -> np.ndarray:
         """The polyline (``(N, 2)``, metres) BLUE drives along the arcs of one route."""
         ids = np.concatenate([self.seg_a[arcs[:1]], self.seg_b[arcs]])

@@ -195,6 +195,9 @@ def test_grid_needs_start_and_goal_and_time_limit_is_passed_on():
     (dict(ambush_radius=1.0, offset_spacing=0.0), 'offset_spacing'),
     (dict(ambush_radius=1.0, site_rounds=-1), 'site_rounds'),
     (dict(ambush_radius=1.0, site_rounds=1.5), 'site_rounds'),
+    (dict(ambush_radius=1.0, max_length_ratio=0.5), 'max_length_ratio'),
+    (dict(ambush_radius=1.0, max_length_ratio=math.inf), 'max_length_ratio'),
+    (dict(ambush_radius=1.0, max_length_ratio='long'), 'max_length_ratio'),
 ])
 def test_settings_are_validated(kwargs, match):
     with pytest.raises(InvalidSettingsError, match=match):

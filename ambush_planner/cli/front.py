@@ -1,0 +1,82 @@
+"""``ambush-planner front MAP --radius R``: the ambush probability against the expected route
+length, from the shortest path to the unbudgeted optimum (the exact breakpoints)."""
+from __future__ import annotations
+
+import argparse
+import csv
+import sys
+
+from ..front import MAX_FRONT_SOLVES
+from ..polygon import PolygonEnvironment
+from ..sampled import SampledFront, plan_front
+from ..occupancy import OccupancyGrid
+from .output import print_json
+from .sample import add_game_arguments, parse_point, read_map, settings_from
+
+#: The columns of ``--csv`` and the keys of each point in ``--json``.
+COLUMNS = ('expected_length', 'length_ratio', 'value', 'lp_value', 'length_price', 'routes')
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        'front', help='the Pareto front of ambush probability against expected route length',
+        description='Solve the sampled game under every length budget from the shortest path '
+                    'to the unbudgeted optimum and print the breakpoints of the front (the '
+                    'value is convex and piecewise linear in the budget: mixing two '
+                    'neighbouring plans gives every point between them). Settings as for '
+                    '`ambush-planner sample`.')
+    add_game_arguments(p)
+    p.add_argument('--max-solves', type=int, default=MAX_FRONT_SOLVES, metavar='N',
+                   help='LPs to solve at most (default %(default)s); past them the front is '
+                        'marked approximate')
+    p.add_argument('--json', action='store_true',
+                   help='print {"points": [{"expected_length": ..., "value": ...}, ...], ...}')
+    p.add_argument('--plot', metavar='OUT.png', help='write a figure of the front')
+    p.add_argument('--csv', metavar='OUT.csv', help='write the points as CSV')
+    p.set_defaults(run=run)
+
+
+def points(front: SampledFront) -> list[dict]:
+    """One dict per breakpoint (keys :data:`COLUMNS`; lengths in m, values probabilities)."""
+    return [{'expected_length': p.expected_length,
+             'length_ratio': p.expected_length / front.shortest_length
+             if front.shortest_length > 0 else 1.0,
+             'value': p.value, 'lp_value': p.lp_value,
+             'length_price': p.result.length_price, 'routes': len(p.routes)}
+            for p in front.plans]
+
+
+def run(args: argparse.Namespace) -> int:
+    world = read_map(args.map)
+    rewards = OccupancyGrid.from_yaml(args.rewards) if args.rewards else None
+    settings = settings_from(args, world)
+    front = plan_front(world, settings, start=parse_point(args.start, 'start'),
+                       goal=parse_point(args.goal, 'goal'), rewards=rewards,
+                       time_limit=args.time_limit, max_solves=args.max_solves)
+    rows = points(front)
+    if args.csv:
+        with open(args.csv, 'w', newline='') as out:
+            writer = csv.DictWriter(out, fieldnames=COLUMNS)
+            writer.writeheader()
+            writer.writerows(rows)
+    if args.plot:
+        from ..figures.front import save_front
+        save_front(front, args.plot, world=world, title=f'{args.map}, R = {args.radius:g} m')
+    if args.json:
+        print_json({'points': rows, 'shortest_length': front.shortest_length,
+                    'exact': front.exact, 'solves': front.solves, 'seconds': front.seconds,
+                    'polygon_map': isinstance(world, PolygonEnvironment)})
+        return 0
+    kind = 'exact breakpoints' if front.exact else \
+        f'approximate: {args.max_solves} solves did not prove every segment'
+    print(f'shortest path {front.shortest_length:.2f} m; {len(rows)} points ({kind}); '
+          f'{front.solves} solves in {front.seconds:.2f} s')
+    print(' expected length (m)   x shortest   value (anywhere)   LP value   routes')
+    for row in rows:
+        print(f'  {row["expected_length"]:17.2f}   {row["length_ratio"]:10.4f}   '
+              f'{row["value"]:16.6g}   {row["lp_value"]:8.6g}   {row["routes"]:6d}')
+    print('between two points, mixing their plans gives the straight line between them')
+    for name in ('csv', 'plot'):
+        if getattr(args, name):
+            print(f'{name}: {getattr(args, name)}', file=sys.stdout)
+    return 0
