@@ -28,6 +28,8 @@
     site_rounds: -1
     # grow reach zones by the site spacing / sqrt(2), so that the LP value bounds an ambush anywhere on the map (k = 1); auto = on for occupancy grids, off for polygon maps
     robust: 'auto'
+    # keep BLUE's expected route length within this multiple of the shortest path (>= 1); 0 = no budget
+    max_length_ratio: 0.0
     # obstacles are inflated by this radius (m)
     vehicle_radius: 0.0
     # occupancy value (0..100) from which a cell is an obstacle

@@ -123,7 +123,8 @@ class ComputeRouteServer:
 
         try:
             inputs = node.query_inputs(goal.start if goal.use_start else None, goal.goal,
-                                       goal.ambush_radius, int(goal.num_ambushes))
+                                       goal.ambush_radius, int(goal.num_ambushes),
+                                       goal.max_length_ratio)
             stored = await node.solve(inputs, self.lane, key=bytes(goal_handle.goal_id.uuid),
                                       progress=progress, stop=stop)
             publish_feedback()

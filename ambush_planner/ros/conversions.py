@@ -123,7 +123,9 @@ def route_distribution_msg(plan: SampledPlan, plan_id: str, frame_id: str,
                                     probability=s.probability) for s in plan.red],
         num_vertices=int(plan.num_vertices), num_edges=int(plan.num_edges),
         num_ambush_sites=int(plan.num_ambush_sites),
-        solve_time=float(plan.build_seconds + plan.solve_seconds))
+        solve_time=float(plan.build_seconds + plan.solve_seconds),
+        expected_length=plan.expected_length, shortest_length=float(plan.shortest_length),
+        max_length_ratio=float(settings.max_length_ratio))
 
 
 #: Marker colours (r, g, b): BLUE's routes, RED's sites, the guarded start/goal zones.

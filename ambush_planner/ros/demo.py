@@ -242,6 +242,9 @@ def print_plan(d, seconds: float) -> None:
           f'{d.num_vertices} vertices, {d.num_edges} edges, {d.num_ambush_sites} sites')
     print(f'      value {d.game_value:.4f}: the probability that an ambush anywhere on the map '
           f'catches the van (LP certificate gap {d.certificate_gap:.1e})')
+    print(f'      expected route length {d.expected_length:.1f} m against the shortest path\'s '
+          f'{d.shortest_length:.1f} m (+{100 * (d.expected_length / d.shortest_length - 1):.0f} '
+          f'%: the price of the randomization; `ambush-planner front` shows the trade-off)')
     shown = min(10, len(d.routes))
     print(f'      BLUE: {len(d.routes)} routes; the {shown} most probable:')
     for i, route in enumerate(d.routes[:shown]):

@@ -71,8 +71,8 @@ from .parameters import NodeParameters
 from .plan_store import (MAX_STORED_PLANS, MAX_STORED_POINTS, PlanInputs, PlanStore,
                          ReceivedMap, StoredPlan)
 from .qos import LATCHED, RELIABLE, SERVICES
-from .request_error import (E, RequestError, check_game, check_pose, error_code_of,
-                            log_failed_message)
+from .request_error import (E, RequestError, check_game, check_length_ratio, check_pose,
+                            error_code_of, log_failed_message)
 from .recorder import NullRecorder, Recorder
 from .solve_worker import SolveLane
 
@@ -375,16 +375,19 @@ class AmbushPlannerNode(LifecycleNode):
             return self._world
 
     def plan_inputs(self, start: tuple[float, float], goal: tuple[float, float], radius: float,
-                    k: int, *, start_zones=None, mission_id: str = '') -> PlanInputs:
-        """What a plan from ``start`` to ``goal`` (m) with R = ``radius``, k ambushes depends
-        on, on the latest maps; raises RequestError (no map, bad settings)."""
+                    k: int, *, start_zones=None, mission_id: str = '',
+                    length_ratio: float | None = None) -> PlanInputs:
+        """What a plan from ``start`` to ``goal`` (m) with R = ``radius``, k ambushes and the
+        length budget ``length_ratio`` (None: the parameter's) depends on, on the latest maps;
+        raises RequestError (no map, bad settings)."""
         with self._lock:
             world, rewards, rewards_version = self._world, self._rewards, self._reward_version
             reward_message = self._reward_message
         if world is None:
             raise RequestError(E.NO_MAP, NO_MAP_MESSAGE)
         try:
-            settings = self.params.settings(ambush_radius=radius, num_ambushes=k, seed=world.seed)
+            settings = self.params.settings(ambush_radius=radius, num_ambushes=k, seed=world.seed,
+                                            max_length_ratio=length_ratio)
         except InvalidSettingsError as exc:
             raise RequestError(E.INVALID_REQUEST, str(exc)) from None
         return PlanInputs(world_version=world.version, reward_version=rewards_version,
@@ -393,7 +396,8 @@ class AmbushPlannerNode(LifecycleNode):
                           start_zones=start_zones, mission_id=mission_id,
                           world=world, rewards=rewards, reward_message=reward_message)
 
-    def query_inputs(self, start, goal_pose, radius: float, k: int) -> PlanInputs:
+    def query_inputs(self, start, goal_pose, radius: float, k: int,
+                     length_ratio: float = 0.0) -> PlanInputs:
         """Check a query (before any solve) and resolve its defaults; raises RequestError.
         ``start`` is a PoseStamped, or None for the vehicle's latest pose."""
         with self._lock:
@@ -407,7 +411,8 @@ class AmbushPlannerNode(LifecycleNode):
                                                 f'{self.params["vehicle_pose_topic"]!r}')
         radius, k = check_game(radius, k, (float(self.params['ambush_radius']),
                                            int(self.params['num_ambushes'])), world.map.bounds)
-        return self.plan_inputs(start_xy, goal, radius, k)
+        return self.plan_inputs(start_xy, goal, radius, k,
+                                length_ratio=check_length_ratio(length_ratio))
 
     async def solve(self, inputs: PlanInputs, lane: SolveLane | None = None,
                     key: Hashable | None = None, progress: ProgressCallback | None = None,
@@ -501,7 +506,8 @@ class AmbushPlannerNode(LifecycleNode):
         received = self._now_ns()
         try:
             stored = await self.solve(self.query_inputs(
-                request.start, request.goal, request.ambush_radius, int(request.num_ambushes)))
+                request.start, request.goal, request.ambush_radius, int(request.num_ambushes),
+                request.max_length_ratio))
             response.error_code, response.distribution = E.NONE, stored.message
             self.get_logger().info(f'plan {stored.plan_id}: value {stored.value:.6g}, '
                                    f'{len(stored.routes)} routes')

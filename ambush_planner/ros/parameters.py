@@ -44,6 +44,8 @@ class Spec:
     high: float | None = None
     choices: tuple[str, ...] = ()
     read_only: bool = False
+    #: Values strictly between these two are refused although inside ``[low, high]``.
+    excluded: tuple[float, float] | None = None
 
 
 SPECS: dict[str, Spec] = {
@@ -69,6 +71,9 @@ SPECS: dict[str, Spec] = {
     'robust': Spec('auto', 'grow reach zones by the site spacing / sqrt(2), so that the LP value '
                            'bounds an ambush anywhere on the map (k = 1); auto = on for '
                            'occupancy grids, off for polygon maps', choices=SWITCH),
+    'max_length_ratio': Spec(0.0, 'keep BLUE\'s expected route length within this multiple of '
+                                  'the shortest path (>= 1); 0 = no budget', 0.0, BIG,
+                             excluded=(0.0, 1.0)),
     'vehicle_radius': Spec(0.0, 'obstacles are inflated by this radius (m)', 0.0, BIG),
     'occupied_threshold': Spec(65, 'occupancy value (0..100) from which a cell is an obstacle',
                                1, 100),
@@ -158,17 +163,19 @@ class NodeParameters:
     def snapshot(self) -> dict[str, Any]:
         return {name: self[name] for name in SPECS}
 
-    def settings(self, *, ambush_radius: float, num_ambushes: int,
-                 seed: int | None) -> SampledGameSettings:
-        """The core settings for one plan (radius and k from the request, or the parameters)."""
+    def settings(self, *, ambush_radius: float, num_ambushes: int, seed: int | None,
+                 max_length_ratio: float | None = None) -> SampledGameSettings:
+        """The core settings for one plan (radius, k and the length budget from the request,
+        or the parameters)."""
         return settings_from(self, ambush_radius=ambush_radius, num_ambushes=num_ambushes,
-                             seed=seed)
+                             seed=seed, max_length_ratio=max_length_ratio)
 
 
 def settings_from(values: Any, *, ambush_radius: float, num_ambushes: int,
-                  seed: int | None) -> SampledGameSettings:
+                  seed: int | None, max_length_ratio: float | None = None) -> SampledGameSettings:
     """The core settings from parameter ``values`` (anything indexed by parameter name: the
-    node's parameters, or ``{name: spec.default}``), with radius, k and seed given."""
+    node's parameters, or ``{name: spec.default}``), with radius, k and seed given, and the
+    length budget if given (else the parameter's)."""
     return SampledGameSettings(
         ambush_radius=ambush_radius, num_ambushes=num_ambushes,
         graph_type=values['graph_type'], graph_spacing=values['graph_spacing'] or None,
@@ -179,7 +186,9 @@ def settings_from(values: Any, *, ambush_radius: float, num_ambushes: int,
         safe_radius=None if values['safe_radius'] < 0 else values['safe_radius'],
         vehicle_radius=values['vehicle_radius'], occupied_threshold=values['occupied_threshold'],
         unknown_is_occupied=values['unknown_is_occupied'],
-        robust=SWITCH_SETTING[values['robust']], seed=seed)
+        robust=SWITCH_SETTING[values['robust']], seed=seed,
+        max_length_ratio=values['max_length_ratio'] if max_length_ratio is None
+        else max_length_ratio)
 
 
 def check(name: str, value: Any) -> str | None:
@@ -199,6 +208,8 @@ def check(name: str, value: Any) -> str | None:
         return f'{value!r} is not finite'
     if spec.low is not None and not (spec.low <= value <= spec.high):
         return f'{value!r} is outside [{spec.low:g}, {spec.high:g}]'
+    if spec.excluded is not None and spec.excluded[0] < value < spec.excluded[1]:
+        return f'{value!r} lies in ({spec.excluded[0]:g}, {spec.excluded[1]:g}), which is refused'
     return None
 
 

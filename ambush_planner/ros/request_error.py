@@ -78,6 +78,15 @@ def check_game(radius: float, k: int, defaults: tuple[float, int],
     return radius, k
 
 
+def check_length_ratio(ratio: float) -> float | None:
+    """A request's length budget (a multiple of the shortest path), or None for 0 (the node's
+    ``max_length_ratio`` parameter)."""
+    if not math.isfinite(ratio) or (ratio != 0 and ratio < 1):
+        raise RequestError(E.INVALID_REQUEST, f'max_length_ratio must be >= 1 (0 = the node '
+                                              f'parameter), got {ratio}')
+    return float(ratio) if ratio else None
+
+
 def log_failed_message(what: str, error: BaseException) -> str:
     """The message of a ``LOG_FAILED`` answer: ``what`` was not handed out, and why."""
     return f'the {what} could not be recorded in the run log, so it is not handed out: {error}'

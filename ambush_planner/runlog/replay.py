@@ -330,12 +330,16 @@ def replay_call(entry: ExchangeEntry, plans: dict[str, PlanEntry]) -> Report:
     info, params = logged.info, logged.parameters
     radius = request.ambush_radius or params.get('ambush_radius')
     k = request.num_ambushes or params.get('num_ambushes')
+    # Logs from before the length budget have neither the field nor the parameter: no budget.
+    ratio = getattr(request, 'max_length_ratio', 0.0) or params.get('max_length_ratio', 0.0)
     report.check('request matches the plan inputs',
                  list(messages.pose_xy(request.start)) == info.start
                  and list(messages.pose_xy(request.goal)) == info.goal
                  and radius == info.settings.get('ambush_radius')
-                 and k == info.settings.get('num_ambushes'),
-                 f'start {info.start}, goal {info.goal}, R {radius}, k {k}')
+                 and k == info.settings.get('num_ambushes')
+                 and ratio == info.settings.get('max_length_ratio', 0.0),
+                 f'start {info.start}, goal {info.goal}, R {radius}, k {k}, '
+                 f'length ratio {ratio}')
     return report
 
 

@@ -59,9 +59,10 @@ class Goals:
         return future.result()
 
 
-def route_goal(start=START, goal=GOAL, use_start=True, frame='map') -> ComputeRoute.Goal:
+def route_goal(start=START, goal=GOAL, use_start=True, frame='map',
+               length_ratio=0.0) -> ComputeRoute.Goal:
     return ComputeRoute.Goal(start=pose(start, frame), goal=pose(goal, frame),
-                             use_start=use_start)
+                             use_start=use_start, max_length_ratio=float(length_ratio))
 
 
 @pytest.fixture
@@ -95,6 +96,11 @@ def test_feedback_arrives_and_the_result_carries_a_path(planner):
     drawn = client.call(DispatchRoute, f'{NODE}/dispatch',
                         DispatchRoute.Request(plan_id=result.distribution.plan_id))
     assert drawn.error_code == DispatchRoute.Response.NONE
+    # the goal's length budget: the shortest path only (value 1; tests/ros/test_node.py)
+    tight = goals.result(goals.send(route_goal(length_ratio=1.0))).result
+    assert tight.error_code == R.NONE, tight.error_msg
+    assert tight.distribution.game_value == pytest.approx(1.0, abs=1e-7)
+    assert tight.distribution.expected_length <= tight.distribution.shortest_length * (1 + 1e-9)
 
 
 def test_use_start_false_plans_from_the_vehicle_pose(planner):

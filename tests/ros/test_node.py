@@ -33,9 +33,11 @@ def pose(xy, frame='map') -> PoseStamped:
     return pose_stamped(xy, frame)
 
 
-def plan_request(start=START, goal=GOAL, frame='map', radius=0.0, k=0) -> PlanRoute.Request:
+def plan_request(start=START, goal=GOAL, frame='map', radius=0.0, k=0,
+                 length_ratio=0.0) -> PlanRoute.Request:
     return PlanRoute.Request(start=pose(start, frame), goal=pose(goal, frame),
-                             ambush_radius=float(radius), num_ambushes=k)
+                             ambush_radius=float(radius), num_ambushes=k,
+                             max_length_ratio=float(length_ratio))
 
 
 class MapPublisher:
@@ -217,6 +219,24 @@ def test_request_radius_and_ambushes_override_the_parameters(planner):
     assert sum(s.probability for s in d.ambush_strategy) == pytest.approx(2.0, abs=1e-6)
 
 
+def test_a_length_budget_bounds_the_expected_length_and_a_bad_one_is_refused(planner):
+    """With a budget of the shortest path only the shortest paths are left, and they all run
+    down the middle corridor, which one ambush covers: value 1. Without one: 1/3."""
+    _, client, _ = planner
+    tight = plan_when_map_arrives(client, plan_request(length_ratio=1.0))
+    assert tight.error_code == PlanRoute.Response.NONE, tight.error_msg
+    d = tight.distribution
+    assert d.game_value == pytest.approx(1.0, abs=1e-7) and d.max_length_ratio == 1.0
+    assert 0 < d.shortest_length <= d.expected_length <= d.shortest_length * (1 + 1e-9)
+    free = plan_when_map_arrives(client, plan_request()).distribution
+    assert free.game_value == pytest.approx(1 / 3, abs=1e-7) and free.max_length_ratio == 0.0
+    assert free.expected_length > free.shortest_length == pytest.approx(d.shortest_length)
+    for ratio in (0.5, float('nan'), float('inf')):
+        bad = plan_when_map_arrives(client, plan_request(length_ratio=ratio))
+        assert bad.error_code == PlanRoute.Response.INVALID_REQUEST
+        assert 'max_length_ratio' in bad.error_msg
+
+
 def test_parameters_are_validated_on_set(planner):
     _, client, _ = planner
 
@@ -233,6 +253,8 @@ def test_parameters_are_validated_on_set(planner):
     switch = set_param('gap_sites', 'maybe')
     assert not switch.successful and 'auto, on, off' in switch.reason
     assert not set_param('site_rounds', -2).successful
+    assert not set_param('max_length_ratio', 0.5).successful        # 0 or >= 1
+    assert set_param('max_length_ratio', 1.5).successful
 
 
 def solver_values(statuses: dict) -> dict:
