@@ -13,6 +13,7 @@ memory (``VmHWM``) is its own.
     .venv/bin/python benchmarks/bench_solver.py --instances large --rewards random --k 3
     .venv/bin/python benchmarks/bench_solver.py --instances '' --replan medium-dense
     .venv/bin/python benchmarks/bench_solver.py --figure docs/images/solver_regimes.png
+    .venv/bin/python benchmarks/bench_solver.py --length-ratio 1.1 --replan ''   # with a budget
 
 Replanning closes a corridor on each ``--replan`` instance (default ``large`` and
 ``small-dense``; on ``city`` a wall across the middle street) and times the cold and the
@@ -111,10 +112,10 @@ def reward_layer(seed: int, width: float = SIDE, height: float = SIDE) -> Occupa
     return OccupancyGrid(data=blocks, resolution=0.5)
 
 
-def setup(instance: Instance, *, k: int = 1, closed: bool = False
+def setup(instance: Instance, *, k: int = 1, closed: bool = False, length_ratio: float = 0.0
           ) -> tuple[OccupancyGrid, SampledGameSettings, tuple, tuple]:
     """The instance's map, settings, start and goal; ``closed``: with :data:`CLOSED_CORRIDOR`
-    (or :data:`CLOSED_STREET` on the city)."""
+    (or :data:`CLOSED_STREET` on the city); ``length_ratio``: the length budget (0: none)."""
     if instance.city is None:
         grid = occupancy(HOLES + ((CLOSED_CORRIDOR,) if closed else ()))
         start, goal, radius = START, GOAL, RADIUS
@@ -126,13 +127,14 @@ def setup(instance: Instance, *, k: int = 1, closed: bool = False
         spacings = instance.city
     settings = SampledGameSettings(ambush_radius=radius, num_ambushes=k, graph_type='grid',
                                    graph_spacing=spacings[0], ambush_spacing=spacings[1],
-                                   capture='nodes')
+                                   capture='nodes', max_length_ratio=length_ratio)
     return grid, settings, start, goal
 
 
-def build_game(instance: Instance, *, k: int, rewards: str, closed: bool = False) -> AmbushGame:
+def build_game(instance: Instance, *, k: int, rewards: str, closed: bool = False,
+               length_ratio: float = 0.0) -> AmbushGame:
     """The instance's game (see :func:`setup`), with a random reward layer if asked."""
-    grid, settings, start, goal = setup(instance, k=k, closed=closed)
+    grid, settings, start, goal = setup(instance, k=k, closed=closed, length_ratio=length_ratio)
     x0, y0, x1, y1 = grid.bounds
     layer = reward_layer(instance.cells, x1 - x0, y1 - y0) if rewards == 'random' else None
     return build(grid, settings, start=start, goal=goal, rewards=layer).game
@@ -254,13 +256,14 @@ def rounds(method: str, stats: dict) -> str:
 
 
 def replan(name: str, tmp: Path, *, k: int, rewards: str, reference_limit: float | None,
-           reference: bool = True) -> None:
+           reference: bool = True, length_ratio: float = 0.0) -> None:
     """Close a corridor of instance ``name`` (:data:`CLOSED_CORRIDOR`, or
     :data:`CLOSED_STREET` on the city): cold, warm-started and (with ``reference``) LP solves."""
     instance = INSTANCES[name]
     old, new = tmp / f'{name}-before.pkl', tmp / f'{name}-after.pkl'
-    old.write_bytes(pickle.dumps(build_game(instance, k=k, rewards=rewards)))
-    after = build_game(instance, k=k, rewards=rewards, closed=True)
+    old.write_bytes(pickle.dumps(build_game(instance, k=k, rewards=rewards,
+                                            length_ratio=length_ratio)))
+    after = build_game(instance, k=k, rewards=rewards, closed=True, length_ratio=length_ratio)
     new.write_bytes(pickle.dumps(after))
     warm = run_child('warm', new, None, old)
     ref = run_child('lp', new, reference_limit) if reference else {}
@@ -293,6 +296,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument('--replan', default='large,small-dense',
                         help='comma-separated instances for the corridor-closed replanning case '
                              '("" to skip)')
+    parser.add_argument('--length-ratio', type=float, default=0.0, metavar='B',
+                        help='a length budget: expected route length <= B x the shortest path '
+                             '(0: none)')
     parser.add_argument('--figure', type=Path, metavar='PNG',
                         help='draw the easy and the hard regime (small, small-dense) and exit')
     parser.add_argument('--child', help=argparse.SUPPRESS)
@@ -306,14 +312,16 @@ def main(argv: list[str] | None = None) -> int:
     if args.figure:
         regimes_figure(args.figure)
         return 0
-    print(f'rewards={args.rewards} k={args.k}  (times in s, memory = peak RSS of the '
+    budget = f' length budget {args.length_ratio:g} x shortest' if args.length_ratio else ''
+    print(f'rewards={args.rewards} k={args.k}{budget}  (times in s, memory = peak RSS of the '
           'solving process in MiB)')
     print(f'{"instance":<12} {"vertices":>7} {"arcs":>8} {"sites":>6} {"nnz(D)":>10} | '
           f'{"LP s":>8} {"fast s":>7} {"ratio":>6} | {"LP value":>14} {"fast value":>14} '
           f'{"rel diff":>8} {"gap":>8} | {"LP MiB":>6} {"fast MiB":>8} rounds')
     with tempfile.TemporaryDirectory() as tmp:
         for name in [n for n in args.instances.split(',') if n]:
-            game = build_game(INSTANCES[name], k=args.k, rewards=args.rewards)
+            game = build_game(INSTANCES[name], k=args.k, rewards=args.rewards,
+                              length_ratio=args.length_ratio)
             path = Path(tmp) / f'{name}.pkl'
             path.write_bytes(pickle.dumps(game))
             fast = run_child('fast', path, args.fast_limit)
@@ -336,7 +344,8 @@ def main(argv: list[str] | None = None) -> int:
                   f'{fast["peak_mib"]:>8.0f} {done} {note}', flush=True)
         for name in [n for n in args.replan.split(',') if n]:
             replan(name, Path(tmp), k=args.k, rewards=args.rewards,
-                   reference_limit=args.reference_limit, reference=not args.skip_reference)
+                   reference_limit=args.reference_limit, reference=not args.skip_reference,
+                   length_ratio=args.length_ratio)
     return 0
 
 

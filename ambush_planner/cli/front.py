@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import math
 import sys
 
 from ..front import MAX_FRONT_SOLVES
@@ -64,6 +65,7 @@ def run(args: argparse.Namespace) -> int:
         save_front(front, args.plot, world=world, title=f'{args.map}, R = {args.radius:g} m')
     if args.json:
         print_json({'points': rows, 'shortest_length': front.shortest_length,
+                    'unbudgeted_length': front.unbudgeted.expected_length,
                     'exact': front.exact, 'solves': front.solves, 'seconds': front.seconds,
                     'polygon_map': isinstance(world, PolygonEnvironment)})
         return 0
@@ -76,6 +78,12 @@ def run(args: argparse.Namespace) -> int:
         print(f'  {row["expected_length"]:17.2f}   {row["length_ratio"]:10.4f}   '
               f'{row["value"]:16.6g}   {row["lp_value"]:8.6g}   {row["routes"]:6d}')
     print('between two points, mixing their plans gives the straight line between them')
+    last, free = front.plans[-1], front.unbudgeted
+    if free.expected_length > last.expected_length * (1 + 1e-6):
+        ratio = math.ceil(1e4 * last.expected_length / front.shortest_length) / 1e4
+        print(f'the plan without a budget drives {free.expected_length:.2f} m on average for '
+              f'the same value; --max-length-ratio {ratio:.4f} gets it with about '
+              f'{last.expected_length:.2f} m')
     for name in ('csv', 'plot'):
         if getattr(args, name):
             print(f'{name}: {getattr(args, name)}', file=sys.stdout)

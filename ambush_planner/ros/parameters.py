@@ -250,6 +250,8 @@ def parameter_table() -> str:
     for name, spec in SPECS.items():
         if spec.choices:
             allowed = ' \\| '.join(spec.choices)
+        elif spec.excluded is not None:
+            allowed = f'{spec.low:g} or ≥ {spec.excluded[1]:g}'
         elif spec.low is not None and spec.high is not None and spec.high < BIG:
             allowed = f'{spec.low:g} … {spec.high:g}'
         elif spec.low is not None:

@@ -28,13 +28,15 @@ class SampledFront:
     """``plans``: one finished plan per breakpoint, from the shortest path
     (``shortest_length``, m) to the unbudgeted optimum, by increasing expected length.
     ``exact``: every segment between them was proved linear; ``solves``: LPs solved;
-    ``seconds``: the whole computation."""
+    ``seconds``: the whole computation. ``unbudgeted``: the plan without a budget (its value
+    is the last point's; it may drive further on average: the LP's optimum is not unique)."""
 
     plans: tuple[SampledPlan, ...]
     shortest_length: float
     exact: bool
     solves: int
     seconds: float
+    unbudgeted: SampledPlan
 
 
 def plan_front(world: Map, settings: SampledGameSettings, *,
@@ -55,4 +57,5 @@ def plan_front(world: Map, settings: SampledGameSettings, *,
                          max_solves=max_solves)
     plans = tuple(finish_plan(built, point.result) for point in front.points)
     return SampledFront(plans=plans, shortest_length=front.shortest_length, exact=front.exact,
-                        solves=front.solves + 1, seconds=time.perf_counter() - started)
+                        solves=front.solves + 1, seconds=time.perf_counter() - started,
+                        unbudgeted=unbudgeted)

@@ -15,4 +15,4 @@ uint32 num_ambush_sites
 float64 solve_time               # seconds spent building and solving
 float64 expected_length          # BLUE's expected route length, metres
 float64 shortest_length          # the shortest start-goal path on the graph, metres
-float64 max_length_ratio         # the length budget: expected_length <= this x shortest_length (0: none)
+float64 max_length_ratio         # the budget: expected_length <= this x shortest_length; 0: none

@@ -24,6 +24,8 @@ def test_json_csv_and_figure_of_the_demo_city_front(capsys, tmp_path):
     assert points[0]['expected_length'] == pytest.approx(doc['shortest_length'])
     assert points[0]['length_ratio'] == pytest.approx(1.0)
     assert doc['exact'] is True
+    # The last point drives the least of all optimal plans: no more than the unbudgeted one.
+    assert doc['unbudgeted_length'] >= points[-1]['expected_length'] * (1 - 1e-9)
     with table.open() as f:
         rows = list(csv.DictReader(f))
     assert [float(r['expected_length']) for r in rows] == \

@@ -28,7 +28,8 @@ def test_the_shipped_log_replays_with_zero_mismatches(capsys):
 
 
 def test_the_shipped_log_is_small():
-    assert sum(p.stat().st_size for p in SHIPPED.iterdir()) < 200_000
+    # ~200 kB: five plans and seven draws, each file with its schemas (256 KiB leaves room)
+    assert sum(p.stat().st_size for p in SHIPPED.iterdir()) < 256 * 1024
 
 
 @exact_on_shipped_cpu

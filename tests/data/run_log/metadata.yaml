@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 13873414249
+    nanoseconds: 11987116909
   starting_time:
-    nanoseconds_since_epoch: 1797709421851251299
+    nanoseconds_since_epoch: 1797716082292916302
   message_count: 25
   topics_with_message_count:
   - topic_metadata:
@@ -49,7 +49,7 @@ rosbag2_bagfile_information:
           sec: 9223372036
           nsec: 854775807
         avoid_ros_namespace_conventions: false
-      type_description_hash: RIHS01_37cfa8e853c3d137a45f6cf702b53bdd336fc1a44ccb1f7e082cbe64e6a3374d
+      type_description_hash: RIHS01_58127569f34fd934d8b6f89886aab8154392570af855979e5f65663cd59f5613
     message_count: 5
   - topic_metadata:
       name: /ambush_planner/plan_route/_service_event
@@ -143,149 +143,149 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-5b27c463.mcap
+  - 000001_plan_0001-add7389e.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-f62252c3.mcap
+  - 000005_plan_0002-271be049.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
   - 000008_dispatch_000004.mcap
   - 000009_mission_mission-0001_000001.mcap
-  - 000010_plan_0003-74bb33dc.mcap
+  - 000010_plan_0003-e20482d2.mcap
   - 000011_dispatch_000005.mcap
   - 000012_mission_mission-0001_000002.mcap
-  - 000013_plan_0004-e114330b.mcap
+  - 000013_plan_0004-affd4289.mcap
   - 000014_dispatch_000006.mcap
   - 000015_mission_mission-0001_000003.mcap
   - 000016_mission_mission-0001_000004.mcap
-  - 000017_plan_0005-464d886c.mcap
+  - 000017_plan_0005-3d7596c2.mcap
   - 000018_plan_route_000003.mcap
   - 000019_dispatch_000007.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709418280297678
+      nanoseconds_since_epoch: 1797716079523127127
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-5b27c463.mcap
+  - path: 000001_plan_0001-add7389e.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709421851251299
+      nanoseconds_since_epoch: 1797716082292916302
     duration:
-      nanoseconds: 1013472684
+      nanoseconds: 1006728115
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709422766416077
+      nanoseconds_since_epoch: 1797716083213028545
     duration:
-      nanoseconds: 116810344
+      nanoseconds: 133836073
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709423903959822
+      nanoseconds_since_epoch: 1797716084366386626
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709423922470889
+      nanoseconds_since_epoch: 1797716084378532172
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-f62252c3.mcap
+  - path: 000005_plan_0002-271be049.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709421851251299
+      nanoseconds_since_epoch: 1797716082292916302
     duration:
-      nanoseconds: 2266970864
+      nanoseconds: 2166554420
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709423951976457
+      nanoseconds_since_epoch: 1797716084385917941
     duration:
-      nanoseconds: 174182283
+      nanoseconds: 80457722
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709424139015496
+      nanoseconds_since_epoch: 1797716084475901746
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000008_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709425153933803
+      nanoseconds_since_epoch: 1797716085490155643
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000009_mission_mission-0001_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709425443691610
+      nanoseconds_since_epoch: 1797716085778592895
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000010_plan_0003-74bb33dc.mcap
+  - path: 000010_plan_0003-e20482d2.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709421851251299
+      nanoseconds_since_epoch: 1797716082292916302
     duration:
-      nanoseconds: 3689143632
+      nanoseconds: 3567981519
     message_count: 2
   - path: 000011_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709425549569458
+      nanoseconds_since_epoch: 1797716085865999588
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000012_mission_mission-0001_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709425564716465
+      nanoseconds_since_epoch: 1797716085873461430
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000013_plan_0004-e114330b.mcap
+  - path: 000013_plan_0004-affd4289.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709421851251299
+      nanoseconds_since_epoch: 1797716082292916302
     duration:
-      nanoseconds: 6231221989
+      nanoseconds: 5927111896
     message_count: 3
   - path: 000014_dispatch_000006.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709428092497918
+      nanoseconds_since_epoch: 1797716088222157468
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000015_mission_mission-0001_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709428109808952
+      nanoseconds_since_epoch: 1797716088232158901
     duration:
       nanoseconds: 0
     message_count: 0
   - path: 000016_mission_mission-0001_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709429115733792
+      nanoseconds_since_epoch: 1797716089236910450
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000017_plan_0005-464d886c.mcap
+  - path: 000017_plan_0005-3d7596c2.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709427964189942
+      nanoseconds_since_epoch: 1797716088155995607
     duration:
-      nanoseconds: 7707619526
+      nanoseconds: 6091773838
     message_count: 3
   - path: 000018_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709429134153107
+      nanoseconds_since_epoch: 1797716089255019634
     duration:
-      nanoseconds: 6556707174
+      nanoseconds: 5001990717
     message_count: 2
   - path: 000019_dispatch_000007.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797709435724665548
+      nanoseconds_since_epoch: 1797716094280033211
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797709418280297678'
-    ambush_planner.ended_ns: '1797709435774254259'
+    ambush_planner.started_ns: '1797716079523127127'
+    ambush_planner.ended_ns: '1797716094311509941'
   ros_distro: ''
