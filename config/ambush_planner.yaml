@@ -30,6 +30,8 @@
     robust: 'auto'
     # keep BLUE's expected route length within this multiple of the shortest path (>= 1); 0 = no budget
     max_length_ratio: 0.0
+    # shortcut and chamfer every route inside the free space without entering any ambush zone more often; kept when the value against an ambush anywhere does not rise
+    smoothing: true
     # obstacles are inflated by this radius (m)
     vehicle_radius: 0.0
     # occupancy value (0..100) from which a cell is an obstacle

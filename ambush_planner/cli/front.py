@@ -5,17 +5,17 @@ from __future__ import annotations
 import argparse
 import csv
 import math
-import sys
 
 from ..front import MAX_FRONT_SOLVES
+from ..occupancy import OccupancyGrid
 from ..polygon import PolygonEnvironment
 from ..sampled import SampledFront, plan_front
-from ..occupancy import OccupancyGrid
 from .output import print_json
 from .sample import add_game_arguments, parse_point, read_map, settings_from
 
 #: The columns of ``--csv`` and the keys of each point in ``--json``.
-COLUMNS = ('expected_length', 'length_ratio', 'value', 'lp_value', 'length_price', 'routes')
+COLUMNS = ('expected_length', 'max_length', 'length_ratio', 'value', 'lp_value', 'length_price',
+           'routes')
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -38,13 +38,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def points(front: SampledFront) -> list[dict]:
-    """One dict per breakpoint (keys :data:`COLUMNS`; lengths in m, values probabilities)."""
-    return [{'expected_length': p.expected_length,
-             'length_ratio': p.expected_length / front.shortest_length
-             if front.shortest_length > 0 else 1.0,
+    """One dict per breakpoint (keys :data:`COLUMNS`; lengths in m, values probabilities):
+    ``max_length`` the budget on the graph routes' expected length, ``length_ratio`` it over
+    the shortest path, ``expected_length`` what the routes handed out drive (no more)."""
+    return [{'expected_length': p.expected_length, 'max_length': budget,
+             'length_ratio': budget / front.shortest_length if front.shortest_length > 0
+             else 1.0,
              'value': p.value, 'lp_value': p.lp_value,
              'length_price': p.result.length_price, 'routes': len(p.routes)}
-            for p in front.plans]
+            for p, budget in zip(front.plans, front.budgets)]
 
 
 def run(args: argparse.Namespace) -> int:
@@ -73,18 +75,20 @@ def run(args: argparse.Namespace) -> int:
         f'approximate: {args.max_solves} solves did not prove every segment'
     print(f'shortest path {front.shortest_length:.2f} m; {len(rows)} points ({kind}); '
           f'{front.solves} solves in {front.seconds:.2f} s')
-    print(' expected length (m)   x shortest   value (anywhere)   LP value   routes')
+    print(' budget x shortest   expected length (m)   value (anywhere)   LP value   routes')
     for row in rows:
-        print(f'  {row["expected_length"]:17.2f}   {row["length_ratio"]:10.4f}   '
+        print(f'  {row["length_ratio"]:16.4f}   {row["expected_length"]:19.2f}   '
               f'{row["value"]:16.6g}   {row["lp_value"]:8.6g}   {row["routes"]:6d}')
-    print('between two points, mixing their plans gives the straight line between them')
+    print('the budget bounds the graph routes\' expected length; the routes handed out '
+          '(smoothed) drive no more.\nBetween two points, mixing their plans gives the straight '
+          'line between them.')
     last, free = front.plans[-1], front.unbudgeted
     if free.expected_length > last.expected_length * (1 + 1e-6):
-        ratio = math.ceil(1e4 * last.expected_length / front.shortest_length) / 1e4
+        ratio = math.ceil(1e4 * rows[-1]['length_ratio']) / 1e4
         print(f'the plan without a budget drives {free.expected_length:.2f} m on average for '
               f'the same value; --max-length-ratio {ratio:.4f} gets it with about '
               f'{last.expected_length:.2f} m')
     for name in ('csv', 'plot'):
         if getattr(args, name):
-            print(f'{name}: {getattr(args, name)}', file=sys.stdout)
+            print(f'{name}: {getattr(args, name)}')
     return 0

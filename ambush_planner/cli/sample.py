@@ -63,6 +63,10 @@ def add_game_arguments(p: argparse.ArgumentParser) -> None:
                    help='grow reach zones by the site spacing / sqrt(2), so that the LP value '
                         'bounds an ambush anywhere (k = 1; default: on for occupancy grids, '
                         'off for polygon maps)')
+    p.add_argument('--smoothing', action=argparse.BooleanOptionalAction,
+                   default=default('smoothing'),
+                   help='shortcut and chamfer the routes in the free space without entering any '
+                        'ambush zone more often (default on)')
     p.add_argument('--ambushes', type=int, default=default('num_ambushes'), metavar='K',
                    help='number of ambushes')
     p.add_argument('--start', metavar='X,Y', help='start position (m); default the source segment')
@@ -110,7 +114,7 @@ def settings_from(args: argparse.Namespace, world: PolygonEnvironment | Occupanc
         offset_vertices=args.offsets, offset_spacing=args.offset_spacing,
         site_rounds=args.site_rounds, capture=args.capture, safe_radius=args.safe_radius,
         vehicle_radius=args.vehicle_radius, occupied_threshold=args.occupied_threshold,
-        unknown_is_occupied=not args.unknown_free, robust=args.robust,
+        unknown_is_occupied=not args.unknown_free, robust=args.robust, smoothing=args.smoothing,
         max_length_ratio=getattr(args, 'max_length_ratio', default('max_length_ratio')),
         seed=args.seed)
     if args.nodes is None:
@@ -151,7 +155,8 @@ def summary(result: SampledPlan, polygon_map: bool = False) -> dict:
                      'offset_vertices': s.offset_vertices_on(polygon_map),
                      'offset_spacing': s.offset_spacing_m,
                      'site_rounds': s.site_rounds_for(polygon_map),
-                     'max_length_ratio': s.max_length_ratio},
+                     'max_length_ratio': s.max_length_ratio, 'smoothing': s.smoothing},
+        'smoothed': result.smoothed,
         'site_rounds': result.site_rounds,
         'rounds_seconds': result.rounds_seconds,
         'routes': [{'probability': p, 'points': pts} for p, pts in result.routes],

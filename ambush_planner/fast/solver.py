@@ -28,8 +28,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InvalidGameError, NoPathError, SolverError, SolverTimeout
 from ..certificate import LENGTH_TOLERANCE
+from ..errors import InvalidGameError, NoPathError, SolverError, SolverTimeout
 from ..game import AmbushGame
 from ..lp import solve_lp
 from ..progress import SOLVER_ROUND, Progress, ProgressCallback

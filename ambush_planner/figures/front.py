@@ -24,19 +24,19 @@ def save_front(front: SampledFront, path: str | Path, *,
     fig = Figure(figsize=(4.8 + 3.6 * len(shown), 3.8))
     FigureCanvasAgg(fig)
     ax = fig.add_subplot(1, 1 + len(shown), 1)
-    lengths = [p.expected_length for p in front.plans]
-    ax.plot(lengths, [p.lp_value for p in front.plans], '-o', color=ROUTE_COLOUR, ms=4,
+    budgets = list(front.budgets)
+    ax.plot(budgets, [p.lp_value for p in front.plans], '-o', color=ROUTE_COLOUR, ms=4,
             label='optimum (LP, exact breakpoints)' if front.exact else 'optimum (LP)')
-    ax.plot(lengths, [p.value for p in front.plans], 'x', color='black', ms=6,
+    ax.plot(budgets, [p.value for p in front.plans], 'x', color='black', ms=6,
             label='against an ambush anywhere')
     ax.axvline(front.shortest_length, color='grey', lw=0.8, ls='--')
     ax.annotate('shortest path', (front.shortest_length, ax.get_ylim()[1]), fontsize=7,
                 xytext=(3, -10), textcoords='offset points', color='grey')
     for i in shown:
         p = front.plans[i]
-        ax.annotate(f'{chr(65 + shown.index(i))}', (p.expected_length, p.lp_value), fontsize=8,
+        ax.annotate(f'{chr(65 + shown.index(i))}', (budgets[i], p.lp_value), fontsize=8,
                     xytext=(5, 4), textcoords='offset points')
-    ax.set_xlabel('expected route length (m)')
+    ax.set_xlabel('budget on the expected route length (m)')
     ax.set_ylabel('probability of being ambushed')
     ax.set_title(title or 'risk against driving length', fontsize=9)
     ax.legend(fontsize=7)
@@ -44,8 +44,9 @@ def save_front(front: SampledFront, path: str | Path, *,
     for column, i in enumerate(shown):
         p = front.plans[i]
         draw_plan(fig.add_subplot(1, 1 + len(shown), 2 + column), p, world,  # type: ignore[arg-type]
-                  f'{chr(65 + column)}: {p.expected_length:.1f} m '
-                  f'({p.expected_length / front.shortest_length:.2f} x), value {p.value:.3f}')
+                  f'{chr(65 + column)}: budget {budgets[i]:.1f} m '
+                  f'({budgets[i] / front.shortest_length:.2f} x), drives {p.expected_length:.1f}'
+                  f' m, value {p.value:.3f}')
     fig.tight_layout()
     save_png(fig, path, dpi)
 

@@ -1,8 +1,8 @@
 """Figures of the sampled game (metres, map frame), with the Agg canvas (no pyplot state).
 
-- :func:`draw_plan`: like the paper's Fig. 8: the map, the graph (thin grey), BLUE's flow
-  (blue, width proportional to the probability of each edge), RED's sites as discs of
-  radius R shaded by their probability, start and goal.
+- :func:`draw_plan`: like the paper's Fig. 8: the map, the graph (thin grey), BLUE's routes
+  as handed out (blue, width proportional to each route's probability), RED's sites as discs
+  of radius R shaded by their probability, start and goal.
 - :func:`save_study_figures`: the paper's Figs. 9 and 10 from the study's rows.
 """
 from __future__ import annotations
@@ -76,13 +76,12 @@ def draw_plan(ax: Axes, result: SampledPlan, world: PolygonEnvironment | Occupan
                                           linewidths=0.6, zorder=3))
         ax.scatter([s.x for s in result.red], [s.y for s in result.red], s=6, c=RED_COLOUR,
                    zorder=4)
-    flow = result.result.flow
-    used = flow > 1e-9
-    if used.any():
-        segments = np.stack([gg.points[gg.seg_a[used]], gg.points[gg.seg_b[used]]], axis=1)
-        widths = 0.4 + 4.0 * flow[used] / flow[used].max()
-        ax.add_collection(LineCollection(segments, colors=ROUTE_COLOUR, linewidths=widths,
-                                         capstyle='round', zorder=5))
+    if result.routes:                   # the routes handed out (smoothed, if they were)
+        top = max(r.probability for r in result.routes)
+        ax.add_collection(LineCollection([r.points for r in result.routes], colors=ROUTE_COLOUR,
+                                         linewidths=[0.4 + 4.0 * r.probability / top
+                                                     for r in result.routes],
+                                         capstyle='round', joinstyle='round', zorder=5))
     for vertex, marker, label in ((gg.start_vertex, 'o', 'start'), (gg.goal_vertex, 's', 'goal')):
         if vertex is not None:
             x, y = graph.xy[vertex]

@@ -157,7 +157,7 @@ def world_of(entry: PlanEntry) -> Any:
 #: that lacks one was recorded before it existed, so it replays with that behaviour, not with
 #: today's default (the logging node records every field, ``None`` included).
 LEGACY_SETTINGS: dict[str, Any] = {'gap_sites': False, 'offset_vertices': False,
-                                   'site_rounds': 0}
+                                   'site_rounds': 0, 'smoothing': False}
 
 
 def settings_of(entry: PlanEntry) -> SampledGameSettings:

@@ -26,12 +26,15 @@ from .world import Map
 @dataclass(frozen=True, eq=False)
 class SampledFront:
     """``plans``: one finished plan per breakpoint, from the shortest path
-    (``shortest_length``, m) to the unbudgeted optimum, by increasing expected length.
+    (``shortest_length``, m) to the unbudgeted optimum, by increasing budget; ``budgets[i]``
+    (m) bounds the expected length of plan ``i``'s graph routes (the LP's front; its routes as
+    handed out, smoothed, drive ``plans[i].expected_length``, no more).
     ``exact``: every segment between them was proved linear; ``solves``: LPs solved;
     ``seconds``: the whole computation. ``unbudgeted``: the plan without a budget (its value
     is the last point's; it may drive further on average: the LP's optimum is not unique)."""
 
     plans: tuple[SampledPlan, ...]
+    budgets: tuple[float, ...]
     shortest_length: float
     exact: bool
     solves: int
@@ -56,6 +59,7 @@ def plan_front(world: Map, settings: SampledGameSettings, *,
     front = pareto_front(unbudgeted.game, method=method, time_limit=time_limit,
                          max_solves=max_solves)
     plans = tuple(finish_plan(built, point.result) for point in front.points)
-    return SampledFront(plans=plans, shortest_length=front.shortest_length, exact=front.exact,
+    return SampledFront(plans=plans, budgets=tuple(p.max_length for p in front.points),
+                        shortest_length=front.shortest_length, exact=front.exact,
                         solves=front.solves + 1, seconds=time.perf_counter() - started,
                         unbudgeted=unbudgeted)

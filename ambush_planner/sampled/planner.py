@@ -31,6 +31,7 @@ from .guarantee import Guarantee, continuous_guarantee
 from .offsets import offset_points
 from .rounds import add_sites, exposed_points
 from .settings import DEFAULT_TIME_LIMIT, SampledGameSettings
+from .smoothing import ZoneCheck, smooth_route
 from .sites import RewardField, SafeZone, ambush_sites
 from .terminals import GameGraph, attach_terminals
 from .world import Map, World, make_world
@@ -90,6 +91,7 @@ class SampledPlan:
     site_rounds: int = 0             # rounds of site generation that added sites
     rounds_seconds: float = 0.0      # time spent in them (s)
     shortest_length: float = 0.0     # m
+    smoothed: bool = False           # routes smoothed (their guarantee no higher than the graph's)
 
     @property
     def graph(self) -> RoadGraph:
@@ -323,14 +325,28 @@ def finish_plan(built: SampledGame, result: GameResult) -> SampledPlan:
     red = [AmbushSite(float(game.site_xy[j, 0]), float(game.site_xy[j, 1]), float(result.red[j]),
                       float(game.site_rewards[j])) for j in order if result.red[j] > RED_TOLERANCE]
     started = time.perf_counter()
-    guarantee = continuous_guarantee(routes, built.rewards, built.world.region,
-                                     settings.ambush_radius, settings.guarantee_spacing_m,
-                                     settings.num_ambushes)
+    guarantee = _guarantee(built, routes)
+    smoothed = False
+    if settings.smoothing and routes:
+        zones = ZoneCheck(game.site_xy, settings.reach_m, settings.capture)
+        smooth = [PlannedRoute(r.probability, smooth_route(r.points, built.world.space, zones))
+                  for r in routes]
+        smooth_guarantee = _guarantee(built, smooth)
+        if smooth_guarantee.value <= guarantee.value:
+            routes, guarantee, smoothed = smooth, smooth_guarantee, True
     return SampledPlan(settings=settings, result=result, game=game, game_graph=gg, routes=routes,
                        red=red, guarantee=guarantee, frame_id=built.world.frame_id,
                        build_seconds=built.build_seconds,
                        guarantee_seconds=time.perf_counter() - started,
-                       shortest_length=built.shortest_length)
+                       shortest_length=built.shortest_length, smoothed=smoothed)
+
+
+def _guarantee(built: SampledGame, routes: list[PlannedRoute]) -> Guarantee:
+    """The exposure of ``routes`` to an ambush anywhere, with the plan's rewards and zones."""
+    settings = built.settings
+    return continuous_guarantee(routes, built.rewards, built.world.region,
+                                settings.ambush_radius, settings.guarantee_spacing_m,
+                                settings.num_ambushes)
 
 
 def _root(world: World, start: np.ndarray | None) -> np.ndarray | None:

@@ -76,6 +76,9 @@ class SampledGameSettings:
       shortest start-goal path on the graph (>= 1; e.g. 1.1 allows 10 % more driving on
       average); 0 (default): no budget. The value can only grow as the budget tightens; see
       :mod:`~ambush_planner.front` for the whole trade-off.
+    - ``smoothing``: shortcut and chamfer every route inside the free space without entering
+      any reach zone more often (:mod:`~ambush_planner.sampled.smoothing`); the smoothed routes
+      are handed out when their guarantee is no higher than the graph routes'. Default on.
     - ``guarantee_spacing``: the smallest cell side delta (m) down to which the continuous
       guarantee is refined (see :mod:`~ambush_planner.exposure`); default R / 1024.
     - ``seed``: seeds PRM*/RRG and random sites (``None``: fresh OS entropy).
@@ -100,6 +103,7 @@ class SampledGameSettings:
     unknown_is_occupied: bool = True
     robust: bool | None = None
     max_length_ratio: float = 0.0
+    smoothing: bool = True
     guarantee_spacing: float | None = None
     seed: int | None = None
 
@@ -128,6 +132,8 @@ class SampledGameSettings:
                 if value < 0:
                     raise InvalidSettingsError(f'{name} must be >= 0 m, got {value!r}')
                 object.__setattr__(self, name, value)
+        if not isinstance(self.smoothing, bool):
+            raise InvalidSettingsError(f'smoothing must be a bool, got {self.smoothing!r}')
         if not isinstance(self.unknown_is_occupied, bool):
             raise InvalidSettingsError('unknown_is_occupied must be a bool, got '
                                        f'{self.unknown_is_occupied!r}')

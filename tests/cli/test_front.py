@@ -21,11 +21,10 @@ def test_json_csv_and_figure_of_the_demo_city_front(capsys, tmp_path):
     points = doc['points']
     # Three streets more than 2R apart (tests/sampled/test_front.py derives the values).
     assert [p['value'] for p in points] == pytest.approx([1, 1 / 2, 1 / 3], abs=1e-9)
-    assert points[0]['expected_length'] == pytest.approx(doc['shortest_length'])
+    assert points[0]['max_length'] == pytest.approx(doc['shortest_length'])
     assert points[0]['length_ratio'] == pytest.approx(1.0)
+    assert all(p['expected_length'] <= p['max_length'] * (1 + 1e-9) for p in points)
     assert doc['exact'] is True
-    # The last point drives the least of all optimal plans: no more than the unbudgeted one.
-    assert doc['unbudgeted_length'] >= points[-1]['expected_length'] * (1 - 1e-9)
     with table.open() as f:
         rows = list(csv.DictReader(f))
     assert [float(r['expected_length']) for r in rows] == \

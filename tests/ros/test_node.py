@@ -227,7 +227,8 @@ def test_a_length_budget_bounds_the_expected_length_and_a_bad_one_is_refused(pla
     assert tight.error_code == PlanRoute.Response.NONE, tight.error_msg
     d = tight.distribution
     assert d.game_value == pytest.approx(1.0, abs=1e-7) and d.max_length_ratio == 1.0
-    assert 0 < d.shortest_length <= d.expected_length <= d.shortest_length * (1 + 1e-9)
+    # The budget bounds the graph routes; the routes handed out (smoothed) drive no more.
+    assert 0 < d.expected_length <= d.shortest_length * (1 + 1e-9)
     free = plan_when_map_arrives(client, plan_request()).distribution
     assert free.game_value == pytest.approx(1 / 3, abs=1e-7) and free.max_length_ratio == 0.0
     assert free.expected_length > free.shortest_length == pytest.approx(d.shortest_length)

@@ -103,6 +103,7 @@ PLANNING = {
     'site_rounds': (4, 'site_rounds', 4),
     'robust': ('on', 'robust', True),
     'max_length_ratio': (1.2, 'max_length_ratio', 1.2),
+    'smoothing': (False, 'smoothing', False),
     'vehicle_radius': (0.4, 'vehicle_radius', 0.4),
     'occupied_threshold': (50, 'occupied_threshold', 50),
     'unknown_is_occupied': (False, 'unknown_is_occupied', False),

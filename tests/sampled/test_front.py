@@ -31,13 +31,16 @@ def test_the_demo_city_front_has_the_three_streets_breakpoints(front, city):
     assert [p.lp_value for p in front.plans] == pytest.approx([1, 1 / 2, 1 / 3], abs=1e-9)
     assert [p.value for p in front.plans] == pytest.approx([1, 1 / 2, 1 / 3], abs=1e-9)
     assert [len(p.routes) for p in front.plans] == [1, 2, 3]
-    lengths = [p.expected_length for p in front.plans]
-    assert lengths[0] == pytest.approx(front.shortest_length, rel=1e-9)
-    assert lengths == sorted(lengths)
-    # The right end is the unbudgeted optimum, at no more driving than the unbudgeted plan.
+    budgets = list(front.budgets)
+    assert budgets[0] == pytest.approx(front.shortest_length, rel=1e-9)
+    assert budgets == sorted(budgets)
+    # The routes handed out (smoothed) drive no more than their budget.
+    assert all(p.expected_length <= b * (1 + 1e-9) for p, b in zip(front.plans, budgets))
+    # The right end is the unbudgeted optimum, at no more driving than the unbudgeted plan's
+    # graph routes.
     unbudgeted = plan(grid, SampledGameSettings(ambush_radius=radius), **ends)
     assert front.plans[-1].value == pytest.approx(unbudgeted.value, abs=1e-9)
-    assert lengths[-1] <= unbudgeted.expected_length + 1e-9
+    assert budgets[-1] <= unbudgeted.game.expected_length(unbudgeted.result.flow) + 1e-9
     assert unbudgeted.shortest_length == pytest.approx(front.shortest_length)
 
 
@@ -49,7 +52,7 @@ def test_a_budgeted_plan_lies_on_the_front(front, city, ratio):
     budget = ratio * budgeted.shortest_length
     assert budgeted.expected_length <= budget * (1 + 1e-9)
     assert budgeted.certificate.closes()
-    points = [(p.expected_length, p.lp_value) for p in front.plans]
+    points = [(b, p.lp_value) for p, b in zip(front.plans, front.budgets)]
     budget = max(budget, points[0][0])               # equal but for rounding at ratio 1
     if budget >= points[-1][0]:
         on_front = points[-1][1]

@@ -62,8 +62,9 @@ def test_rounds_bring_the_exposure_down_to_the_value():
     env = corridor_with_hole()
     radius = 0.8
     truth = 1 / ambush_cut(env, radius).l_R
-    once = plan(env, SampledGameSettings(ambush_radius=radius, site_rounds=0))
-    rounds = plan(env, SampledGameSettings(ambush_radius=radius))
+    # The graph routes (smoothing would move them away from the point rounds are about).
+    once = plan(env, SampledGameSettings(ambush_radius=radius, site_rounds=0, smoothing=False))
+    rounds = plan(env, SampledGameSettings(ambush_radius=radius, smoothing=False))
     # Without rounds the LP's optimum passes two routes within R of a point no site holds.
     assert once.lp_value == pytest.approx(truth) and once.guarantee.attained > truth * 1.5
     assert rounds.site_rounds >= 1 and rounds.rounds_seconds > 0
@@ -86,6 +87,6 @@ def test_a_round_that_runs_out_of_time_leaves_the_last_plan(monkeypatch):
 
     monkeypatch.setattr(module, 'solve', solve)
     env = corridor_with_hole()
-    result = plan(env, SampledGameSettings(ambush_radius=0.8), time_limit=1000.0)
+    result = plan(env, SampledGameSettings(ambush_radius=0.8, smoothing=False), time_limit=1000.0)
     assert len(calls) == 2 and calls[0] == 1000.0 and 0 < calls[1] <= ROUNDS_SHARE * 1000.0
     assert result.site_rounds == 0 and result.lp_value == pytest.approx(0.25)

@@ -1,0 +1,201 @@
+"""Routes a van can drive: shortcut and chamfer each route inside the free space, never letting
+it enter an ambush zone of the game more often than the route it replaces.
+
+Why the promise holds for the smoothed routes: the LP's load of site ``s`` is the sum over
+BLUE's routes of the route's probability times the number of times it *enters* the zone of
+``s`` (the capture rule on its segments: a segment within the reach of ``s`` whose tail is
+outside it, or with the ``nodes`` rule a segment ending inside whose tail is outside), times
+``alpha_s``; the segment rule also counts what a vehicle driving the route meets, so it is
+checked under either rule. A replacement that enters no zone more often than the part it replaces lowers or
+keeps every load, so the LP's optimum still bounds what RED gets on the game's sites — and,
+for robust plans (zones grown by the site lattice's covering radius), what an ambush anywhere
+gets. The guarantee is computed again on the smoothed routes by the exposure evaluator, which
+knows nothing of the smoothing; :func:`~ambush_planner.sampled.planner.finish_plan` hands
+out the smoothed routes only if their guarantee is no higher than the graph routes'.
+
+Two passes, on each route's polyline (metres, map frame), ends kept:
+
+1. *shortcuts*: from each kept point, the farthest later point (within :data:`WINDOW`) whose
+   straight segment is free and passes the zone check replaces the points between;
+2. *chamfers*: a corner whose heading turns by more than :data:`MAX_TURN_DEG` is cut by a
+   segment between its legs (at :data:`CHAMFER_FRACTIONS` of the shorter leg), which halves
+   the turn; repeated so that a U-turn becomes four moderate turns.
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from ..free_space import FreeSpace
+from ..geometry import points_within, segments_near_points
+from .capture import TIE_TOLERANCE
+
+#: A turn of more than this (degrees of heading change; an angle under 100 degrees between
+#: consecutive segments) is chamfered.
+MAX_TURN_DEG = 80.0
+#: Shortcuts reach at most this many points ahead (longer ones come from a second pass).
+WINDOW = 48
+#: Passes of each kind.
+SHORTCUT_PASSES, CHAMFER_PASSES = 2, 4
+#: Chamfer set-backs tried, as fractions of the shorter leg, the largest first.
+CHAMFER_FRACTIONS = (0.45, 0.3, 0.2, 0.12, 0.06)
+
+
+class ZoneCheck:
+    """Counts how often a polyline enters the reach zones of the game's sites.
+
+    ``radius``: the LP's reach (m; robust plans included); ``rule``: the game's capture rule,
+    ``'segment'`` or ``'nodes'`` (:func:`~ambush_planner.sampled.capture.capture_matrix`).
+    Entries are counted by the segment rule always (what a vehicle driving the route meets)
+    and by the game's rule too when it is ``'nodes'`` (the LP's loads); a replacement must
+    pass both.
+    """
+
+    def __init__(self, sites: np.ndarray, radius: float, rule: str = 'segment') -> None:
+        self._sites = np.asarray(sites, dtype=float).reshape(-1, 2)
+        self._radius = radius * (1 + TIE_TOLERANCE)
+        self._rules = ('segment',) if rule == 'segment' else ('segment', rule)
+        self._tree = cKDTree(self._sites) if self._sites.shape[0] else None
+
+    @property
+    def num_codes(self) -> int:
+        """How many distinct ``(rule, site)`` codes :meth:`entries` can return."""
+        return len(self._rules) * self._sites.shape[0]
+
+    def entries(self, tails: np.ndarray, heads: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The pairs ``(segment i, code c)`` where segment ``tails[i] -> heads[i]`` enters the
+        zone of site ``c % num_sites`` by rule ``c // num_sites`` (its tail outside)."""
+        segs, codes = [np.zeros(0, dtype=np.int64)], [np.zeros(0, dtype=np.int64)]
+        if self._tree is None or tails.shape[0] == 0:
+            return segs[0], codes[0]
+        for index, rule in enumerate(self._rules):
+            if rule == 'nodes':
+                seg, site = points_within(heads, self._sites, self._radius, self._tree)
+            else:
+                seg, site = segments_near_points(tails, heads, self._sites, self._radius,
+                                                 self._tree)
+            inside = np.linalg.norm(tails[seg] - self._sites[site], axis=1) <= self._radius
+            segs.append(seg[~inside])
+            codes.append(site[~inside] + index * self._sites.shape[0])
+        return np.concatenate(segs), np.concatenate(codes)
+
+    def no_more_entries(self, old: np.ndarray, new: np.ndarray) -> bool:
+        """Whether polyline ``new`` enters no zone more often than ``old`` (same end points)."""
+        counts = [np.bincount(self.entries(line[:-1], line[1:])[1], minlength=self.num_codes)
+                  for line in (old, new)]
+        return bool(np.all(counts[1] <= counts[0]))
+
+
+def smooth_route(points: np.ndarray, space: FreeSpace, zones: ZoneCheck) -> np.ndarray:
+    """``points`` (``(N, 2)``, m) shortcut and chamfered (see the module docstring)."""
+    line = _dedupe(np.asarray(points, dtype=float))
+    for _ in range(SHORTCUT_PASSES):
+        shorter = _shortcut(line, space, zones)
+        if shorter.shape[0] == line.shape[0]:
+            break
+        line = shorter
+    for _ in range(CHAMFER_PASSES):
+        cut = _chamfer(line, space, zones)
+        if cut is None:
+            break
+        line = cut
+    return line
+
+
+def turn_angles(points: np.ndarray) -> np.ndarray:
+    """The heading change (degrees, 0 = straight on) at each interior point of a polyline."""
+    d = np.diff(_dedupe(np.asarray(points, dtype=float)), axis=0)
+    if d.shape[0] < 2:
+        return np.zeros(0)
+    cross = d[:-1, 0] * d[1:, 1] - d[:-1, 1] * d[1:, 0]
+    dot = np.einsum('ij,ij->i', d[:-1], d[1:])
+    return np.degrees(np.abs(np.arctan2(cross, dot)))
+
+
+def _shortcut(line: np.ndarray, space: FreeSpace, zones: ZoneCheck) -> np.ndarray:
+    """One greedy pass: from each kept point, jump to the farthest allowed point ahead."""
+    n = line.shape[0]
+    if n < 3:
+        return line
+    own = _EntryIndex(line, zones)
+    kept, i = [0], 0
+    while i < n - 1:
+        ahead = np.arange(i + 2, min(n, i + 1 + WINDOW))
+        ok = space.segments_free(np.repeat(line[i:i + 1], ahead.size, axis=0), line[ahead])
+        ok[ok] = own.no_more_entries(i, ahead[ok])
+        i = int(ahead[ok].max()) if ok.any() else i + 1
+        kept.append(i)
+    return line[kept]
+
+
+class _EntryIndex:
+    """The zone entries of a polyline's segments, to compare a jump ``i -> j`` with the
+    segments ``i .. j-1`` it replaces."""
+
+    def __init__(self, line: np.ndarray, zones: ZoneCheck) -> None:
+        self._line, self._zones = line, zones
+        seg, code = zones.entries(line[:-1], line[1:])
+        self._width = np.int64(line.shape[0] + 1)
+        self._keys = np.sort(code * self._width + seg)
+
+    def no_more_entries(self, i: int, ends: np.ndarray) -> np.ndarray:
+        """For each ``j`` in ``ends``: whether the segment ``i -> j`` enters no zone that the
+        segments ``i .. j-1`` do not enter (a single segment enters a zone at most once)."""
+        ok = np.ones(ends.size, dtype=bool)
+        if ends.size == 0:
+            return ok
+        tails = np.repeat(self._line[i:i + 1], ends.size, axis=0)
+        jump, code = self._zones.entries(tails, self._line[ends])
+        before = (np.searchsorted(self._keys, code * self._width + ends[jump])
+                  - np.searchsorted(self._keys, code * self._width + i))
+        ok[jump[before < 1]] = False
+        return ok
+
+
+def _chamfer(line: np.ndarray, space: FreeSpace, zones: ZoneCheck) -> np.ndarray | None:
+    """``line`` with its sharp corners cut where allowed, or None if none could be cut."""
+    sharp = np.flatnonzero(turn_angles(line) > MAX_TURN_DEG) + 1
+    if sharp.size == 0:
+        return None
+    out, last, changed = [line[0]], 0, False
+    for k in sharp:
+        if k - 1 < last:                        # the previous cut used this corner's leg
+            continue
+        cut = _cut_corner(line[k - 1], line[k], line[k + 1], space, zones)
+        out.extend(line[last + 1:k])
+        if cut is None:
+            out.append(line[k])
+        else:
+            out.extend(cut)
+            changed = True
+        last = k
+    out.extend(line[last + 1:])
+    return _dedupe(np.array(out)) if changed else None
+
+
+def _cut_corner(a: np.ndarray, corner: np.ndarray, b: np.ndarray, space: FreeSpace,
+                zones: ZoneCheck) -> list[np.ndarray] | None:
+    """Two points on the legs of ``a -> corner -> b`` whose segment replaces the corner."""
+    u, v = a - corner, b - corner
+    shorter = min(float(np.linalg.norm(u)), float(np.linalg.norm(v)))
+    if shorter <= 0:
+        return None
+    u, v = u / np.linalg.norm(u), v / np.linalg.norm(v)
+    for fraction in CHAMFER_FRACTIONS:
+        p, q = corner + fraction * shorter * u, corner + fraction * shorter * v
+        if not space.segments_free(p[None], q[None])[0]:
+            continue
+        if zones.no_more_entries(np.array([a, corner, b]), np.array([a, p, q, b])):
+            return [p, q]
+    return None
+
+
+def _dedupe(points: np.ndarray) -> np.ndarray:
+    """``points`` without consecutive repeats."""
+    if points.shape[0] < 2:
+        return points
+    keep = np.ones(points.shape[0], dtype=bool)
+    keep[1:] = np.any(points[1:] != points[:-1], axis=1)
+    return points[keep]
+
+
