@@ -9,7 +9,8 @@ Pure Python (no rclpy), so it is tested on its own. Jobs are ``(key, function)``
   job: a newer submission replaces the older one (bursts of map updates cause one replan).
 
 Jobs run one at a time, in submission order, so at most one solve runs at a time.
-:meth:`SolveWorker.cancel` withdraws a pending job or stops the running one.
+:meth:`SolveWorker.cancel` withdraws a pending job or stops the running one; a job submitted
+while a job of its key is being stopped does not share the stopped one's fate: it queues.
 
 A :class:`SolveLane` is one worker thread feeding one
 :class:`~ambush_planner.ros.solve_process.SolverProcess`: the node runs one lane per kind of
@@ -37,6 +38,7 @@ class SolveWorker:
         self._pending: OrderedDict[Hashable, tuple[Callable[[], Any], Future]] = OrderedDict()
         self._slots: dict[str, Hashable] = {}
         self._running: tuple[Hashable, Future] | None = None
+        self._stopping = False           # cancel() stopped the running job
         self._closed = False
         self._thread = threading.Thread(target=self._loop, name=name, daemon=True)
         self._thread.start()
@@ -72,6 +74,7 @@ class SolveWorker:
                 return True
             if self._running is not None and self._running[0] == key:
                 stop_running()
+                self._stopping = True       # later submits of this key must not join it
                 return True
             return False
 
@@ -98,7 +101,7 @@ class SolveWorker:
 
     # --- internals ----------------------------------------------------------------------------
     def _find(self, key: Hashable) -> Future | None:
-        if self._running is not None and self._running[0] == key:
+        if self._running is not None and self._running[0] == key and not self._stopping:
             return self._running[1]
         if key in self._pending:
             return self._pending[key][1]
@@ -130,7 +133,7 @@ class SolveWorker:
                 except BaseException as exc:  # noqa: BLE001 - handed to the waiting caller
                     future.set_exception(exc)
             with self._lock:
-                self._running = None
+                self._running, self._stopping = None, False
             if self._on_done is not None:
                 self._on_done()
 

@@ -67,6 +67,25 @@ def test_exceptions_reach_the_caller_and_the_worker_goes_on(worker):
     assert worker.submit('y', lambda: 7).result(5) == 7
 
 
+def test_a_job_submitted_while_its_key_is_stopped_runs_afresh(worker):
+    """A request equal to one just abandoned must not join the solve being stopped (it would
+    fail with it): it queues and runs after it."""
+    gate, started, log = threading.Event(), threading.Event(), []
+    first = worker.submit('k', blocking_job(gate, 1, log, started))
+    assert started.wait(5)
+    stopped = []
+    assert worker.cancel('k', lambda: stopped.append(True))
+    open_gate = threading.Event()
+    open_gate.set()
+    second = worker.submit('k', blocking_job(open_gate, 2, log))
+    assert second is not first and stopped == [True]
+    gate.set()                                   # the stopped job ends (here: returns 1)
+    assert first.result(5) == 1
+    worker.done.acquire(timeout=5)
+    assert second.result(10) == 2                # its own run
+    assert log == [('start', 1), ('end', 1), ('start', 2), ('end', 2)]
+
+
 def test_on_done_is_called_after_each_job(worker):
     worker.submit('x', lambda: 1).result(5)
     assert worker.done.acquire(timeout=5)
