@@ -176,9 +176,15 @@ def with_point_count(points: np.ndarray, count: int) -> np.ndarray:
     return np.concatenate(pieces)
 
 
-def equal_point_counts(polylines: list[np.ndarray]) -> list[np.ndarray]:
+def equal_point_counts(polylines: list[np.ndarray],
+                       spacing: float | None = None) -> list[np.ndarray]:
     """Every polyline with as many points as the longest (see :func:`with_point_count`): the
     realized paths of one plan then serialize to the same size, so their size on the wire
-    does not tell which route was drawn."""
+    does not tell which route was drawn. With ``spacing`` (m), at least as many as the longest
+    polyline needs for points about ``spacing`` apart (a controller follows dense paths)."""
     count = max((len(p) for p in polylines), default=0)
+    if spacing is not None and spacing > 0 and polylines:
+        longest = max(float(np.hypot(*np.diff(p, axis=0).T).sum()) if len(p) > 1 else 0.0
+                      for p in polylines)
+        count = max(count, int(np.ceil(longest / spacing)) + 1)
     return [with_point_count(p, count) for p in polylines]

@@ -106,3 +106,7 @@ def test_with_point_count_keeps_the_curve_and_reaches_the_count():
     assert sum(1 for p in padded if p[1] == 0.0) == 2 + 5
     assert np.array_equal(with_point_count(route, 2), route)          # never fewer points
     assert [len(p) for p in equal_point_counts([route, route[:2], padded])] == [9, 9, 9]
+    # With a spacing: enough points for the longest (4 m) about 0.5 m apart, for every route.
+    dense = equal_point_counts([route, route[:2]], spacing=0.5)
+    assert [len(p) for p in dense] == [9, 9]
+    assert max(np.hypot(*np.diff(p, axis=0).T).max() for p in dense) <= 0.5 + 1e-12

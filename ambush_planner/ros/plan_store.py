@@ -103,7 +103,9 @@ class StoredPlan:
     @classmethod
     def of(cls, plan_id: str, inputs: PlanInputs, message: Any,
            sampled: SampledPlan) -> StoredPlan:
-        padded = equal_point_counts([np.asarray(r.points) for r in sampled.routes])
+        # Poses about a graph spacing apart, as dense as the graph routes before smoothing.
+        padded = equal_point_counts([np.asarray(r.points) for r in sampled.routes],
+                                    sampled.settings.graph_spacing_m)
         return cls(plan_id=plan_id, inputs=inputs, message=message, value=sampled.value,
                    method=sampled.result.method,
                    routes=tuple(r._replace(points=p) for r, p in zip(sampled.routes, padded)),

@@ -12,6 +12,7 @@ from ambush_planner_msgs.srv import DispatchRoute
 from rclpy.action import ActionClient
 
 from ambush_planner.progress import GRAPH_BUILT, SOLVED, SOLVER_ROUND, STARTED
+from ambush_planner.routes import with_point_count
 from ambush_planner.ros.conversions import occupancy_grid_msg, path_points
 
 from .maps import GOAL, START, corridor_map
@@ -83,7 +84,8 @@ def test_feedback_arrives_and_the_result_carries_a_path(planner):
     assert result.error_code == R.NONE
     points = path_points(result.path)
     assert np.allclose(points[0], START) and np.allclose(points[-1], GOAL)
-    assert any(np.array_equal(path_points(r.path), points) for r in result.distribution.routes)
+    assert any(np.allclose(with_point_count(path_points(r.path), len(points)), points)
+               for r in result.distribution.routes)
     assert result.distribution.game_value == pytest.approx(1 / 3, abs=1e-7)
     stages = [f.stage for f in feedback]
     assert stages[:2] == [STARTED, GRAPH_BUILT] and 'vertices' in feedback[1].detail

@@ -14,6 +14,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from ambush_planner.occupancy import OccupancyGrid
 from ambush_planner.ros.conversions import occupancy_grid_msg, path_points
+from ambush_planner.routes import with_point_count
 from ambush_planner.runlog.reader import read_log
 
 from .harness import LATCHED, wait_for_map
@@ -66,7 +67,10 @@ def test_a_goal_starts_a_mission_from_the_vehicle_pose_and_arrival_ends_it(missi
     # The route is one of the routes of the plan published for the mission.
     assert client.spin_until(lambda: any(d.plan_id == state.plan_id for d in van.distributions))
     d = next(d for d in van.distributions if d.plan_id == state.plan_id)
-    assert any(np.array_equal(path_points(r.path), path) for r in d.routes)
+    assert any(np.allclose(with_point_count(path_points(r.path), len(path)), path)
+               for r in d.routes)
+    # Dense enough for a controller: poses about a graph spacing (0.5 m) apart, or closer.
+    assert np.hypot(*np.diff(path, axis=0).T).max() <= 0.5 * 1.5
     assert d.game_value == pytest.approx(1 / 3, abs=1e-7)       # three corridors, from START
     # ~/markers (latched) draws that plan: a line per route, as wide as its probability times
     # R, a disc of radius R per RED site, and the safe zones at its ends.

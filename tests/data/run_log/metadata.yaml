@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 11987116909
+    nanoseconds: 20739235851
   starting_time:
-    nanoseconds_since_epoch: 1797716082292916302
+    nanoseconds_since_epoch: 1797718616658353109
   message_count: 25
   topics_with_message_count:
   - topic_metadata:
@@ -143,149 +143,149 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-add7389e.mcap
+  - 000001_plan_0001-d48ae942.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-271be049.mcap
+  - 000005_plan_0002-3325cedd.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
   - 000008_dispatch_000004.mcap
   - 000009_mission_mission-0001_000001.mcap
-  - 000010_plan_0003-e20482d2.mcap
+  - 000010_plan_0003-22d102d5.mcap
   - 000011_dispatch_000005.mcap
   - 000012_mission_mission-0001_000002.mcap
-  - 000013_plan_0004-affd4289.mcap
+  - 000013_plan_0004-f73462fc.mcap
   - 000014_dispatch_000006.mcap
   - 000015_mission_mission-0001_000003.mcap
   - 000016_mission_mission-0001_000004.mcap
-  - 000017_plan_0005-3d7596c2.mcap
+  - 000017_plan_0005-592800ea.mcap
   - 000018_plan_route_000003.mcap
   - 000019_dispatch_000007.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797716079523127127
+      nanoseconds_since_epoch: 1797718613771529191
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-add7389e.mcap
+  - path: 000001_plan_0001-d48ae942.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797716082292916302
+      nanoseconds_since_epoch: 1797718616658353109
     duration:
-      nanoseconds: 1006728115
+      nanoseconds: 1048180628
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797716083213028545
+      nanoseconds_since_epoch: 1797718617572032419
     duration:
-      nanoseconds: 133836073
+      nanoseconds: 154246026
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797716084366386626
+      nanoseconds_since_epoch: 1797718618742475533
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797716084378532172
+      nanoseconds_since_epoch: 1797718618754851203
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-271be049.mcap
+  - path: 000005_plan_0002-3325cedd.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797716082292916302
+      nanoseconds_since_epoch: 1797718616658353109
     duration:
-      nanoseconds: 2166554420
+      nanoseconds: 2222767999
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797716084385917941
+      nanoseconds_since_epoch: 1797718618761631841
     duration:
-      nanoseconds: 80457722
+      nanoseconds: 128740841
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797716084475901746
+      nanoseconds_since_epoch: 1797718618898567229
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000008_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797716085490155643
+      nanoseconds_since_epoch: 1797718619912637997
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000009_mission_mission-0001_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797716085778592895
+      nanoseconds_since_epoch: 1797718620203085920
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000010_plan_0003-e20482d2.mcap
+  - path: 000010_plan_0003-22d102d5.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797716082292916302
+      nanoseconds_since_epoch: 1797718616658353109
     duration:
-      nanoseconds: 3567981519
+      nanoseconds: 3687311691
     message_count: 2
   - path: 000011_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797716085865999588
+      nanoseconds_since_epoch: 1797718620350464106
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000012_mission_mission-0001_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797716085873461430
+      nanoseconds_since_epoch: 1797718620367708761
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000013_plan_0004-affd4289.mcap
+  - path: 000013_plan_0004-f73462fc.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797716082292916302
+      nanoseconds_since_epoch: 1797718616658353109
     duration:
-      nanoseconds: 5927111896
+      nanoseconds: 5865846975
     message_count: 3
   - path: 000014_dispatch_000006.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797716088222157468
+      nanoseconds_since_epoch: 1797718622525759185
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000015_mission_mission-0001_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797716088232158901
+      nanoseconds_since_epoch: 1797718622536681822
     duration:
       nanoseconds: 0
     message_count: 0
   - path: 000016_mission_mission-0001_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797716089236910450
+      nanoseconds_since_epoch: 1797718623545037484
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000017_plan_0005-3d7596c2.mcap
+  - path: 000017_plan_0005-592800ea.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797716088155995607
+      nanoseconds_since_epoch: 1797718622453550764
     duration:
-      nanoseconds: 6091773838
+      nanoseconds: 14916955228
     message_count: 3
   - path: 000018_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797716089255019634
+      nanoseconds_since_epoch: 1797718623562498992
     duration:
-      nanoseconds: 5001990717
+      nanoseconds: 13819777983
     message_count: 2
   - path: 000019_dispatch_000007.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797716094280033211
+      nanoseconds_since_epoch: 1797718637397588960
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797716079523127127'
-    ambush_planner.ended_ns: '1797716094311509941'
+    ambush_planner.started_ns: '1797718613771529191'
+    ambush_planner.ended_ns: '1797718637424044608'
   ros_distro: ''
