@@ -7,11 +7,10 @@ import csv
 import math
 
 from ..front import MAX_FRONT_SOLVES
-from ..occupancy import OccupancyGrid
 from ..polygon import PolygonEnvironment
 from ..sampled import SampledFront, plan_front
 from .output import print_json
-from .sample import add_game_arguments, parse_point, read_map, settings_from
+from .sample import add_game_arguments, game_inputs
 
 #: The columns of ``--csv`` and the keys of each point in ``--json``.
 COLUMNS = ('expected_length', 'max_length', 'length_ratio', 'value', 'lp_value', 'length_price',
@@ -50,12 +49,8 @@ def points(front: SampledFront) -> list[dict]:
 
 
 def run(args: argparse.Namespace) -> int:
-    world = read_map(args.map)
-    rewards = OccupancyGrid.from_yaml(args.rewards) if args.rewards else None
-    settings = settings_from(args, world)
-    front = plan_front(world, settings, start=parse_point(args.start, 'start'),
-                       goal=parse_point(args.goal, 'goal'), rewards=rewards,
-                       time_limit=args.time_limit, max_solves=args.max_solves)
+    world, settings, inputs = game_inputs(args)
+    front = plan_front(world, settings, max_solves=args.max_solves, **inputs)
     rows = points(front)
     if args.csv:
         with open(args.csv, 'w', newline='') as out:

@@ -185,13 +185,20 @@ def stderr_progress(quiet: float = QUIET_SECONDS):
     return report
 
 
-def run(args: argparse.Namespace) -> int:
+def game_inputs(args: argparse.Namespace) -> tuple[PolygonEnvironment | OccupancyGrid,
+                                                     SampledGameSettings, dict]:
+    """The map, the settings and the other keyword arguments of ``plan`` (start, goal, reward
+    layer, time limit) from the arguments of :func:`add_game_arguments`."""
     world = read_map(args.map)
     rewards = OccupancyGrid.from_yaml(args.rewards) if args.rewards else None
-    settings = settings_from(args, world)
-    result = plan(world, settings, start=parse_point(args.start, 'start'),
-                  goal=parse_point(args.goal, 'goal'), rewards=rewards,
-                  time_limit=args.time_limit, progress=stderr_progress())
+    return world, settings_from(args, world), dict(
+        start=parse_point(args.start, 'start'), goal=parse_point(args.goal, 'goal'),
+        rewards=rewards, time_limit=args.time_limit)
+
+
+def run(args: argparse.Namespace) -> int:
+    world, settings, inputs = game_inputs(args)
+    result = plan(world, settings, progress=stderr_progress(), **inputs)
     if args.plot:
         from ..figures.sampled import save_plans
         save_plans([result], world, args.plot, columns=1, width=7.0)

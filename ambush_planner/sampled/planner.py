@@ -264,8 +264,10 @@ def plan_built(built: SampledGame, *, method: str = 'auto',
     report = progress or (lambda _: None)
     report(Progress(GRAPH_BUILT, detail=f'{built.game_graph.graph.num_vertices} vertices, '
                     f'{built.game_graph.graph.num_edges} edges, {built.game.num_sites} sites'))
+    # Each round's plan is finished with its smoothed routes; the last one is compared with
+    # its graph routes once, at the end.
     result = finish_plan(built, solve(built.game, method, time_limit=time_limit,
-                                      progress=progress))
+                                      progress=progress), compare=False)
     report(_solved(result, 0))
     started, rounds = time.perf_counter(), 0
     for _ in range(settings.site_rounds_for(built.world.source is not None)):
@@ -280,9 +282,10 @@ def plan_built(built: SampledGame, *, method: str = 'auto',
             solved = solve(more.game, method, time_limit=remaining, progress=progress)
         except SolverTimeout:
             break                    # the last round's plan stands: it is solved and valid
-        built, result = more, finish_plan(more, solved)
+        built, result = more, finish_plan(more, solved, compare=False)
         rounds += 1
         report(_solved(result, rounds))
+    result = prefer_lower_guarantee(built, result)
     if rounds:
         result = dataclasses.replace(result, site_rounds=rounds,
                                      rounds_seconds=time.perf_counter() - started)
@@ -316,29 +319,49 @@ def refine_sites(built: SampledGame, result: SampledPlan) -> SampledGame | None:
     return dataclasses.replace(built, game=game)
 
 
-def finish_plan(built: SampledGame, result: GameResult) -> SampledPlan:
-    """A :class:`SampledPlan` from a built game and its solution: polylines, RED's sites and
-    the continuous guarantee."""
+def finish_plan(built: SampledGame, result: GameResult, *, compare: bool = True) -> SampledPlan:
+    """A :class:`SampledPlan` from a built game and its solution: polylines (smoothed if the
+    settings say so), RED's sites and the continuous guarantee. ``compare``: hand out the
+    smoothed routes only if their guarantee is no higher than the graph routes' (False: the
+    smoothed ones, compared later by :func:`prefer_lower_guarantee`)."""
     game, gg, settings = built.game, built.game_graph, built.settings
-    routes = [PlannedRoute(float(r.probability), gg.route_points(r.arcs)) for r in result.routes]
+    routes = _graph_routes(built, result)
     order = np.argsort(-result.red, kind='stable')
     red = [AmbushSite(float(game.site_xy[j, 0]), float(game.site_xy[j, 1]), float(result.red[j]),
                       float(game.site_rewards[j])) for j in order if result.red[j] > RED_TOLERANCE]
     started = time.perf_counter()
-    guarantee = _guarantee(built, routes)
-    smoothed = False
-    if settings.smoothing and routes:
+    smoothed = bool(settings.smoothing and routes)
+    if smoothed:
         zones = ZoneCheck(game.site_xy, settings.reach_m, settings.capture)
-        smooth = [PlannedRoute(r.probability, smooth_route(r.points, built.world.space, zones))
+        routes = [PlannedRoute(r.probability, smooth_route(r.points, built.world.space, zones))
                   for r in routes]
-        smooth_guarantee = _guarantee(built, smooth)
-        if smooth_guarantee.value <= guarantee.value:
-            routes, guarantee, smoothed = smooth, smooth_guarantee, True
-    return SampledPlan(settings=settings, result=result, game=game, game_graph=gg, routes=routes,
-                       red=red, guarantee=guarantee, frame_id=built.world.frame_id,
-                       build_seconds=built.build_seconds,
-                       guarantee_seconds=time.perf_counter() - started,
-                       shortest_length=built.shortest_length, smoothed=smoothed)
+    finished = SampledPlan(settings=settings, result=result, game=game, game_graph=gg,
+                           routes=routes, red=red, guarantee=_guarantee(built, routes),
+                           frame_id=built.world.frame_id, build_seconds=built.build_seconds,
+                           guarantee_seconds=time.perf_counter() - started,
+                           shortest_length=built.shortest_length, smoothed=smoothed)
+    return prefer_lower_guarantee(built, finished) if compare else finished
+
+
+def prefer_lower_guarantee(built: SampledGame, finished: SampledPlan) -> SampledPlan:
+    """``finished`` if its routes are not smoothed or their guarantee is no higher than the
+    graph routes', else the same plan with the graph routes (the smoothing check's last step)."""
+    if not finished.smoothed:
+        return finished
+    started = time.perf_counter()
+    routes = _graph_routes(built, finished.result)
+    guarantee = _guarantee(built, routes)
+    seconds = finished.guarantee_seconds + time.perf_counter() - started
+    if finished.guarantee.value <= guarantee.value:
+        return dataclasses.replace(finished, guarantee_seconds=seconds)
+    return dataclasses.replace(finished, routes=routes, guarantee=guarantee, smoothed=False,
+                               guarantee_seconds=seconds)
+
+
+def _graph_routes(built: SampledGame, result: GameResult) -> list[PlannedRoute]:
+    """BLUE's routes as the graph drives them (polylines, m)."""
+    return [PlannedRoute(float(r.probability), built.game_graph.route_points(r.arcs))
+            for r in result.routes]
 
 
 def _guarantee(built: SampledGame, routes: list[PlannedRoute]) -> Guarantee:

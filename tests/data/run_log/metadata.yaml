@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 20739235851
+    nanoseconds: 15252410469
   starting_time:
-    nanoseconds_since_epoch: 1797718616658353109
+    nanoseconds_since_epoch: 1797719795522621483
   message_count: 25
   topics_with_message_count:
   - topic_metadata:
@@ -143,149 +143,149 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-d48ae942.mcap
+  - 000001_plan_0001-9dd67e8a.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-3325cedd.mcap
+  - 000005_plan_0002-b570560e.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
   - 000008_dispatch_000004.mcap
   - 000009_mission_mission-0001_000001.mcap
-  - 000010_plan_0003-22d102d5.mcap
+  - 000010_plan_0003-0f0d7b9c.mcap
   - 000011_dispatch_000005.mcap
   - 000012_mission_mission-0001_000002.mcap
-  - 000013_plan_0004-f73462fc.mcap
+  - 000013_plan_0004-b2eb1c18.mcap
   - 000014_dispatch_000006.mcap
   - 000015_mission_mission-0001_000003.mcap
   - 000016_mission_mission-0001_000004.mcap
-  - 000017_plan_0005-592800ea.mcap
+  - 000017_plan_0005-18fc3dc7.mcap
   - 000018_plan_route_000003.mcap
   - 000019_dispatch_000007.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797718613771529191
+      nanoseconds_since_epoch: 1797719795326396145
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-d48ae942.mcap
+  - path: 000001_plan_0001-9dd67e8a.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797718616658353109
+      nanoseconds_since_epoch: 1797719795522621483
     duration:
-      nanoseconds: 1048180628
+      nanoseconds: 1096057814
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797718617572032419
+      nanoseconds_since_epoch: 1797719796504660706
     duration:
-      nanoseconds: 154246026
+      nanoseconds: 129441461
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797718618742475533
+      nanoseconds_since_epoch: 1797719797649910464
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797718618754851203
+      nanoseconds_since_epoch: 1797719797666068911
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-3325cedd.mcap
+  - path: 000005_plan_0002-b570560e.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797718616658353109
+      nanoseconds_since_epoch: 1797719795522621483
     duration:
-      nanoseconds: 2222767999
+      nanoseconds: 2268254425
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797718618761631841
+      nanoseconds_since_epoch: 1797719797673718644
     duration:
-      nanoseconds: 128740841
+      nanoseconds: 125238945
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797718618898567229
+      nanoseconds_since_epoch: 1797719797808002285
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000008_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797718619912637997
+      nanoseconds_since_epoch: 1797719798823636930
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000009_mission_mission-0001_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797718620203085920
+      nanoseconds_since_epoch: 1797719799112355951
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000010_plan_0003-22d102d5.mcap
+  - path: 000010_plan_0003-0f0d7b9c.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797718616658353109
+      nanoseconds_since_epoch: 1797719795522621483
     duration:
-      nanoseconds: 3687311691
+      nanoseconds: 3701907044
     message_count: 2
   - path: 000011_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797718620350464106
+      nanoseconds_since_epoch: 1797719799229655476
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000012_mission_mission-0001_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797718620367708761
+      nanoseconds_since_epoch: 1797719799239023784
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000013_plan_0004-f73462fc.mcap
+  - path: 000013_plan_0004-b2eb1c18.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797718616658353109
+      nanoseconds_since_epoch: 1797719795522621483
     duration:
-      nanoseconds: 5865846975
+      nanoseconds: 5870108063
     message_count: 3
   - path: 000014_dispatch_000006.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797718622525759185
+      nanoseconds_since_epoch: 1797719801395863801
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000015_mission_mission-0001_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797718622536681822
+      nanoseconds_since_epoch: 1797719801405839800
     duration:
       nanoseconds: 0
     message_count: 0
   - path: 000016_mission_mission-0001_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797718623545037484
+      nanoseconds_since_epoch: 1797719802411457429
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000017_plan_0005-592800ea.mcap
+  - path: 000017_plan_0005-18fc3dc7.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797718622453550764
+      nanoseconds_since_epoch: 1797719801313334194
     duration:
-      nanoseconds: 14916955228
+      nanoseconds: 9424940400
     message_count: 3
   - path: 000018_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797718623562498992
+      nanoseconds_since_epoch: 1797719802427147935
     duration:
-      nanoseconds: 13819777983
+      nanoseconds: 8333318549
     message_count: 2
   - path: 000019_dispatch_000007.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797718637397588960
+      nanoseconds_since_epoch: 1797719810775031952
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797718613771529191'
-    ambush_planner.ended_ns: '1797718637424044608'
+    ambush_planner.started_ns: '1797719795326396145'
+    ambush_planner.ended_ns: '1797719810801927819'
   ros_distro: ''
