@@ -13,12 +13,14 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
+import shapely
 from shapely.geometry import Point
 from shapely.ops import nearest_points
 
 from ..builders import RoadGraph, add_vertices, build_graph
 from ..certificate import shortest_path_costs
 from ..errors import InvalidMapError, InvalidSettingsError, SolverTimeout
+from ..exposure import TOLERANCE as EXPOSURE_TOLERANCE
 from ..game import AmbushGame
 from ..geometry import polyline_length
 from ..occupancy import OccupancyGrid
@@ -27,7 +29,7 @@ from ..result import Certificate, GameResult
 from ..solvers import solve
 from .capture import capture_matrix
 from .gaps import gap_sites, world_gaps
-from .guarantee import Guarantee, continuous_guarantee
+from .guarantee import Guarantee, continuous_guarantee, route_exposure
 from .offsets import offset_points
 from .rounds import add_sites, exposed_points
 from .settings import DEFAULT_TIME_LIMIT, SampledGameSettings
@@ -345,17 +347,43 @@ def finish_plan(built: SampledGame, result: GameResult, *, compare: bool = True)
 
 def prefer_lower_guarantee(built: SampledGame, finished: SampledPlan) -> SampledPlan:
     """``finished`` if its routes are not smoothed or their guarantee is no higher than the
-    graph routes', else the same plan with the graph routes (the smoothing check's last step)."""
+    graph routes' (within the exposure evaluator's tolerance), else the same plan with the
+    graph routes (the smoothing check's last step)."""
     if not finished.smoothed:
         return finished
     started = time.perf_counter()
     routes = _graph_routes(built, finished.result)
+    # What ambushes at the game's sites and at the smoothed routes' worst point get against
+    # the graph routes bounds the graph routes' guarantee from below: when it reaches the
+    # smoothed routes' guarantee (within the evaluator's tolerance), no full one is needed.
+    lower = _exposure_at_red(built, finished, routes)
+    if lower >= finished.guarantee.value - EXPOSURE_TOLERANCE:
+        return dataclasses.replace(finished, guarantee_seconds=finished.guarantee_seconds
+                                   + time.perf_counter() - started)
     guarantee = _guarantee(built, routes)
     seconds = finished.guarantee_seconds + time.perf_counter() - started
     if finished.guarantee.value <= guarantee.value:
         return dataclasses.replace(finished, guarantee_seconds=seconds)
     return dataclasses.replace(finished, routes=routes, guarantee=guarantee, smoothed=False,
                                guarantee_seconds=seconds)
+
+
+def _exposure_at_red(built: SampledGame, finished: SampledPlan,
+                     routes: list[PlannedRoute]) -> float:
+    """``k`` times the most that one ambush gets against ``routes`` at RED's sites, at the
+    worst point of ``finished``'s guarantee and at the game's sites (those in the map): a lower
+    bound on the guarantee of ``routes``."""
+    points = [(site.x, site.y) for site in finished.red]
+    if finished.guarantee.worst is not None:
+        points.append(finished.guarantee.worst)
+    xy = np.vstack([np.array(points, dtype=float).reshape(-1, 2),
+                    finished.game.site_xy.reshape(-1, 2)])
+    region = built.world.region
+    xy = xy[shapely.intersects_xy(region, xy[:, 0], xy[:, 1])]
+    if xy.shape[0] == 0:
+        return 0.0
+    taken = built.rewards.at(xy) * route_exposure(routes, xy, finished.settings.ambush_radius)
+    return float(finished.settings.num_ambushes * taken.max())
 
 
 def _graph_routes(built: SampledGame, result: GameResult) -> list[PlannedRoute]:

@@ -6,12 +6,13 @@ BLUE's routes of the route's probability times the number of times it *enters* t
 ``s`` (the capture rule on its segments: a segment within the reach of ``s`` whose tail is
 outside it, or with the ``nodes`` rule a segment ending inside whose tail is outside), times
 ``alpha_s``; the segment rule also counts what a vehicle driving the route meets, so it is
-checked under either rule. A replacement that enters no zone more often than the part it replaces lowers or
-keeps every load, so the LP's optimum still bounds what RED gets on the game's sites — and,
-for robust plans (zones grown by the site lattice's covering radius), what an ambush anywhere
-gets. The guarantee is computed again on the smoothed routes by the exposure evaluator, which
-knows nothing of the smoothing; :func:`~ambush_planner.sampled.planner.finish_plan` hands
-out the smoothed routes only if their guarantee is no higher than the graph routes'.
+checked under either rule. A replacement that enters no zone more often than the part it
+replaces lowers or keeps every load, so the LP's optimum still bounds what RED gets on the
+game's sites — and, for robust plans (zones grown by the site lattice's covering radius), what
+an ambush anywhere gets. The guarantee is computed again on the smoothed routes by the
+exposure evaluator, which knows nothing of the smoothing; the planner
+(:func:`~ambush_planner.sampled.planner.prefer_lower_guarantee`) hands out the smoothed routes
+only if their guarantee is no higher than the graph routes'.
 
 Two passes, on each route's polyline (metres, map frame), ends kept:
 

@@ -9,6 +9,7 @@ from shapely.geometry import Polygon
 from ambush_planner.demo_map import demo_map
 from ambush_planner.environments import corridor_with_hole, random_environment
 from ambush_planner.errors import InvalidSettingsError
+from ambush_planner.exposure import TOLERANCE as EXPOSURE_TOLERANCE
 from ambush_planner.free_space import PolygonFreeSpace
 from ambush_planner.sampled import SampledGameSettings, plan
 from ambush_planner.sampled.smoothing import MAX_TURN_DEG, ZoneCheck, smooth_route, turn_angles
@@ -61,7 +62,7 @@ def test_smoothed_routes_keep_the_value_and_turn_gently(name, world, ends, radiu
     smooth = plan(world, SampledGameSettings(ambush_radius=radius, seed=0), **ends)
     assert smooth.settings.smoothing and smooth.smoothed
     assert smooth.lp_value == pytest.approx(rough.lp_value, abs=1e-9)
-    assert smooth.value <= rough.value + 1e-12
+    assert smooth.value <= rough.value + EXPOSURE_TOLERANCE     # both are bounds within it
     assert smooth.expected_length <= rough.expected_length + 1e-9
     assert len(smooth.routes) == len(rough.routes)
     zones = ZoneCheck(smooth.game.site_xy, smooth.settings.reach_m, smooth.settings.capture)

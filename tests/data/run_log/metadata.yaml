@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 15252410469
+    nanoseconds: 14844456278
   starting_time:
-    nanoseconds_since_epoch: 1797719795522621483
+    nanoseconds_since_epoch: 1797722581469223287
   message_count: 25
   topics_with_message_count:
   - topic_metadata:
@@ -143,149 +143,149 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-9dd67e8a.mcap
+  - 000001_plan_0001-b1d0a9a7.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-b570560e.mcap
+  - 000005_plan_0002-2c0880a5.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
   - 000008_dispatch_000004.mcap
   - 000009_mission_mission-0001_000001.mcap
-  - 000010_plan_0003-0f0d7b9c.mcap
+  - 000010_plan_0003-fff4f399.mcap
   - 000011_dispatch_000005.mcap
   - 000012_mission_mission-0001_000002.mcap
-  - 000013_plan_0004-b2eb1c18.mcap
+  - 000013_plan_0004-eb9eea65.mcap
   - 000014_dispatch_000006.mcap
   - 000015_mission_mission-0001_000003.mcap
   - 000016_mission_mission-0001_000004.mcap
-  - 000017_plan_0005-18fc3dc7.mcap
+  - 000017_plan_0005-06c704fe.mcap
   - 000018_plan_route_000003.mcap
   - 000019_dispatch_000007.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797719795326396145
+      nanoseconds_since_epoch: 1797722581288622074
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-9dd67e8a.mcap
+  - path: 000001_plan_0001-b1d0a9a7.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797719795522621483
+      nanoseconds_since_epoch: 1797722581469223287
     duration:
-      nanoseconds: 1096057814
+      nanoseconds: 1106443960
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797719796504660706
+      nanoseconds_since_epoch: 1797722582465517291
     duration:
-      nanoseconds: 129441461
+      nanoseconds: 120014820
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797719797649910464
+      nanoseconds_since_epoch: 1797722583598421752
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797719797666068911
+      nanoseconds_since_epoch: 1797722583608692387
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-b570560e.mcap
+  - path: 000005_plan_0002-2c0880a5.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797719795522621483
+      nanoseconds_since_epoch: 1797722581469223287
     duration:
-      nanoseconds: 2268254425
+      nanoseconds: 2246987757
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797719797673718644
+      nanoseconds_since_epoch: 1797722583614991983
     duration:
-      nanoseconds: 125238945
+      nanoseconds: 107427833
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797719797808002285
+      nanoseconds_since_epoch: 1797722583729343504
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000008_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797719798823636930
+      nanoseconds_since_epoch: 1797722584741070479
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000009_mission_mission-0001_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797719799112355951
+      nanoseconds_since_epoch: 1797722585027511142
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000010_plan_0003-0f0d7b9c.mcap
+  - path: 000010_plan_0003-fff4f399.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797719795522621483
+      nanoseconds_since_epoch: 1797722581469223287
     duration:
-      nanoseconds: 3701907044
+      nanoseconds: 3658487327
     message_count: 2
   - path: 000011_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797719799229655476
+      nanoseconds_since_epoch: 1797722585132519318
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000012_mission_mission-0001_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797719799239023784
+      nanoseconds_since_epoch: 1797722585138359329
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000013_plan_0004-b2eb1c18.mcap
+  - path: 000013_plan_0004-eb9eea65.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797719795522621483
+      nanoseconds_since_epoch: 1797722581469223287
     duration:
-      nanoseconds: 5870108063
+      nanoseconds: 5802372863
     message_count: 3
   - path: 000014_dispatch_000006.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797719801395863801
+      nanoseconds_since_epoch: 1797722587273076732
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000015_mission_mission-0001_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797719801405839800
+      nanoseconds_since_epoch: 1797722587282594839
     duration:
       nanoseconds: 0
     message_count: 0
   - path: 000016_mission_mission-0001_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797719802411457429
+      nanoseconds_since_epoch: 1797722588286703203
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000017_plan_0005-18fc3dc7.mcap
+  - path: 000017_plan_0005-06c704fe.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797719801313334194
+      nanoseconds_since_epoch: 1797722587209486636
     duration:
-      nanoseconds: 9424940400
+      nanoseconds: 9078183961
     message_count: 3
   - path: 000018_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797719802427147935
+      nanoseconds_since_epoch: 1797722588306454694
     duration:
-      nanoseconds: 8333318549
+      nanoseconds: 7995199617
     message_count: 2
   - path: 000019_dispatch_000007.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797719810775031952
+      nanoseconds_since_epoch: 1797722596313679565
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797719795326396145'
-    ambush_planner.ended_ns: '1797719810801927819'
+    ambush_planner.started_ns: '1797722581288622074'
+    ambush_planner.ended_ns: '1797722596347757909'
   ros_distro: ''
