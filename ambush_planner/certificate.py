@@ -65,12 +65,18 @@ def blue_best_reply_value(game: AmbushGame, red: np.ndarray, length_price: float
     return cheapest - price * float(game.max_length)  # type: ignore[arg-type]
 
 
-def within_budget(game: AmbushGame, flow: np.ndarray) -> bool:
-    """Whether ``flow`` keeps the game's length budget (always, without one)."""
+def fits_budget(game: AmbushGame, length: float) -> bool:
+    """Whether an expected route length ``length`` (m) keeps the game's length budget (always,
+    without one)."""
     if not game.budgeted:
         return True
     budget = float(game.max_length)  # type: ignore[arg-type]
-    return game.expected_length(flow) <= budget + LENGTH_TOLERANCE * max(1.0, budget)
+    return length <= budget + LENGTH_TOLERANCE * max(1.0, budget)
+
+
+def within_budget(game: AmbushGame, flow: np.ndarray) -> bool:
+    """Whether ``flow`` keeps the game's length budget (always, without one)."""
+    return not game.budgeted or fits_budget(game, game.expected_length(flow))
 
 
 def certify(game: AmbushGame, flow: np.ndarray, red: np.ndarray,

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..certificate import LENGTH_TOLERANCE
+from ..certificate import fits_budget
 from ..errors import InvalidGameError, NoPathError, SolverError, SolverTimeout
 from ..game import AmbushGame
 from ..lp import solve_lp
@@ -203,7 +203,7 @@ def _seed_master(game: AmbushGame, paths: ShortestPaths, master: RestrictedMaste
     if game.budgeted:
         assert game.arc_lengths is not None and game.max_length is not None
         shortest = paths.best_reply(game.arc_lengths)
-        if shortest.cost > game.max_length * (1 + LENGTH_TOLERANCE) + LENGTH_TOLERANCE:
+        if not fits_budget(game, shortest.cost):
             raise NoPathError(f'no path from the source to the sink within the length budget '
                               f'{game.max_length:.6g} m (the shortest is {shortest.cost:.6g} m)')
         master.add_arcs(shortest.arcs)

@@ -356,7 +356,7 @@ def prefer_lower_guarantee(built: SampledGame, finished: SampledPlan) -> Sampled
     # What ambushes at the game's sites and at the smoothed routes' worst point get against
     # the graph routes bounds the graph routes' guarantee from below: when it reaches the
     # smoothed routes' guarantee (within the evaluator's tolerance), no full one is needed.
-    lower = _exposure_at_red(built, finished, routes)
+    lower = _graph_exposure_lower_bound(built, finished, routes)
     if lower >= finished.guarantee.value - EXPOSURE_TOLERANCE:
         return dataclasses.replace(finished, guarantee_seconds=finished.guarantee_seconds
                                    + time.perf_counter() - started)
@@ -368,7 +368,7 @@ def prefer_lower_guarantee(built: SampledGame, finished: SampledPlan) -> Sampled
                                guarantee_seconds=seconds)
 
 
-def _exposure_at_red(built: SampledGame, finished: SampledPlan,
+def _graph_exposure_lower_bound(built: SampledGame, finished: SampledPlan,
                      routes: list[PlannedRoute]) -> float:
     """``k`` times the most that one ambush gets against ``routes`` at RED's sites, at the
     worst point of ``finished``'s guarantee and at the game's sites (those in the map): a lower
