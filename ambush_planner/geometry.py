@@ -5,6 +5,8 @@ Points are ``(n, 2)`` float arrays in metres (map frame); segments are pairs of 
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from scipy.spatial import cKDTree
 
@@ -36,6 +38,34 @@ def lattice_shape(bounds: Bounds, spacing: float) -> tuple[int, int]:
 def polyline_length(points: np.ndarray) -> float:
     """Length (m) of the polyline through ``points`` (``(n, 2)``)."""
     return float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
+
+
+def turning_radius(points: np.ndarray) -> float:
+    """The tightest turn of the polyline through ``points`` (``(n, 2)``, m): the smallest
+    radius of the circle through three consecutive vertices where it turns (inf if it never
+    does). Vertices inside a straight stretch are skipped first, so points added along the
+    segments do not change it. A polyline whose vertices lie on arcs of radius >= M and on
+    straights tangent to them scores >= M; turning back on itself scores 0."""
+    p = np.asarray(points, dtype=float).reshape(-1, 2)
+    p = p[np.concatenate([[True], np.any(p[1:] != p[:-1], axis=1)])]
+    if p.shape[0] >= 3:
+        d1, d2 = p[1:-1] - p[:-2], p[2:] - p[1:-1]
+        through = (np.abs(_cross(d1, d2)) <= 1e-12 * np.linalg.norm(d1, axis=1)
+                   * np.linalg.norm(d2, axis=1)) & (np.einsum('ij,ij->i', d1, d2) > 0)
+        p = p[np.concatenate([[True], ~through, [True]])]
+    if p.shape[0] < 3:
+        return math.inf
+    u, v, w = p[:-2], p[1:-1], p[2:]
+    a, b = np.linalg.norm(v - u, axis=1), np.linalg.norm(w - v, axis=1)
+    c = np.linalg.norm(w - u, axis=1)
+    twice_area = np.abs(_cross(v - u, w - u))
+    back = twice_area <= 1e-12 * a * b          # collinear but not straight through: reversing
+    radius = a * b * c / (2 * np.where(back, 1.0, twice_area))
+    return float(np.min(np.where(back, 0.0, radius)))
+
+
+def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    return u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
 
 
 def point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -8,10 +8,12 @@
     ambush_radius: 5.0
     # k: ambushes RED sets at distinct sites
     num_ambushes: 1
-    # graph builder: grid (8-connected), prm (PRM*) or rrg (RRG)
+    # graph builder: grid (8-connected), prm (PRM*), rrg (RRG) or lattice (forward maneuvers of turning radius >= min_turning_radius)
     graph_type: 'grid'
     # grid step (m); 0 = R / 3
     graph_spacing: 0.0
+    # lattice graph: the vehicle's minimum turning radius M (m); every route has curvature <= 1/M; 0 = R
+    min_turning_radius: 0.0
     # PRM*/RRG samples
     num_samples: 1000
     # ambush-site lattice step (m); 0 = R / 3

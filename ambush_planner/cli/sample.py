@@ -12,12 +12,13 @@ import time
 from pathlib import Path
 
 from ..errors import InvalidSettingsError
+from ..geometry import turning_radius
 from ..occupancy import OccupancyGrid
 from ..polygon import PolygonEnvironment
 from ..progress import Progress
-from ..builders import GRAPH_TYPES
 from ..sampled import SampledGameSettings, SampledPlan, make_world, plan
-from ..sampled.settings import CAPTURE_RULES, DEFAULT_TIME_LIMIT, SITE_SAMPLINGS, default
+from ..sampled.settings import (CAPTURE_RULES, DEFAULT_TIME_LIMIT, GRAPH_TYPES, SITE_SAMPLINGS,
+                                default)
 from .output import print_json
 from .site_flags import add_site_generation_flags
 
@@ -48,6 +49,9 @@ def add_game_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument('--nodes', type=int, metavar='N',
                    help='PRM*/RRG: samples; grid: about N vertices (spacing sqrt(free area / N))')
     p.add_argument('--spacing', type=float, metavar='H', help='grid step (m; default R/3)')
+    p.add_argument('--min-turning-radius', type=float, metavar='M',
+                   help='lattice: the vehicle\'s minimum turning radius (m; default R); every '
+                        'route has curvature <= 1/M')
     p.add_argument('--ambush-spacing', type=float, metavar='H',
                    help='ambush-site lattice step (m; default R/3)')
     p.add_argument('--ambush-sampling', default=default('ambush_sampling'),
@@ -109,7 +113,8 @@ def settings_from(args: argparse.Namespace, world: PolygonEnvironment | Occupanc
                   ) -> SampledGameSettings:
     settings = SampledGameSettings(
         ambush_radius=args.radius, num_ambushes=args.ambushes, graph_type=args.graph,
-        graph_spacing=args.spacing, ambush_spacing=args.ambush_spacing,
+        graph_spacing=args.spacing, min_turning_radius=args.min_turning_radius,
+        ambush_spacing=args.ambush_spacing,
         ambush_sampling=args.ambush_sampling, gap_sites=args.gap_sites,
         offset_vertices=args.offsets, offset_spacing=args.offset_spacing,
         site_rounds=args.site_rounds, capture=args.capture, safe_radius=args.safe_radius,
@@ -121,10 +126,10 @@ def settings_from(args: argparse.Namespace, world: PolygonEnvironment | Occupanc
         return settings
     if args.nodes < 2:
         raise InvalidSettingsError(f'--nodes must be >= 2, got {args.nodes}')
-    if args.graph != 'grid':
+    if args.graph not in ('grid', 'lattice'):
         return dataclasses.replace(settings, num_samples=args.nodes)
     if args.spacing is not None:
-        raise InvalidSettingsError('give --nodes or --spacing for a grid, not both')
+        raise InvalidSettingsError(f'give --nodes or --spacing for a {args.graph}, not both')
     area = make_world(world, settings).space.area
     return dataclasses.replace(settings, graph_spacing=math.sqrt(area / args.nodes))
 
@@ -155,7 +160,9 @@ def summary(result: SampledPlan, polygon_map: bool = False) -> dict:
                      'offset_vertices': s.offset_vertices_on(polygon_map),
                      'offset_spacing': s.offset_spacing_m,
                      'site_rounds': s.site_rounds_for(polygon_map),
-                     'max_length_ratio': s.max_length_ratio, 'smoothing': s.smoothing},
+                     'max_length_ratio': s.max_length_ratio, 'smoothing': s.smoothing_on,
+                     'min_turning_radius': s.min_turning_radius_m
+                     if s.graph_type == 'lattice' else None},
         'smoothed': result.smoothed,
         'site_rounds': result.site_rounds,
         'rounds_seconds': result.rounds_seconds,
@@ -206,6 +213,11 @@ def run(args: argparse.Namespace) -> int:
         print_json(summary(result, isinstance(world, PolygonEnvironment)))
         return 0
     s = result.settings
+    if s.graph_type == 'lattice':
+        tightest = min(turning_radius(r.points) for r in result.routes)
+        print(f'maneuver lattice: turning radius {s.min_turning_radius_m:g} m, step '
+              f'{result.graph.spacing:.4g} m; tightest turn on the routes: '
+              + ('none (straight)' if tightest == math.inf else f'radius {tightest:.4g} m'))
     print(f'{s.graph_type} graph: {result.num_vertices} vertices, {result.num_edges} edges; '
           f'{result.num_ambush_sites} ambush sites (R = {s.ambush_radius:g} m, '
           f'{s.capture} rule{", robust" if s.robust else ""}, k = {s.num_ambushes})')

@@ -24,8 +24,7 @@ from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValu
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-from ..builders import GRAPH_TYPES
-from ..sampled.settings import (CAPTURE_RULES, DEFAULT_TIME_LIMIT, MAX_SITE_ROUNDS,
+from ..sampled.settings import (CAPTURE_RULES, DEFAULT_TIME_LIMIT, GRAPH_TYPES, MAX_SITE_ROUNDS,
                                 SampledGameSettings)
 
 BIG = 1e9
@@ -52,9 +51,12 @@ SPECS: dict[str, Spec] = {
     'ambush_radius': Spec(5.0, 'RED reach R (m): BLUE is caught passing within R of an ambush',
                           1e-6, BIG),
     'num_ambushes': Spec(1, 'k: ambushes RED sets at distinct sites', 1, MAX_AMBUSHES),
-    'graph_type': Spec('grid', 'graph builder: grid (8-connected), prm (PRM*) or rrg (RRG)',
-                       choices=GRAPH_TYPES),
+    'graph_type': Spec('grid', 'graph builder: grid (8-connected), prm (PRM*), rrg (RRG) or '
+                               'lattice (forward maneuvers of turning radius >= '
+                               'min_turning_radius)', choices=GRAPH_TYPES),
     'graph_spacing': Spec(0.0, 'grid step (m); 0 = R / 3', 0.0, BIG),
+    'min_turning_radius': Spec(0.0, 'lattice graph: the vehicle\'s minimum turning radius M (m); '
+                                    'every route has curvature <= 1/M; 0 = R', 0.0, BIG),
     'num_samples': Spec(1000, 'PRM*/RRG samples', 2, 10_000_000),
     'ambush_spacing': Spec(0.0, 'ambush-site lattice step (m); 0 = R / 3', 0.0, BIG),
     'capture': Spec('segment', 'capture rule: segment (faithful) or nodes (the paper\'s rule)',
@@ -182,6 +184,7 @@ def settings_from(values: Any, *, ambush_radius: float, num_ambushes: int,
     return SampledGameSettings(
         ambush_radius=ambush_radius, num_ambushes=num_ambushes,
         graph_type=values['graph_type'], graph_spacing=values['graph_spacing'] or None,
+        min_turning_radius=values['min_turning_radius'] or None,
         num_samples=values['num_samples'], ambush_spacing=values['ambush_spacing'] or None,
         capture=values['capture'], gap_sites=SWITCH_SETTING[values['gap_sites']],
         offset_vertices=SWITCH_SETTING[values['offset_vertices']],

@@ -30,6 +30,7 @@ from ..solvers import solve
 from .capture import capture_matrix
 from .gaps import gap_sites, world_gaps
 from .guarantee import Guarantee, continuous_guarantee, route_exposure
+from .lattice import lattice_game_graph
 from .offsets import offset_points
 from .rounds import add_sites, exposed_points
 from .settings import DEFAULT_TIME_LIMIT, SampledGameSettings
@@ -187,14 +188,8 @@ def build(world: Map, settings: SampledGameSettings, *,
     # Polygon maps' offsets need the cut's l_R, which comes with the gaps.
     gaps = world_gaps(w, radius, settings.vehicle_radius) \
         if with_sites or (with_offsets and polygon_map) else None
-    graph = build_graph(w.space, settings.graph_spec(), rng, root=_root(w, start_xy))
-    if with_offsets:
-        spacing = settings.offset_spacing_m
-        points = offset_points(w, radius, spacing, vehicle_radius=settings.vehicle_radius,
-                               levels=None if gaps is None else gaps.cut_count)
-        graph = add_vertices(graph, w.space, points, new_radius=OFFSET_LINK * spacing,
-                             link_radius=max(graph.spacing, OFFSET_LINK * spacing))
-    gg = attach_terminals(w, graph, start_xy, goal_xy)
+    gg = _game_graph(w, settings, rng, start_xy, goal_xy,
+                     None if gaps is None else gaps.cut_count)
     field = _reward_field(w, settings, rewards, start_xy, goal_xy, start_zones)
     sites = ambush_sites(w.region, settings.ambush_spacing_m, settings.ambush_sampling, rng,
                          margin)
@@ -216,6 +211,24 @@ def build(world: Map, settings: SampledGameSettings, *,
         game = dataclasses.replace(game, max_length=settings.max_length_ratio * shortest)
     return SampledGame(settings=settings, world=w, game_graph=gg, game=game, rewards=field,
                        build_seconds=time.perf_counter() - started, shortest_length=shortest)
+
+
+def _game_graph(world: World, settings: SampledGameSettings, rng: np.random.Generator,
+                start: np.ndarray | None, goal: np.ndarray | None,
+                offset_levels: int | None) -> GameGraph:
+    """BLUE's graph with its terminals: the maneuver lattice, or a road graph (with the
+    offset vertices when the settings ask for them, at ``offset_levels`` levels)."""
+    if settings.graph_type == 'lattice':
+        return lattice_game_graph(world, settings.graph_spacing_m, settings.min_turning_radius_m,
+                                  start, goal)
+    graph = build_graph(world.space, settings.graph_spec(), rng, root=_root(world, start))
+    if settings.offset_vertices:
+        spacing = settings.offset_spacing_m
+        points = offset_points(world, settings.reach_m, spacing,
+                               vehicle_radius=settings.vehicle_radius, levels=offset_levels)
+        graph = add_vertices(graph, world.space, points, new_radius=OFFSET_LINK * spacing,
+                             link_radius=max(graph.spacing, OFFSET_LINK * spacing))
+    return attach_terminals(world, graph, start, goal)
 
 
 def plan(world: Map, settings: SampledGameSettings, *,
@@ -332,7 +345,7 @@ def finish_plan(built: SampledGame, result: GameResult, *, compare: bool = True)
     red = [AmbushSite(float(game.site_xy[j, 0]), float(game.site_xy[j, 1]), float(result.red[j]),
                       float(game.site_rewards[j])) for j in order if result.red[j] > RED_TOLERANCE]
     started = time.perf_counter()
-    smoothed = bool(settings.smoothing and routes)
+    smoothed = bool(settings.smoothing_on and routes)
     if smoothed:
         zones = ZoneCheck(game.site_xy, settings.reach_m, settings.capture)
         routes = [PlannedRoute(r.probability, smooth_route(r.points, built.world.space, zones))

@@ -11,12 +11,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..builders import GRAPH_TYPES, GraphSpec
+from ..builders import BUILDERS, GraphSpec
 from ..checks import finite_float
 from ..errors import InvalidSettingsError
 from ..exposure import MIN_SPACING
 from ..occupancy import DEFAULT_OCCUPIED_THRESHOLD
 
+#: The road-graph builders, and the maneuver lattice (:mod:`~ambush_planner.sampled.lattice`).
+GRAPH_TYPES = (*BUILDERS, 'lattice')
 CAPTURE_RULES = ('segment', 'nodes')
 SITE_SAMPLINGS = ('lattice', 'random')
 #: Rounds of site generation on polygon maps by default, and the most accepted.
@@ -33,9 +35,13 @@ class SampledGameSettings:
 
     - ``ambush_radius``: RED's reach R (m): BLUE is caught when it passes within R of an ambush.
     - ``num_ambushes``: k, the number of ambushes RED sets (at distinct sites).
-    - ``graph_type``: ``'grid'`` (8-connected lattice), ``'prm'`` (PRM*, Algorithm 1) or
-      ``'rrg'`` (RRG, Algorithm 2).
-    - ``graph_spacing``: grid step (m); default R / 3.
+    - ``graph_type``: ``'grid'`` (8-connected lattice), ``'prm'`` (PRM*, Algorithm 1),
+      ``'rrg'`` (RRG, Algorithm 2) or ``'lattice'`` (forward maneuvers with a minimum turning
+      radius, :mod:`~ambush_planner.sampled.lattice`; no offset vertices, no smoothing).
+    - ``graph_spacing``: grid step (m); default R / 3. The maneuver lattice's step is the
+      nearest ``min_turning_radius / (n (1 + sqrt 2))``, n = 1, 2, ...
+    - ``min_turning_radius``: the maneuver lattice's turning radius M (m; > 0): every route
+      then has curvature at most 1/M; default R.
     - ``num_samples``: PRM*/RRG samples (RRG: iterations; vertices are the accepted ones + 1).
     - ``rrg_step``: RRG's Steer step eta (m); default R.
     - ``ambush_spacing``: ambush-site lattice step (m), or for random sites the mean spacing
@@ -88,6 +94,7 @@ class SampledGameSettings:
     num_ambushes: int = 1
     graph_type: str = 'grid'
     graph_spacing: float | None = None
+    min_turning_radius: float | None = None
     num_samples: int = 1000
     rrg_step: float | None = None
     ambush_spacing: float | None = None
@@ -118,7 +125,7 @@ class SampledGameSettings:
         _integer(self.num_samples, 'num_samples', 2)
         _integer(self.occupied_threshold, 'occupied_threshold', 1, 100)
         for name in ('graph_spacing', 'rrg_step', 'ambush_spacing', 'guarantee_spacing',
-                     'offset_spacing'):
+                     'offset_spacing', 'min_turning_radius'):
             value = getattr(self, name)
             if value is not None:
                 value = _length(value, name)
@@ -141,6 +148,9 @@ class SampledGameSettings:
             if getattr(self, name) is not None and not isinstance(getattr(self, name), bool):
                 raise InvalidSettingsError(f'{name} must be a bool or None, got '
                                            f'{getattr(self, name)!r}')
+        if self.graph_type == 'lattice' and self.offset_vertices:
+            raise InvalidSettingsError('the maneuver lattice takes no offset vertices (they would '
+                                       'join the lattice by straight edges of any heading)')
         if self.robust is True and self.ambush_sampling != 'lattice':
             raise InvalidSettingsError('robust planning needs ambush_sampling = lattice (random '
                                        'sites do not cover the map within a known radius)')
@@ -157,6 +167,17 @@ class SampledGameSettings:
     @property
     def graph_spacing_m(self) -> float:
         return self.graph_spacing if self.graph_spacing is not None else self.ambush_radius / 3
+
+    @property
+    def min_turning_radius_m(self) -> float:
+        return self.min_turning_radius if self.min_turning_radius is not None \
+            else self.ambush_radius
+
+    @property
+    def smoothing_on(self) -> bool:
+        """Whether routes are smoothed: as asked, never on the maneuver lattice (whose routes
+        already respect the turning radius, which shortcuts would break)."""
+        return self.smoothing and self.graph_type != 'lattice'
 
     @property
     def ambush_spacing_m(self) -> float:
@@ -205,8 +226,11 @@ class SampledGameSettings:
         return polygon_map if self.gap_sites is None else self.gap_sites
 
     def offset_vertices_on(self, polygon_map: bool) -> bool:
-        """Whether the graph gets the offset vertices on a polygon map or a grid."""
-        return polygon_map if self.offset_vertices is None else self.offset_vertices
+        """Whether the graph gets the offset vertices on a polygon map or a grid (never on
+        the maneuver lattice)."""
+        if self.offset_vertices is None:
+            return polygon_map and self.graph_type != 'lattice'
+        return self.offset_vertices
 
     def site_rounds_for(self, polygon_map: bool) -> int:
         """Rounds of site generation on a polygon map or a grid."""

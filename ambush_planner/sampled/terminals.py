@@ -15,6 +15,7 @@ capture rule and the routes need no special cases:
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -93,29 +94,47 @@ def attach_terminals(world: World, graph: RoadGraph, start: np.ndarray | None,
         graph = graph.with_vertices(np.array(poses), np.vstack(new_edges))
     start_vertex = n0 if start is not None else None
     goal_vertex = (n0 + (start is not None)) if goal is not None else None
-    n = graph.num_vertices
     e = graph.edges
-    tails = [e[:, 0], e[:, 1]]
-    heads = [e[:, 1], e[:, 0]]
-    seg_a, seg_b = [e[:, 0], e[:, 1]], [e[:, 1], e[:, 0]]
-    virtual = [np.zeros(2 * e.shape[0], dtype=bool)]
-    points = [graph.xy]
-    num_points = n
-    num_vertices = n
+    tails, heads = np.concatenate([e[:, 0], e[:, 1]]), np.concatenate([e[:, 1], e[:, 0]])
+    return close_terminals(
+        world, graph, graph.xy, np.arange(graph.num_vertices), tails, heads,
+        start_vertex, goal_vertex,
+        lambda segment, role: _segment_legs(world, graph, segment, role), start, goal)
+
+
+#: The legs of a source or sink segment: (segment, 'source'|'sink') -> (the vertices the legs
+#: join, the legs' ends on the segment (m)).
+Legs = Callable[[LineString | None, str], tuple[np.ndarray, np.ndarray]]
+
+
+def close_terminals(world: World, graph: RoadGraph, points: np.ndarray, point_of: np.ndarray,
+                    tails: np.ndarray, heads: np.ndarray, start_vertex: int | None,
+                    goal_vertex: int | None, legs: Legs, start: np.ndarray | None,
+                    goal: np.ndarray | None) -> GameGraph:
+    """The :class:`GameGraph` of ``graph``'s arcs ``tails -> heads`` (each driven along the
+    segment between the ``points`` of its ends, vertex ``v`` at ``points[point_of[v]]``) with
+    a virtual source entering the start vertex or the source segment's ``legs``, and the goal
+    vertex as the sink or a virtual sink at the end of the sink segment's ``legs``; checks
+    that the sink can be reached."""
+    num_vertices, num_points = graph.num_vertices, points.shape[0]
+    all_points = [points]
+    arc_tails, arc_heads = [tails], [heads]
+    seg_a, seg_b = [point_of[tails]], [point_of[heads]]
+    virtual = [np.zeros(tails.size, dtype=bool)]
     # Source side: a virtual source entering the start vertex, or the source segment's legs.
     source = num_vertices
     num_vertices += 1
     if start_vertex is not None:
-        vertices, ends = np.array([start_vertex]), np.array([start_vertex])
+        vertices, ends = np.array([start_vertex]), point_of[[start_vertex]]
     else:
-        vertices, leg_points = _segment_legs(world, graph, world.source, 'source')
+        vertices, leg_points = legs(world.source, 'source')
         ends = num_points + np.arange(vertices.size)
-        points.append(leg_points)
+        all_points.append(leg_points)
         num_points += vertices.size
-    tails.append(np.full(vertices.size, source))
-    heads.append(vertices)
+    arc_tails.append(np.full(vertices.size, source))
+    arc_heads.append(vertices)
     seg_a.append(ends)
-    seg_b.append(vertices)
+    seg_b.append(point_of[vertices])
     virtual.append(np.ones(vertices.size, dtype=bool))
     # Sink side: the goal vertex itself, or a virtual sink reached along the sink's legs.
     if goal_vertex is not None:
@@ -123,17 +142,17 @@ def attach_terminals(world: World, graph: RoadGraph, start: np.ndarray | None,
     else:
         sink = num_vertices
         num_vertices += 1
-        vertices, leg_points = _segment_legs(world, graph, world.sink, 'sink')
-        points.append(leg_points)
-        tails.append(vertices)
-        heads.append(np.full(vertices.size, sink))
-        seg_a.append(vertices)
+        vertices, leg_points = legs(world.sink, 'sink')
+        all_points.append(leg_points)
+        arc_tails.append(vertices)
+        arc_heads.append(np.full(vertices.size, sink))
+        seg_a.append(point_of[vertices])
         seg_b.append(num_points + np.arange(vertices.size))
         virtual.append(np.zeros(vertices.size, dtype=bool))
-        num_points += vertices.size
     game_graph = GameGraph(
-        graph=graph, points=np.vstack(points), num_vertices=num_vertices,
-        tails=np.concatenate(tails).astype(np.int64), heads=np.concatenate(heads).astype(np.int64),
+        graph=graph, points=np.vstack(all_points), num_vertices=num_vertices,
+        tails=np.concatenate(arc_tails).astype(np.int64),
+        heads=np.concatenate(arc_heads).astype(np.int64),
         seg_a=np.concatenate(seg_a).astype(np.int64), seg_b=np.concatenate(seg_b).astype(np.int64),
         tail_virtual=np.concatenate(virtual), source=source, sink=sink,
         start_vertex=start_vertex, goal_vertex=goal_vertex)

@@ -74,12 +74,25 @@ def test_nodes_sets_the_grid_spacing(capsys, tmp_path):
     assert doc['num_vertices'] == 16 * 8
 
 
+def test_the_maneuver_lattice_reports_its_turning_radius(capsys):
+    assert main(['sample', DEMO, *CITY, '--graph', 'lattice', '--min-turning-radius', '6',
+                 '--json']) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc['settings']['graph_type'] == 'lattice'
+    assert doc['settings']['min_turning_radius'] == 6.0 and not doc['settings']['smoothing']
+    assert doc['value'] == pytest.approx(1 / 3, abs=1e-9)        # the streets allow 6 m turns
+    assert main(['sample', DEMO, *CITY, '--graph', 'lattice', '--min-turning-radius', '6']) == 0
+    assert 'maneuver lattice: turning radius 6 m' in capsys.readouterr().out
+
+
 @pytest.mark.parametrize('extra, message', [
     (['--radius', '0'], 'ambush_radius must be > 0'),
     (['--radius', '4', '--start', '3;20', '--goal', '57,20'], '--start must be X,Y'),
     (['--radius', '4', '--start', '30,30', '--goal', '57,20'], 'start (30.000, 30.000) lies in'),
     (['--radius', '4', '--start', '3,20', '--goal', '99,20'], 'goal (99.000, 20.000) lies outside'),
     (['--radius', '4'], 'give both start and goal'),
+    (['--radius', '4', '--graph', 'lattice', '--min-turning-radius', '-1'],
+     'min_turning_radius must be > 0'),
 ])
 def test_bad_input_exits_2_with_a_message(capsys, extra, message):
     assert main(['sample', DEMO, *extra]) == 2

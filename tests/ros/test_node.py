@@ -16,6 +16,7 @@ from scipy.stats import chisquare
 
 from ambush_planner.continuous.cut import ambush_cut
 from ambush_planner.environments import paper_example
+from ambush_planner.geometry import turning_radius
 from ambush_planner.routes import with_point_count
 from ambush_planner.ros.conversions import (occupancy_grid_msg, path_points, polygon_map_msg,
                                             pose_stamped)
@@ -238,6 +239,24 @@ def test_a_length_budget_bounds_the_expected_length_and_a_bad_one_is_refused(pla
         assert 'max_length_ratio' in bad.error_msg
 
 
+def test_the_maneuver_lattice_hands_out_paths_the_vehicle_can_turn(start_node, client):
+    """graph_type lattice: every path handed out turns at radius >= min_turning_radius, and
+    the three corridors (2R apart) still give 1/3."""
+    turn = 1.0
+    start_node(parameters={**PARAMETERS, 'graph_type': 'lattice', 'min_turning_radius': turn})
+    MapPublisher(client).publish(occupancy_grid_msg(corridor_map()))
+    response = plan_when_map_arrives(client, plan_request(), timeout=60)
+    assert response.error_code == PlanRoute.Response.NONE, response.error_msg
+    d = response.distribution
+    assert d.game_value == pytest.approx(1 / 3, abs=1e-7) and d.certificate_gap <= 1e-7
+    paths = [path_points(r.path) for r in d.routes]
+    paths.append(path_points(client.call(DispatchRoute, f'{NODE}/dispatch',
+                                         DispatchRoute.Request(plan_id=d.plan_id)).path))
+    for points in paths:
+        assert turning_radius(points) >= turn * (1 - 1e-6)
+        assert np.allclose(points[[0, -1]], [START, GOAL])
+
+
 def test_parameters_are_validated_on_set(planner):
     _, client, _ = planner
 
@@ -251,6 +270,8 @@ def test_parameters_are_validated_on_set(planner):
     assert not set_param('ambush_radius', -1.0).successful
     assert not set_param('map_frame', 'odom').successful          # read-only
     assert set_param('graph_type', 'prm').successful
+    assert set_param('graph_type', 'lattice').successful
+    assert not set_param('min_turning_radius', -1.0).successful
     switch = set_param('gap_sites', 'maybe')
     assert not switch.successful and 'auto, on, off' in switch.reason
     assert not set_param('site_rounds', -2).successful

@@ -94,6 +94,7 @@ def test_the_node_defaults_are_the_cores():
 PLANNING = {
     'graph_type': ('prm', 'graph_type', 'prm'),
     'graph_spacing': (0.7, 'graph_spacing', 0.7),
+    'min_turning_radius': (2.5, 'min_turning_radius', 2.5),
     'num_samples': (500, 'num_samples', 500),
     'ambush_spacing': (0.3, 'ambush_spacing', 0.3),
     'capture': ('nodes', 'capture', 'nodes'),

@@ -116,6 +116,22 @@ def test_a_plan_replays_with_the_site_rounds_it_ran():
     assert inputs_key(cut) != inputs_key(polygon)                 # not one cached re-solve
 
 
+def test_a_lattice_plan_is_replayed_on_the_lattice_with_its_turning_radius():
+    """A plan logged with ``graph_type: lattice`` is solved again on the maneuver lattice
+    with the logged turning radius, not on today's default graph."""
+    from ambush_planner.geometry import turning_radius
+    from ambush_planner.runlog.replay import resolve, settings_of, world_of
+
+    grid_plan = read_log(SHIPPED).plans[0]                # the three-corridor map, R = 1 m
+    settings = dict(grid_plan.info.settings, graph_type='lattice', min_turning_radius=1.5)
+    entry = dataclasses.replace(grid_plan, info=dataclasses.replace(grid_plan.info,
+                                                                    settings=settings))
+    assert settings_of(entry).min_turning_radius == 1.5
+    replayed = resolve(entry, world_of(entry), None)
+    assert replayed.graph.kind == 'lattice'
+    assert min(turning_radius(r.points) for r in replayed.routes) >= 1.5 * (1 - 1e-9)
+
+
 def test_a_replay_on_other_sources_says_so(monkeypatch):
     import ambush_planner.runlog.replay as replay_module
     log = read_log(SHIPPED)
