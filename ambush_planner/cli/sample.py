@@ -52,6 +52,9 @@ def add_game_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument('--min-turning-radius', type=float, metavar='M',
                    help='lattice: the vehicle\'s minimum turning radius (m; default R); every '
                         'route has curvature <= 1/M')
+    p.add_argument('--start-heading', type=float, metavar='DEG',
+                   help='lattice: the direction the vehicle faces at --start (degrees, '
+                        'counter-clockwise from +x; default: any)')
     p.add_argument('--ambush-spacing', type=float, metavar='H',
                    help='ambush-site lattice step (m; default R/3)')
     p.add_argument('--ambush-sampling', default=default('ambush_sampling'),
@@ -200,7 +203,8 @@ def game_inputs(args: argparse.Namespace) -> tuple[PolygonEnvironment | Occupanc
     rewards = OccupancyGrid.from_yaml(args.rewards) if args.rewards else None
     return world, settings_from(args, world), dict(
         start=parse_point(args.start, 'start'), goal=parse_point(args.goal, 'goal'),
-        rewards=rewards, time_limit=args.time_limit)
+        rewards=rewards, time_limit=args.time_limit,
+        start_heading=None if args.start_heading is None else math.radians(args.start_heading))
 
 
 def run(args: argparse.Namespace) -> int:

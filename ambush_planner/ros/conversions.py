@@ -25,12 +25,12 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from ..occupancy import OccupancyGrid
 from ..polygon import PolygonEnvironment
-from ..runlog.messages import path_points, pose_xy
+from ..runlog.messages import path_points, pose_xy, pose_yaw
 from ..sampled import SampledPlan
 from .mission import Mission
 
 __all__ = ['markers_msg', 'mission_state_msg', 'occupancy_grid_msg', 'path_msg', 'path_points',
-           'polygon_map_msg', 'pose_stamped', 'pose_xy', 'quaternion_from_yaw',
+           'polygon_map_msg', 'pose_stamped', 'pose_xy', 'pose_yaw', 'quaternion_from_yaw',
            'route_distribution_msg']
 
 

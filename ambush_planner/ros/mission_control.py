@@ -46,6 +46,7 @@ class MissionControl:
                  recorder: NullRecorder) -> None:
         self._node, self._lock, self.lane, self._recorder = node, lock, lane, recorder
         self.vehicle: tuple[float, float] | None = None     # map-frame metres
+        self.vehicle_heading: float | None = None            # rad, counter-clockwise from +x
         self._mission: Mission | None = None
         self._started = 0                                    # missions so far
         self._path_pub = node.create_lifecycle_publisher(Path, '~/dispatched_path', RELIABLE)
@@ -71,7 +72,7 @@ class MissionControl:
                 'no tf in this stack) or not finite', throttle_duration_sec=5.0)
             return
         with self._lock:
-            self.vehicle = (x, y)
+            self.vehicle, self.vehicle_heading = (x, y), conversions.pose_yaw(msg.pose)
             mission = self._mission
             arrived = mission is not None and mission.active and mission.record((x, y))
             if arrived:
@@ -161,10 +162,11 @@ class MissionControl:
                 return
             mission.throttle.started(time.monotonic())
             start, zones = mission.position, mission.start_zones() if replan else None
+            heading = self.vehicle_heading
         try:
             inputs = self._node.plan_inputs(start, mission.goal, mission.ambush_radius,
                                             mission.num_ambushes, start_zones=zones,
-                                            mission_id=mission.mission_id)
+                                            mission_id=mission.mission_id, start_heading=heading)
         except RequestError as exc:
             with self._lock:
                 mission.throttle.finished()

@@ -376,10 +376,12 @@ class AmbushPlannerNode(LifecycleNode):
 
     def plan_inputs(self, start: tuple[float, float], goal: tuple[float, float], radius: float,
                     k: int, *, start_zones=None, mission_id: str = '',
-                    length_ratio: float | None = None) -> PlanInputs:
+                    length_ratio: float | None = None,
+                    start_heading: float | None = None) -> PlanInputs:
         """What a plan from ``start`` to ``goal`` (m) with R = ``radius``, k ambushes and the
         length budget ``length_ratio`` (None: the parameter's) depends on, on the latest maps;
-        raises RequestError (no map, bad settings)."""
+        the vehicle's ``start_heading`` (rad) counts on the maneuver lattice only. Raises
+        RequestError (no map, bad settings)."""
         with self._lock:
             world, rewards, rewards_version = self._world, self._rewards, self._reward_version
             reward_message = self._reward_message
@@ -394,6 +396,8 @@ class AmbushPlannerNode(LifecycleNode):
                           start=start, goal=goal, settings=settings,
                           time_limit=float(self.params['solver_time_limit']),
                           start_zones=start_zones, mission_id=mission_id,
+                          start_heading=start_heading if settings.graph_type == 'lattice'
+                          else None,
                           world=world, rewards=rewards, reward_message=reward_message)
 
     def query_inputs(self, start, goal_pose, radius: float, k: int,
@@ -401,18 +405,23 @@ class AmbushPlannerNode(LifecycleNode):
         """Check a query (before any solve) and resolve its defaults; raises RequestError.
         ``start`` is a PoseStamped, or None for the vehicle's latest pose."""
         with self._lock:
-            world, vehicle = self._world, self.missions.vehicle
+            world = self._world
+            vehicle, heading = self.missions.vehicle, self.missions.vehicle_heading
         if world is None:
             raise RequestError(E.NO_MAP, NO_MAP_MESSAGE)
         goal = check_pose(goal_pose, 'goal', self.map_frame)
-        start_xy = vehicle if start is None else check_pose(start, 'start', self.map_frame)
+        if start is not None:
+            vehicle = check_pose(start, 'start', self.map_frame)
+            heading = conversions.pose_yaw(start)
+        start_xy = vehicle
         if start_xy is None:
             raise RequestError(NO_VEHICLE_POSE, 'no vehicle pose received yet on '
                                                 f'{self.params["vehicle_pose_topic"]!r}')
         radius, k = check_game(radius, k, (float(self.params['ambush_radius']),
                                            int(self.params['num_ambushes'])), world.map.bounds)
         return self.plan_inputs(start_xy, goal, radius, k,
-                                length_ratio=check_length_ratio(length_ratio))
+                                length_ratio=check_length_ratio(length_ratio),
+                                start_heading=heading)
 
     async def solve(self, inputs: PlanInputs, lane: SolveLane | None = None,
                     key: Hashable | None = None, progress: ProgressCallback | None = None,

@@ -54,7 +54,9 @@ class ReceivedMap:
 class PlanInputs:
     """Everything a plan depends on; equal inputs share one solve (the maps compare by version).
     ``start_zones``: the safe zones in place of the start's disc (a plan from mid-route), or
-    None. ``mission_id``: the mission the plan is for (``''``: a query)."""
+    None. ``mission_id``: the mission the plan is for (``''``: a query). ``start_heading``: the
+    direction (rad) the vehicle faces at the start, for the maneuver lattice (None: free, and
+    on every other graph)."""
 
     world_version: int
     reward_version: int
@@ -64,6 +66,7 @@ class PlanInputs:
     time_limit: float
     start_zones: tuple[SafeZone, ...] | None = None
     mission_id: str = ''
+    start_heading: float | None = None
     world: ReceivedMap = field(default=None, compare=False, repr=False)   # type: ignore[assignment]
     rewards: OccupancyGrid | None = field(default=None, compare=False, repr=False)
     #: The reward map's message and when it arrived (ns), for the run log.
@@ -74,7 +77,8 @@ class PlanInputs:
         its keyword arguments (``progress``: its reports, in the node's process)."""
         return (plan, self.world.map, self.settings), dict(
             start=self.start, goal=self.goal, rewards=self.rewards,
-            start_zones=self.start_zones, time_limit=self.time_limit,
+            start_zones=self.start_zones, start_heading=self.start_heading,
+            time_limit=self.time_limit,
             timeout=self.time_limit, **({'progress': progress} if progress else {}))
 
 

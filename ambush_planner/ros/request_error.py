@@ -56,8 +56,9 @@ def check_pose(pose: Any, name: str, map_frame: str) -> tuple[float, float]:
         raise RequestError(E.INVALID_REQUEST, f'{name} position is not finite')
     q = pose.pose.orientation
     if not all(math.isfinite(v) for v in (q.x, q.y, q.z, q.w)):
-        raise RequestError(E.INVALID_REQUEST, f'{name} orientation is not finite (the plan '
-                                              'ignores it, but a NaN or Inf is a broken request)')
+        raise RequestError(E.INVALID_REQUEST, f'{name} orientation is not finite (the maneuver '
+                                              'lattice starts along it; other graphs ignore it, '
+                                              'but a NaN or Inf is a broken request)')
     return x, y
 
 

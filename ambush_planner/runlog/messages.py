@@ -65,6 +65,14 @@ def pose_xy(pose: Any) -> tuple[float, float]:
     return float(pose.pose.position.x), float(pose.pose.position.y)
 
 
+def pose_yaw(pose: Any) -> float:
+    """Yaw (rad, counter-clockwise from +x) of a decoded ``geometry_msgs/PoseStamped`` (or
+    any message with ``pose.orientation``): the heading the quaternion turns +x to in the
+    plane, for a quaternion of any norm (0 for the zero quaternion)."""
+    q = pose.pose.orientation
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), q.w * q.w + q.x * q.x - q.y * q.y - q.z * q.z)
+
+
 def path_points(path: Any) -> np.ndarray:
     """The ``(N, 2)`` points (m) of a decoded ``nav_msgs/Path``."""
     return np.array([pose_xy(p) for p in path.poses], dtype=float).reshape(-1, 2)

@@ -51,8 +51,9 @@ class PlanInfo:
     ``start_zones``: the safe zones ``plan()`` had in place of the start's disc, each
     ``{"points": [[x, y], ...], "radius": r}`` (None: the start's disc); ``mission_id``: the
     mission the plan was for (``''``: a query); ``site_rounds``: the site rounds the plan ran
-    (fewer than the settings allow when the time limit stopped them). Logs written before these
-    fields read as None and ``''``.
+    (fewer than the settings allow when the time limit stopped them); ``start_heading``: the
+    direction (rad) the vehicle faced at the start, on the maneuver lattice (None: free). Logs
+    written before these fields read as None and ``''``.
     """
 
     plan_id: str
@@ -71,6 +72,7 @@ class PlanInfo:
     start_zones: list[dict[str, Any]] | None = None
     mission_id: str = ''
     site_rounds: int | None = None
+    start_heading: float | None = None
 
 
 @dataclass(frozen=True)

@@ -184,7 +184,8 @@ def inputs_key(entry: PlanEntry) -> str:
     (plans are deterministic given their inputs)."""
     info = entry.info
     return json.dumps([info.map_sha256, info.reward_sha256, info.settings, info.site_rounds,
-                       info.start, info.goal, info.start_zones, info.solver], sort_keys=True,
+                       info.start, info.goal, info.start_zones, info.solver,
+                       info.start_heading], sort_keys=True,
                       default=str)
 
 
@@ -195,6 +196,7 @@ def resolve(entry: PlanEntry, world: Any, rewards: Any) -> SampledPlan:
                 start=tuple(info.start) if info.start is not None else None,
                 goal=tuple(info.goal) if info.goal is not None else None,
                 rewards=rewards, method=solve_method(info.solver), time_limit=None,
+                start_heading=info.start_heading,
                 start_zones=None if info.start_zones is None else tuple(
                     SafeZone.along(zone['points'], zone['radius']) for zone in info.start_zones))
 

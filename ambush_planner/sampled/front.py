@@ -47,13 +47,15 @@ def plan_front(world: Map, settings: SampledGameSettings, *,
                rewards: OccupancyGrid | None = None, method: str = 'auto',
                time_limit: float | None = DEFAULT_TIME_LIMIT,
                start_zones: Sequence[SafeZone] | None = None,
-               max_solves: int = MAX_FRONT_SOLVES) -> SampledFront:
+               max_solves: int = MAX_FRONT_SOLVES,
+               start_heading: float | None = None) -> SampledFront:
     """The front of ``world``'s sampled game (arguments as :func:`~ambush_planner.sampled.plan`;
     ``settings.max_length_ratio`` is ignored). ``time_limit`` (s) bounds the unbudgeted plan
     and each of the front's solves."""
     started = time.perf_counter()
     free = dataclasses.replace(settings, max_length_ratio=0.0)
-    built = build(world, free, start=start, goal=goal, rewards=rewards, start_zones=start_zones)
+    built = build(world, free, start=start, goal=goal, rewards=rewards, start_zones=start_zones,
+                  start_heading=start_heading)
     unbudgeted = plan_built(built, method=method, time_limit=time_limit)
     built = dataclasses.replace(built, game=unbudgeted.game)
     front = pareto_front(unbudgeted.game, method=method, time_limit=time_limit,

@@ -9,16 +9,22 @@ arc of the game through vertices of its own, so the capture rule, the routes and
 see a game graph like any other (:class:`~ambush_planner.sampled.terminals.GameGraph`, road
 graph kind ``'lattice'``).
 
-Terminals, heading free:
+Terminals:
 
-- a start pose joins every state within ``2 M`` plus one step by the circular arc that leaves
-  the start and arrives at the state along its heading, when that arc turns by less than 90
-  degrees with radius at least M and is free; a goal pose likewise, by the arc leaving the state
-  along its heading; start and goal within that distance are joined by a straight when free;
+- a start pose without a heading joins every state within ``2 M`` plus one step by the
+  circular arc that leaves the start and arrives at the state along its heading, when that arc
+  turns by less than 90 degrees with radius at least M and is free; a goal pose likewise, by
+  the arc leaving the state along its heading; start and goal within that distance are joined
+  by a straight when free;
+- a start pose with a heading (the direction the vehicle faces) joins each of those states by
+  the shortest free Dubins path (turn of radius M, straight, turn of radius M) from the pose
+  to the state, so that the route leaves along the heading;
 - a source segment (polygon maps) enters a state along its heading: the straight leg, at
   most two steps long, from the segment to the state; a sink segment is left the same way.
 """
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from scipy.spatial import cKDTree
@@ -28,8 +34,8 @@ from ..builders import RoadGraph, canonical_edges
 from ..builders.graph import MAX_VERTICES
 from ..errors import InvalidSettingsError, NoPathError
 from ..geometry import lattice, lattice_shape
-from .maneuvers import (NUM_HEADINGS, TURN_FACTOR, arc_points, heading_vector,
-                        motion_primitives, tangent_arc, turn_steps)
+from .maneuvers import (HEADING_STEP, NUM_HEADINGS, TURN_FACTOR, arc_points, dubins_paths,
+                        heading_vector, motion_primitives, tangent_arc, turn_steps)
 from .terminals import LEG_END_MARGIN, LEG_SHORTENING, GameGraph, close_terminals
 from .world import World
 
@@ -82,9 +88,12 @@ class _Chains:
 
 
 def lattice_game_graph(world: World, spacing: float, turning_radius: float,
-                       start: np.ndarray | None, goal: np.ndarray | None) -> GameGraph:
+                       start: np.ndarray | None, goal: np.ndarray | None,
+                       start_heading: float | None = None) -> GameGraph:
     """The game graph of the maneuver lattice (see the module docstring) for a minimum turning
-    radius ``turning_radius`` (m) and a lattice step near ``spacing`` (m)."""
+    radius ``turning_radius`` (m) and a lattice step near ``spacing`` (m); ``start_heading``
+    (rad, counter-clockwise from +x): the direction the vehicle faces at the start (None:
+    free)."""
     space = world.space
     n = turn_steps(turning_radius, spacing)
     step = lattice_step(turning_radius, spacing)
@@ -120,10 +129,13 @@ def lattice_game_graph(world: World, spacing: float, turning_radius: float,
     reach = 2.0 * turning_radius + step
     start_vertex = None if start is None else chains.vertex(start)
     goal_vertex = None if goal is None else chains.vertex(goal)
-    for vertex, pose, leaving in ((start_vertex, start, False), (goal_vertex, goal, True)):
+    for vertex, pose, leaving, heading in ((start_vertex, start, False, start_heading),
+                                           (goal_vertex, goal, True, None)):
         if vertex is not None:
-            _pose_arcs(world, chains, point_xy, vertex, pose, turning_radius, reach, leaving)
-    if start_vertex is not None and goal_vertex is not None and np.hypot(*(goal - start)) <= reach \
+            _pose_arcs(world, chains, point_xy, vertex, pose, turning_radius, reach, leaving,
+                       heading)
+    if start_vertex is not None and goal_vertex is not None and start_heading is None \
+            and np.hypot(*(goal - start)) <= reach \
             and space.segments_free(start[None], goal[None])[0]:
         chains.add(np.array([start_vertex]), np.array([goal_vertex]), np.array([[start, goal]]))
     tails, heads = chains.arcs()
@@ -141,40 +153,70 @@ def lattice_game_graph(world: World, spacing: float, turning_radius: float,
     state_heading = state_points % NUM_HEADINGS
     graph = RoadGraph(xy=xy, edges=canonical_edges(np.column_stack([tails, heads])),
                       spacing=step, kind='lattice')
-    return _with_terminals(world, graph, tails, heads, state_xy, state_heading, step,
-                           start_vertex, goal_vertex, start, goal)
+    try:
+        return _with_terminals(world, graph, tails, heads, state_xy, state_heading, step,
+                               start_vertex, goal_vertex, start, goal)
+    except NoPathError:
+        if start_heading is None:
+            raise
+        raise NoPathError(f'facing {math.degrees(start_heading):.0f} degrees at the start and '
+                          f'turning at radius >= {turning_radius:g} m, driving forward only, the '
+                          'vehicle has no route to the goal on the maneuver lattice') from None
 
 
 def _pose_arcs(world: World, chains: _Chains, point_xy: np.ndarray, vertex: int,
-               pose: np.ndarray, turning_radius: float, reach: float, leaving: bool) -> None:
+               pose: np.ndarray, turning_radius: float, reach: float, leaving: bool,
+               heading: float | None = None) -> None:
     """Arcs between the pose ``vertex`` at ``pose`` and the states within ``reach``: into them
-    (a start, ``leaving`` False) or out of them (a goal)."""
+    (a start, ``leaving`` False) or out of them (a goal). A start with a ``heading`` (rad)
+    joins each state by its shortest free Dubins path instead of a single arc."""
     if point_xy.shape[0] == 0:
         return
     near = np.asarray(cKDTree(point_xy).query_ball_point(pose, reach), dtype=np.int64)
     limit = (1.0 + RADIUS_TOLERANCE) / turning_radius
-    by_count: dict[int, list[tuple[int, np.ndarray]]] = {}
+    found: list[tuple[int, float, np.ndarray]] = []        # (state, length, polyline)
     for p in near:
         for h in range(NUM_HEADINGS):
+            state = p * NUM_HEADINGS + h
+            if heading is not None:
+                found += [(state, length, points) for length, points in
+                          dubins_paths(pose, heading, point_xy[p], h * HEADING_STEP,
+                                       turning_radius) if points.shape[0] >= 2]
+                continue
             direction = heading_vector(h) if leaving else -heading_vector(h)
             arc = tangent_arc(point_xy[p], direction, pose)
             if arc is None or abs(arc[0]) > limit:
                 continue
             points = arc_points(point_xy[p], direction, *arc)
             points[-1] = pose
-            if not leaving:
-                points = points[::-1]
-            by_count.setdefault(points.shape[0], []).append((p * NUM_HEADINGS + h, points))
-    for found in by_count.values():
-        states = np.array([state for state, _ in found])
-        polylines = np.array([points for _, points in found])
-        a, b = polylines[:, :-1].reshape(-1, 2), polylines[:, 1:].reshape(-1, 2)
-        ok = world.space.segments_free(a, b).reshape(states.size, -1).all(axis=1)
-        pose_side = np.full(int(ok.sum()), vertex)
+            found.append((state, arc[1], points if leaving else points[::-1]))
+    free = _free_polylines(world, [points for _, _, points in found])
+    best: dict[int, tuple[float, np.ndarray]] = {}
+    for (state, length, points), ok in zip(found, free):
+        if ok and (state not in best or length < best[state][0]):
+            best[state] = (length, points)
+    by_count: dict[int, list[tuple[int, np.ndarray]]] = {}
+    for state, (_, points) in best.items():
+        by_count.setdefault(points.shape[0], []).append((state, points))
+    for group in by_count.values():
+        states = np.array([state for state, _ in group])
+        polylines = np.array([points for _, points in group])
+        pose_side = np.full(states.size, vertex)
         if leaving:
-            chains.add(states[ok], pose_side, polylines[ok])
+            chains.add(states, pose_side, polylines)
         else:
-            chains.add(pose_side, states[ok], polylines[ok])
+            chains.add(pose_side, states, polylines)
+
+
+def _free_polylines(world: World, polylines: list[np.ndarray]) -> np.ndarray:
+    """Whether each polyline lies in the free space (all its segments, in one check)."""
+    if not polylines:
+        return np.zeros(0, dtype=bool)
+    a = np.vstack([points[:-1] for points in polylines])
+    b = np.vstack([points[1:] for points in polylines])
+    segment_free = world.space.segments_free(a, b)
+    counts = np.array([points.shape[0] - 1 for points in polylines])
+    return np.logical_and.reduceat(segment_free, np.cumsum(counts) - counts)
 
 
 def _with_terminals(world: World, graph: RoadGraph, tails: np.ndarray, heads: np.ndarray,

@@ -21,12 +21,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: Headings of the lattice (multiples of 45 degrees).
+#: Headings of the lattice (multiples of 45 degrees), and the angle between two (rad).
 NUM_HEADINGS = 8
+HEADING_STEP = 2 * math.pi / NUM_HEADINGS
 #: Largest angle (rad) an arc turns between two consecutive polyline vertices.
 ARC_STEP = math.pi / 16
 #: 1 + sqrt(2): a 45-degree turn of radius ``n * TURN_FACTOR`` steps lands on the lattice.
 TURN_FACTOR = 1.0 + math.sqrt(2.0)
+#: The four Dubins words with a straight in the middle: (first turn, last turn), +1 = left.
+CSC_WORDS = ((1, 1), (-1, -1), (1, -1), (-1, 1))
 
 
 @dataclass(frozen=True, eq=False)
@@ -47,7 +50,7 @@ class Primitive:
 
 def heading_vector(heading: int | np.ndarray) -> np.ndarray:
     """Unit vector(s) of heading index ``heading``."""
-    angle = np.asarray(heading) * (math.pi / 4)
+    angle = np.asarray(heading) * HEADING_STEP
     return np.stack([np.cos(angle), np.sin(angle)], axis=-1)
 
 
@@ -132,3 +135,39 @@ def tangent_arc(point: np.ndarray, direction: np.ndarray, target: np.ndarray
         return 0.0, chord
     curvature = 2.0 * sine / chord
     return curvature, 2.0 * half_turn / curvature
+
+
+def dubins_paths(start: np.ndarray, heading: float, end: np.ndarray, end_heading: float,
+                 radius: float) -> list[tuple[float, np.ndarray]]:
+    """The Dubins paths of the words LSL, RSR, LSR and RSL from the pose (``start``,
+    ``heading``) to (``end``, ``end_heading``) (headings in rad, counter-clockwise from +x):
+    a turn of ``radius``, a straight along the circles' common tangent, a turn of ``radius``.
+    Each that exists, as (length, polyline from ``start`` to ``end``); a turn may be up to a
+    full circle."""
+    p0, p1 = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
+    u0 = np.array([math.cos(heading), math.sin(heading)])
+    u1 = np.array([math.cos(end_heading), math.sin(end_heading)])
+    paths = []
+    for first, last in CSC_WORDS:
+        c0 = p0 + first * radius * np.array([-u0[1], u0[0]])      # the turning circles' centres
+        c1 = p1 + last * radius * np.array([-u1[1], u1[0]])
+        d = c1 - c0
+        distance, bearing = float(np.hypot(*d)), math.atan2(d[1], d[0])
+        if first == last:                     # outer tangent, parallel to the centres' line
+            straight, direction = distance, bearing
+        elif distance >= 2 * radius:          # inner tangent, crossing between the circles
+            straight = math.sqrt(distance * distance - 4 * radius * radius)
+            direction = bearing + first * math.atan2(2 * radius, straight)
+        else:
+            continue
+        turn0 = (first * (direction - heading)) % (2 * math.pi)
+        turn1 = (last * (end_heading - direction)) % (2 * math.pi)
+        u = np.array([math.cos(direction), math.sin(direction)])
+        arc0 = arc_points(p0, u0, first / radius, turn0 * radius)
+        arc1 = arc_points(arc0[-1] + straight * u, u, last / radius, turn1 * radius)
+        points = np.vstack([arc0, arc1])
+        points = points[np.concatenate([[True], np.hypot(*np.diff(points, axis=0).T)
+                                        > 1e-12 * radius])]
+        points[-1] = p1
+        paths.append((radius * (turn0 + turn1) + straight, points))
+    return paths

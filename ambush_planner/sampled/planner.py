@@ -7,6 +7,7 @@ routes as polylines in map metres -> the continuous guarantee. Pure: no ROS.
 from __future__ import annotations
 
 import dataclasses
+import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -163,7 +164,8 @@ class SampledGame:
 def build(world: Map, settings: SampledGameSettings, *,
           start: tuple[float, float] | None = None, goal: tuple[float, float] | None = None,
           rewards: OccupancyGrid | None = None,
-          start_zones: Sequence[SafeZone] | None = None) -> SampledGame:
+          start_zones: Sequence[SafeZone] | None = None,
+          start_heading: float | None = None) -> SampledGame:
     """Everything of :func:`plan` up to the LP: graph, terminals, sites, capture matrix."""
     started = time.perf_counter()
     if not isinstance(settings, SampledGameSettings):
@@ -189,7 +191,8 @@ def build(world: Map, settings: SampledGameSettings, *,
     gaps = world_gaps(w, radius, settings.vehicle_radius) \
         if with_sites or (with_offsets and polygon_map) else None
     gg = _game_graph(w, settings, rng, start_xy, goal_xy,
-                     None if gaps is None else gaps.cut_count)
+                     None if gaps is None else gaps.cut_count,
+                     _heading(start_heading) if start_xy is not None else None)
     field = _reward_field(w, settings, rewards, start_xy, goal_xy, start_zones)
     sites = ambush_sites(w.region, settings.ambush_spacing_m, settings.ambush_sampling, rng,
                          margin)
@@ -215,12 +218,13 @@ def build(world: Map, settings: SampledGameSettings, *,
 
 def _game_graph(world: World, settings: SampledGameSettings, rng: np.random.Generator,
                 start: np.ndarray | None, goal: np.ndarray | None,
-                offset_levels: int | None) -> GameGraph:
-    """BLUE's graph with its terminals: the maneuver lattice, or a road graph (with the
-    offset vertices when the settings ask for them, at ``offset_levels`` levels)."""
+                offset_levels: int | None, start_heading: float | None) -> GameGraph:
+    """BLUE's graph with its terminals: the maneuver lattice (leaving the start along
+    ``start_heading`` if given), or a road graph (with the offset vertices when the settings
+    ask for them, at ``offset_levels`` levels; a road graph ignores the heading)."""
     if settings.graph_type == 'lattice':
         return lattice_game_graph(world, settings.graph_spacing_m, settings.min_turning_radius_m,
-                                  start, goal)
+                                  start, goal, start_heading)
     graph = build_graph(world.space, settings.graph_spec(), rng, root=_root(world, start))
     if settings.offset_vertices:
         spacing = settings.offset_spacing_m
@@ -235,7 +239,8 @@ def plan(world: Map, settings: SampledGameSettings, *,
          start: tuple[float, float] | None = None, goal: tuple[float, float] | None = None,
          rewards: OccupancyGrid | None = None, method: str = 'auto',
          time_limit: float | None = DEFAULT_TIME_LIMIT, start_zones: Sequence[SafeZone] | None = None,
-         progress: ProgressCallback | None = None) -> SampledPlan:
+         progress: ProgressCallback | None = None,
+         start_heading: float | None = None) -> SampledPlan:
     """Solve the sampled ambush game on ``world`` (a polygon environment or occupancy grid).
 
     ``start``/``goal`` are map-frame positions (m); for a polygon environment ``None`` means
@@ -246,7 +251,9 @@ def plan(world: Map, settings: SampledGameSettings, *,
     ``safe_radius`` around the start, or the source segment); a plan from mid-route passes
     the driven path with radius R. The goal keeps its zone. ``progress`` receives a
     :class:`~ambush_planner.progress.Progress` per stage (graph built, each fast-solver
-    round, each solved game, each site round).
+    round, each solved game, each site round). ``start_heading`` (rad, counter-clockwise from
+    +x, map frame): the direction the vehicle faces at ``start``; the maneuver lattice leaves
+    the start along it (None: any direction); other graphs ignore it.
 
     With site rounds (``settings.site_rounds``; on by default for polygon maps) the LP is
     solved again with RED's sites where BLUE's routes were exposed (:func:`refine_sites`);
@@ -260,7 +267,7 @@ def plan(world: Map, settings: SampledGameSettings, *,
     """
     deadline = None if time_limit is None else time.perf_counter() + ROUNDS_SHARE * time_limit
     built = build(world, settings, start=start, goal=goal, rewards=rewards,
-                  start_zones=start_zones)
+                  start_zones=start_zones, start_heading=start_heading)
     return plan_built(built, method=method, time_limit=time_limit, progress=progress,
                       rounds_deadline=deadline)
 
@@ -411,6 +418,20 @@ def _guarantee(built: SampledGame, routes: list[PlannedRoute]) -> Guarantee:
     return continuous_guarantee(routes, built.rewards, built.world.region,
                                 settings.ambush_radius, settings.guarantee_spacing_m,
                                 settings.num_ambushes)
+
+
+def _heading(heading: float | None) -> float | None:
+    """A start heading (rad) checked finite, or None."""
+    if heading is None:
+        return None
+    try:
+        value = float(heading)
+    except (TypeError, ValueError):
+        raise InvalidSettingsError(f'start_heading must be a number (rad), got {heading!r}') \
+            from None
+    if not math.isfinite(value):
+        raise InvalidSettingsError(f'start_heading must be finite, got {heading!r}')
+    return value
 
 
 def _root(world: World, start: np.ndarray | None) -> np.ndarray | None:

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from importlib.resources import files
 
@@ -9,6 +10,7 @@ import pytest
 
 from ambush_planner.cli import main
 from ambush_planner.environments import corridor
+from ambush_planner.sampled.maneuvers import ARC_STEP
 
 DEMO = str(files('ambush_planner') / 'data' / 'demo_city.yaml')
 CITY = ['--radius', '4', '--start', '3,20', '--goal', '57,20', '--seed', '0']
@@ -83,6 +85,19 @@ def test_the_maneuver_lattice_reports_its_turning_radius(capsys):
     assert doc['value'] == pytest.approx(1 / 3, abs=1e-9)        # the streets allow 6 m turns
     assert main(['sample', DEMO, *CITY, '--graph', 'lattice', '--min-turning-radius', '6']) == 0
     assert 'maneuver lattice: turning radius 6 m' in capsys.readouterr().out
+
+
+def test_a_start_heading_is_where_the_lattice_routes_leave_to(capsys):
+    lattice = ['--graph', 'lattice', '--min-turning-radius', '4']
+    assert main(['sample', DEMO, *CITY, *lattice, '--start-heading', '0', '--json']) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc['value'] >= 1 / 3 - 1e-9
+    for route in doc['routes']:                  # eastwards, within half an arc step
+        (x0, y0), (x1, y1) = route['points'][:2]
+        assert abs(math.atan2(y1 - y0, x1 - x0)) <= ARC_STEP / 2 + 1e-9
+    # Facing the depot yard's west wall, 1 m away, with 4 m turns: no way out forward.
+    assert main(['sample', DEMO, *CITY, *lattice, '--start-heading', '180']) == 2
+    assert 'facing 180 degrees' in capsys.readouterr().err
 
 
 @pytest.mark.parametrize('extra, message', [

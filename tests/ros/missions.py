@@ -9,7 +9,8 @@ from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped
 from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 from nav_msgs.msg import Path
 
-from ambush_planner.ros.conversions import occupancy_grid_msg, path_points, pose_stamped
+from ambush_planner.ros.conversions import (occupancy_grid_msg, path_points, pose_stamped,
+                                            quaternion_from_yaw)
 from ambush_planner.ros.qos import EVERY
 
 from .harness import LATCHED, RosClient
@@ -32,6 +33,7 @@ class Vehicle:
         self.paths: list[tuple[float, np.ndarray]] = []
         self.states: list[MissionState] = []
         self.distributions: list[RouteDistribution] = []
+        self.yaw = 0.0                      # the heading its poses report (rad)
         n = client.node
         n.create_subscription(Path, f'{node}/dispatched_path', self._on_path, 10)
         n.create_subscription(MissionState, f'{node}/mission_state', self.states.append, EVERY)
@@ -47,7 +49,7 @@ class Vehicle:
         msg = PoseWithCovarianceStamped()
         msg.header.frame_id = 'map'
         msg.pose.pose.position.x, msg.pose.pose.position.y = map(float, xy)
-        msg.pose.pose.orientation.w = 1.0
+        msg.pose.pose.orientation = quaternion_from_yaw(self.yaw)
         self._pose.publish(msg)
 
     def wait_until_heard(self, xy, timeout: float = 30.0) -> None:

@@ -12,10 +12,12 @@ from rcl_interfaces.srv import SetParameters
 from rclpy.parameter import Parameter
 from visualization_msgs.msg import Marker, MarkerArray
 
+from ambush_planner.geometry import turning_radius
 from ambush_planner.occupancy import OccupancyGrid
 from ambush_planner.ros.conversions import occupancy_grid_msg, path_points
 from ambush_planner.routes import with_point_count
 from ambush_planner.runlog.reader import read_log
+from ambush_planner.sampled.maneuvers import ARC_STEP
 
 from .harness import LATCHED, wait_for_map
 from .maps import GOAL, RESOLUTION, START, corridor_map, crosses, in_free_space
@@ -93,6 +95,23 @@ def test_a_goal_starts_a_mission_from_the_vehicle_pose_and_arrival_ends_it(missi
     van.at(GOAL + np.array([0.5, 0.0]))                          # within goal_tolerance (1 m)
     done = van.wait_for_state(S.SUCCEEDED)
     assert done.mission_id == state.mission_id
+
+
+def test_a_mission_on_the_maneuver_lattice_leaves_the_way_the_vehicle_faces(start_node, client):
+    """graph_type lattice: the mission's route starts along the heading of the vehicle's
+    pose (north here, within half an arc step) and turns at radius >= min_turning_radius."""
+    start_node(parameters={**PARAMETERS, 'graph_type': 'lattice', 'min_turning_radius': 1.0})
+    MapStream(client).publish()
+    van = Vehicle(client)
+    van.yaw = np.pi / 2
+    van.wait_until_heard(START)
+    van.go_to(GOAL)
+    van.wait_for_paths(1, timeout=60)
+    path = van.paths[0][1]
+    assert np.allclose(path[[0, -1]], [START, GOAL])
+    step = path[1] - path[0]
+    assert abs(np.arctan2(step[1], step[0]) - np.pi / 2) <= ARC_STEP / 2 + 1e-6
+    assert turning_radius(path) >= 1.0 * (1 - 1e-6)
 
 
 def test_a_map_stream_replans_from_the_vehicle_around_a_closure_within_a_second(mission):

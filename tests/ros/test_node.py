@@ -19,7 +19,8 @@ from ambush_planner.environments import paper_example
 from ambush_planner.geometry import turning_radius
 from ambush_planner.routes import with_point_count
 from ambush_planner.ros.conversions import (occupancy_grid_msg, path_points, polygon_map_msg,
-                                            pose_stamped)
+                                            pose_stamped, quaternion_from_yaw)
+from ambush_planner.sampled.maneuvers import ARC_STEP
 
 from .harness import LATCHED, DiagnosticsListener, RosClient
 from .maps import GOAL, RADIUS, ROADBLOCK, START, corridor_map, crosses, in_free_space
@@ -240,21 +241,27 @@ def test_a_length_budget_bounds_the_expected_length_and_a_bad_one_is_refused(pla
 
 
 def test_the_maneuver_lattice_hands_out_paths_the_vehicle_can_turn(start_node, client):
-    """graph_type lattice: every path handed out turns at radius >= min_turning_radius, and
-    the three corridors (2R apart) still give 1/3."""
+    """graph_type lattice: every path handed out leaves the start along the start pose's
+    orientation and turns at radius >= min_turning_radius; the certificate closes, and the
+    value is not below the three corridors' 1/3 (no routes do better)."""
     turn = 1.0
     start_node(parameters={**PARAMETERS, 'graph_type': 'lattice', 'min_turning_radius': turn})
     MapPublisher(client).publish(occupancy_grid_msg(corridor_map()))
-    response = plan_when_map_arrives(client, plan_request(), timeout=60)
-    assert response.error_code == PlanRoute.Response.NONE, response.error_msg
-    d = response.distribution
-    assert d.game_value == pytest.approx(1 / 3, abs=1e-7) and d.certificate_gap <= 1e-7
-    paths = [path_points(r.path) for r in d.routes]
-    paths.append(path_points(client.call(DispatchRoute, f'{NODE}/dispatch',
-                                         DispatchRoute.Request(plan_id=d.plan_id)).path))
-    for points in paths:
-        assert turning_radius(points) >= turn * (1 - 1e-6)
-        assert np.allclose(points[[0, -1]], [START, GOAL])
+    for yaw in (0.0, np.pi / 2):
+        request = plan_request()
+        request.start.pose.orientation = quaternion_from_yaw(yaw)
+        response = plan_when_map_arrives(client, request, timeout=60)
+        assert response.error_code == PlanRoute.Response.NONE, response.error_msg
+        d = response.distribution
+        assert 1 / 3 - 1e-7 <= d.game_value <= 1 + 1e-7 and d.certificate_gap <= 1e-7
+        paths = [path_points(r.path) for r in d.routes]
+        paths.append(path_points(client.call(DispatchRoute, f'{NODE}/dispatch',
+                                             DispatchRoute.Request(plan_id=d.plan_id)).path))
+        for points in paths:
+            assert turning_radius(points) >= turn * (1 - 1e-6)
+            assert np.allclose(points[[0, -1]], [START, GOAL])
+            step = points[1] - points[0]
+            assert abs(np.arctan2(step[1], step[0]) - yaw) <= ARC_STEP / 2 + 1e-6
 
 
 def test_parameters_are_validated_on_set(planner):

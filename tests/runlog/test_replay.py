@@ -116,20 +116,28 @@ def test_a_plan_replays_with_the_site_rounds_it_ran():
     assert inputs_key(cut) != inputs_key(polygon)                 # not one cached re-solve
 
 
-def test_a_lattice_plan_is_replayed_on_the_lattice_with_its_turning_radius():
+def test_a_lattice_plan_is_replayed_on_the_lattice_with_its_turning_radius_and_heading():
     """A plan logged with ``graph_type: lattice`` is solved again on the maneuver lattice
-    with the logged turning radius, not on today's default graph."""
+    with the logged turning radius and start heading, not on today's default graph."""
+    import numpy as np
+
     from ambush_planner.geometry import turning_radius
-    from ambush_planner.runlog.replay import resolve, settings_of, world_of
+    from ambush_planner.runlog.replay import inputs_key, resolve, settings_of, world_of
+    from ambush_planner.sampled.maneuvers import ARC_STEP
 
     grid_plan = read_log(SHIPPED).plans[0]                # the three-corridor map, R = 1 m
     settings = dict(grid_plan.info.settings, graph_type='lattice', min_turning_radius=1.5)
-    entry = dataclasses.replace(grid_plan, info=dataclasses.replace(grid_plan.info,
-                                                                    settings=settings))
+    entry = dataclasses.replace(grid_plan, info=dataclasses.replace(
+        grid_plan.info, settings=settings, start_heading=np.pi / 2))
     assert settings_of(entry).min_turning_radius == 1.5
     replayed = resolve(entry, world_of(entry), None)
     assert replayed.graph.kind == 'lattice'
     assert min(turning_radius(r.points) for r in replayed.routes) >= 1.5 * (1 - 1e-9)
+    for route in replayed.routes:                         # leaving north, as logged
+        step = route.points[1] - route.points[0]
+        assert abs(np.arctan2(step[1], step[0]) - np.pi / 2) <= ARC_STEP / 2 + 1e-9
+    free = dataclasses.replace(entry, info=dataclasses.replace(entry.info, start_heading=None))
+    assert inputs_key(free) != inputs_key(entry)
 
 
 def test_a_replay_on_other_sources_says_so(monkeypatch):

@@ -12,7 +12,7 @@ from ambush_planner.errors import InvalidSettingsError, NoPathError
 from ambush_planner.geometry import turning_radius
 from ambush_planner.occupancy import OccupancyGrid
 from ambush_planner.sampled import SampledGameSettings, plan
-from ambush_planner.sampled.maneuvers import TURN_FACTOR
+from ambush_planner.sampled.maneuvers import ARC_STEP, TURN_FACTOR
 
 #: An L-shaped corridor of width W (m): north from the start, then east to the goal.
 W = 2.0
@@ -98,3 +98,33 @@ def test_lattice_settings_are_validated():
     assert not s.smoothing_on and s.smoothing            # smoothing would break the turns
     assert not s.offset_vertices_on(polygon_map=True)
     assert SampledGameSettings(ambush_radius=3.0, graph_type='lattice').min_turning_radius_m == 3.0
+
+
+@pytest.mark.parametrize('heading', [0.0, np.pi / 2, -np.pi / 2, 0.3])
+def test_a_start_heading_is_where_every_route_leaves_to(heading):
+    """With the vehicle's heading at the start, every route leaves along it (the first chord
+    of a turn of radius M lies within half an arc step of the tangent) and still turns at
+    radius >= M everywhere; the value cannot beat the free-heading plan's."""
+    grid, meta = demo_map()
+    ends = dict(start=tuple(meta['start']), goal=tuple(meta['goal']))
+    free = plan(grid, lattice_settings(4.0, 4.0), **ends)
+    facing = plan(grid, lattice_settings(4.0, 4.0), start_heading=heading, **ends)
+    assert_drivable(facing, 4.0)
+    assert facing.value >= free.value - 1e-9
+    for route in facing.routes:
+        d = route.points[1] - route.points[0]
+        off = np.angle(np.exp(1j * (np.arctan2(d[1], d[0]) - heading)))
+        assert abs(off) <= ARC_STEP / 2 + 1e-9
+        assert np.allclose(route.points[0], ends['start'])
+
+
+def test_a_vehicle_facing_a_wall_it_cannot_turn_away_from_has_no_route():
+    """The depot's yard is 5 m wide: facing west, 1 m from its wall, a van that turns at
+    radius 4 m and drives forward only cannot get out."""
+    grid, meta = demo_map()
+    with pytest.raises(NoPathError, match='facing 180 degrees'):
+        plan(grid, lattice_settings(4.0, 4.0), start=tuple(meta['start']),
+             goal=tuple(meta['goal']), start_heading=np.pi)
+    with pytest.raises(InvalidSettingsError, match='start_heading'):
+        plan(grid, lattice_settings(4.0, 4.0), start=tuple(meta['start']),
+             goal=tuple(meta['goal']), start_heading=float('nan'))

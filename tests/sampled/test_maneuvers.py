@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 from ambush_planner.geometry import turning_radius
-from ambush_planner.sampled.maneuvers import (NUM_HEADINGS, TURN_FACTOR, arc_points,
-                                              heading_vector, motion_primitives, tangent_arc,
-                                              turn_steps)
+from ambush_planner.sampled.maneuvers import (ARC_STEP, NUM_HEADINGS, TURN_FACTOR, arc_points,
+                                              dubins_paths, heading_vector, motion_primitives,
+                                              tangent_arc, turn_steps)
 
 SIZES = [1, 2, 3]
 
@@ -80,3 +80,38 @@ def test_a_tangent_arc_leaves_along_the_heading_and_reaches_the_target():
             if len(points) >= 3:
                 assert turning_radius(points) == pytest.approx(1 / abs(curvature), rel=1e-9)
     assert tangent_arc(origin, heading_vector(0), origin) is None
+
+
+def _direction(v):
+    return np.arctan2(v[1], v[0])
+
+
+def _angle_between(a, b):
+    return abs(np.angle(np.exp(1j * (a - b))))
+
+
+def test_dubins_paths_join_two_poses_with_turns_of_the_radius():
+    rng = np.random.default_rng(11)
+    for _ in range(300):
+        start, end = rng.uniform(-6, 6, size=2), rng.uniform(-6, 6, size=2)
+        heading, end_heading, radius = rng.uniform(-np.pi, np.pi), rng.uniform(-np.pi, np.pi), \
+            rng.uniform(0.5, 3.0)
+        paths = dubins_paths(start, heading, end, end_heading, radius)
+        assert 2 <= len(paths) <= 4                    # LSL and RSR always exist
+        for length, points in paths:
+            assert np.array_equal(points[0], start) and np.array_equal(points[-1], end)
+            assert turning_radius(points) >= radius * (1 - 1e-9)
+            # Leaves along the heading, arrives along the end heading (a chord of an arc lies
+            # half an arc step off its tangent).
+            assert _angle_between(_direction(points[1] - points[0]), heading) \
+                <= ARC_STEP / 2 + 1e-9
+            assert _angle_between(_direction(points[-1] - points[-2]), end_heading) \
+                <= ARC_STEP / 2 + 1e-9
+            chords = float(np.hypot(*np.diff(points, axis=0).T).sum())
+            assert chords <= length + 1e-9 and chords >= length * np.cos(ARC_STEP / 2) - 1e-9
+
+
+def test_a_pose_straight_ahead_is_reached_by_a_straight():
+    paths = dubins_paths(np.zeros(2), 0.0, np.array([5.0, 0.0]), 0.0, 1.0)
+    length, points = min(paths, key=lambda p: p[0])
+    assert length == pytest.approx(5.0) and points.shape == (2, 2)
