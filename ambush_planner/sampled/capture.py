@@ -20,34 +20,113 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.spatial import cKDTree
 
-from ..geometry import points_within, segments_near_points
+from ..geometry import point_segment_distance, points_within, segments_near_points
 from .terminals import GameGraph
 
 #: Relative tolerance on R within which a point counts as inside a reach zone.
 TIE_TOLERANCE = 1e-9
+#: Points within this many lattice steps of a lattice point are on it (rounding).
+LATTICE_TOLERANCE = 1e-9
 
 
 def capture_matrix(gg: GameGraph, sites: np.ndarray, rewards: np.ndarray, radius: float,
                    rule: str = 'segment') -> sp.csr_matrix:
-    """``D`` (sites x arcs, CSR) for the arcs of ``gg`` and sites ``sites`` with ``rewards``."""
-    num_sites, num_points = sites.shape[0], gg.points.shape[0]
+    """``D`` (sites x arcs, CSR, canonical: sorted indices) for the arcs of ``gg`` and sites
+    ``sites`` with ``rewards``."""
+    if rule not in ('segment', 'nodes'):
+        raise ValueError(f'unknown capture rule {rule!r}')
     radius = radius * (1 + TIE_TOLERANCE)
-    tree = cKDTree(sites) if num_sites else None
+    arcs, found = np.arange(gg.num_arcs), []
+    if rule == 'segment':
+        stencil = _stencil_pairs(gg, sites, radius)
+        if stencil is not None:
+            covered, arc, site = stencil
+            found.append((arc, site))
+            arcs = np.flatnonzero(~covered)
+    found.append(_entering_pairs(gg, arcs, sites, radius, rule))
+    arc, site = (np.concatenate(parts) for parts in zip(*found))
+    entering = sp.csr_matrix((np.asarray(rewards, dtype=float)[site], (site, arc)),
+                             shape=(sites.shape[0], gg.num_arcs))
+    entering.eliminate_zeros()
+    entering.sort_indices()
+    return entering
+
+
+def _entering_pairs(gg: GameGraph, arcs: np.ndarray, sites: np.ndarray, radius: float,
+                    rule: str) -> tuple[np.ndarray, np.ndarray]:
+    """(arc, site) pairs of ``arcs`` entering the zones of ``sites``, by KD-tree queries."""
+    num_sites, num_points = sites.shape[0], gg.points.shape[0]
+    empty = np.zeros(0, dtype=np.int64)
+    if arcs.size == 0 or num_sites == 0:
+        return empty, empty.copy()
+    tree = cKDTree(sites)
     p, s = points_within(gg.points, sites, radius, tree)
     # One extra all-zero row stands for the "outside every zone" tail of virtual arcs.
     zones = sp.csr_matrix((np.ones(p.size), (p, s)), shape=(num_points + 1, num_sites))
-    tail_rows = np.where(gg.tail_virtual, num_points, gg.seg_a)
+    tail_rows = np.where(gg.tail_virtual[arcs], num_points, gg.seg_a[arcs])
     if rule == 'nodes':
-        reached = zones[np.where(gg.heads >= gg.graph.num_vertices, num_points, gg.seg_b)]
-    elif rule == 'segment':
-        ends = np.sort(np.column_stack([gg.seg_a, gg.seg_b]), axis=1)
+        reached = zones[np.where(gg.heads[arcs] >= gg.graph.num_vertices, num_points,
+                                 gg.seg_b[arcs])]
+    else:
+        ends = np.sort(np.column_stack([gg.seg_a[arcs], gg.seg_b[arcs]]), axis=1)
         unique, inverse = np.unique(ends, axis=0, return_inverse=True)
         seg, site = segments_near_points(gg.points[unique[:, 0]], gg.points[unique[:, 1]],
                                          sites, radius, tree)
         near = sp.csr_matrix((np.ones(seg.size), (seg, site)), shape=(unique.shape[0], num_sites))
         reached = near[inverse.ravel()]
-    else:
-        raise ValueError(f'unknown capture rule {rule!r}')
-    entering = (reached - reached.multiply(zones[tail_rows])).tocsr()
-    entering.eliminate_zeros()
-    return (sp.diags(np.asarray(rewards, dtype=float)) @ entering.T).tocsr()
+    entering = (reached - reached.multiply(zones[tail_rows])).tocoo()
+    keep = entering.data != 0
+    return arcs[entering.row[keep]], entering.col[keep].astype(np.int64)
+
+
+def _stencil_pairs(gg: GameGraph, sites: np.ndarray, radius: float
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """The segment rule by index arithmetic where it is translation-invariant: arcs one
+    lattice step long (along an axis or a diagonal) between lattice points of a site lattice of
+    the same step enter the zones of a fixed set of sites relative to their tail. Returns
+    (which arcs it covered, arc, site), or None when the sites are not such a lattice."""
+    step = gg.graph.spacing
+    if sites.shape[0] == 0 or not step > 0:
+        return None
+    origin = sites[0]
+    site_cells = (sites - origin) / step
+    cells = np.rint(site_cells)
+    if np.abs(site_cells - cells).max() > LATTICE_TOLERANCE:
+        return None
+    cells = cells.astype(np.int64)
+    low = cells.min(axis=0)
+    shape = cells.max(axis=0) - low + 1
+    index = np.full((shape[0], shape[1]), -1, dtype=np.int64)
+    index[cells[:, 0] - low[0], cells[:, 1] - low[1]] = np.arange(sites.shape[0])
+    tails, heads = gg.points[gg.seg_a], gg.points[gg.seg_b]
+    moves = (heads - tails) / step
+    unit = np.rint(moves)
+    offset = (tails - origin) / step
+    one_step = (~gg.tail_virtual & (np.abs(moves - unit).max(axis=1) <= LATTICE_TOLERANCE)
+                & (np.abs(unit).max(axis=1) == 1))
+    if not one_step.any():
+        return None
+    # The tails' common offset from the site lattice, from the first such arc; arcs whose
+    # tails have another one are left to the general rule.
+    first = offset[np.flatnonzero(one_step)[0]]
+    shift = first - np.floor(first)
+    base = np.rint(offset - shift)
+    covered = one_step & (np.abs(offset - base - shift).max(axis=1) <= LATTICE_TOLERANCE)
+    reach = int(np.ceil(radius / step)) + 2
+    window = np.arange(-reach, reach + 2)
+    offsets = np.stack(np.meshgrid(window, window, indexing='ij'), axis=-1).reshape(-1, 2)
+    where = (offsets - shift) * step             # the sites relative to the tail (m)
+    found_arcs, found_sites = [], []
+    for move in {tuple(m) for m in unit[covered].astype(int)}:
+        head = np.asarray(move, dtype=float) * step
+        near = point_segment_distance(where, np.zeros(2), head) <= radius
+        stencil = offsets[near & (np.hypot(where[:, 0], where[:, 1]) > radius)]
+        arcs = np.flatnonzero(covered & np.all(unit == move, axis=1))
+        cell = base[arcs].astype(np.int64)[:, None, :] + stencil[None] - low
+        inside = ((cell >= 0) & (cell < shape)).all(axis=2)
+        site = np.full(inside.shape, -1, dtype=np.int64)
+        site[inside] = index[cell[inside][:, 0], cell[inside][:, 1]]
+        hit = site >= 0
+        found_arcs.append(np.broadcast_to(arcs[:, None], hit.shape)[hit])
+        found_sites.append(site[hit])
+    return covered, np.concatenate(found_arcs), np.concatenate(found_sites)

@@ -90,3 +90,55 @@ def test_node_rule_is_optimistic_where_edges_jump_over_zones():
         values[rule] = solve(game, 'lp').value
     assert values['nodes'] == pytest.approx(0.5)
     assert values['segment'] == pytest.approx(1.0)
+
+
+def _general(gg, sites, rewards, radius):
+    """D by the general KD-tree rule alone, for comparison with the stencils."""
+    import scipy.sparse as sp
+
+    from ambush_planner.sampled.capture import TIE_TOLERANCE, _entering_pairs
+    arc, site = _entering_pairs(gg, np.arange(gg.num_arcs), sites, radius * (1 + TIE_TOLERANCE),
+                                'segment')
+    d = sp.csr_matrix((np.asarray(rewards, dtype=float)[site], (site, arc)),
+                      shape=(sites.shape[0], gg.num_arcs))
+    d.eliminate_zeros()
+    d.sort_indices()
+    return d
+
+
+@pytest.mark.parametrize('case', ['demo city robust', 'demo city plain', 'corridors R 1.3',
+                                  'polygon offsets', 'other spacing'])
+def test_stencils_give_the_general_rules_matrix_entry_for_entry(case):
+    """Grid arcs on a site lattice of the same step take the stencils; the rest the KD-tree
+    rule; the matrix must be the general rule's exactly (same entries, same values)."""
+    from ambush_planner.demo_map import demo_map
+    from ambush_planner.environments import paper_example
+    from ambush_planner.sampled.capture import _stencil_pairs
+    from ambush_planner.sampled.planner import build
+    from ambush_planner.sampled.sites import ambush_sites
+
+    from ..ros.maps import GOAL, START, corridor_map
+    grid, meta = demo_map()
+    city = dict(start=tuple(meta['start']), goal=tuple(meta['goal']))
+    world, ends, settings = {
+        'demo city robust': (grid, city, SampledGameSettings(ambush_radius=4.0)),
+        'demo city plain': (grid, city, SampledGameSettings(ambush_radius=4.0, robust=False)),
+        'corridors R 1.3': (corridor_map(), dict(start=START, goal=GOAL),
+                            SampledGameSettings(ambush_radius=1.3)),
+        'polygon offsets': (paper_example(), {}, SampledGameSettings(ambush_radius=1.0, seed=0)),
+        'other spacing': (grid, city, SampledGameSettings(ambush_radius=4.0, graph_spacing=0.9)),
+    }[case]
+    built = build(world, settings, **ends)
+    s, gg = built.settings, built.game_graph
+    sites = ambush_sites(built.world.region, s.ambush_spacing_m, s.ambush_sampling,
+                         np.random.default_rng(0), s.site_margin_m)
+    rewards = built.rewards.site_rewards(sites, s.site_margin_m)
+    fast = capture_matrix(gg, sites, rewards, s.reach_m)
+    general = _general(gg, sites, rewards, s.reach_m)
+    assert fast.nnz == general.nnz > 0 and abs(fast - general).nnz == 0
+    stencils = _stencil_pairs(gg, sites, s.reach_m * (1 + 1e-9))
+    covered = 0 if stencils is None else int(stencils[0].sum())
+    if case == 'other spacing':
+        assert covered == 0                        # 0.9 m against sites every 4/3 m
+    else:                                          # most grid arcs took the stencils
+        assert covered >= (0.25 if case == 'polygon offsets' else 0.9) * gg.num_arcs
