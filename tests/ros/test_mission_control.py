@@ -198,6 +198,8 @@ def test_vehicle_pose_topic_names_where_the_pose_comes_from(start_node, client):
 def test_an_operator_query_changes_nothing_the_vehicle_receives(mission):
     _, client, stream, van = mission
     state = van.wait_for_state(S.DRIVING)
+    # The mission's own distribution (latched) may arrive after its state: count from it.
+    assert client.spin_until(lambda: any(d.plan_id == state.plan_id for d in van.distributions))
     published = len(van.distributions)
     # An operator's what-if plan (another start, R = 3 m: one route) and a Nav2 get_plan.
     what_if = client.call(PlanRoute, f'{NODE}/plan_route',
