@@ -14,7 +14,7 @@ from rosbags.highlevel import AnyReader
 from rosbags.typesys.msg import normalize_msgtype
 
 from ambush_planner.cli import main
-from ambush_planner.ros.conversions import occupancy_grid_msg
+from ambush_planner.ros.conversions import occupancy_grid_msg, quaternion_from_yaw
 from ambush_planner.ros.domain import DomainLease, local_ros_env
 from ambush_planner.runlog import read_log, reindex
 from ambush_planner.runlog.layout import (BAG_METADATA, OCCUPANCY_GRID, PATH, PLAN_ROUTE_EVENT,
@@ -150,6 +150,29 @@ def test_sigterm_leaves_a_complete_log(start_node, client, tmp_path):
     log = read_log(session)
     assert len(log.plans) == 1 and len(log.dispatches) == 1 and log.closed
     assert main(['replay', str(session)]) == 0
+
+
+def test_a_lattice_plan_with_a_heading_is_logged_and_replays_with_zero_mismatches(
+        start_node, client, tmp_path, capsys):
+    """graph_type lattice: the MCAP plan record holds the start pose's heading, and replay
+    re-solves on the lattice from that heading, reproducing the plan and its dispatch."""
+    node = start_node(parameters={**LOGGED, 'log_dir': str(tmp_path / 'logs'),
+                                  'graph_type': 'lattice', 'min_turning_radius': 1.0})
+    MapPublisher(client).publish(occupancy_grid_msg(corridor_map()))
+    request = plan_request()
+    request.start.pose.orientation = quaternion_from_yaw(np.pi / 2)
+    planned = plan_when_map_arrives(client, request, timeout=60)
+    assert planned.error_code == PlanRoute.Response.NONE, planned.error_msg
+    client.call(DispatchRoute, f'{NODE}/dispatch',
+                DispatchRoute.Request(plan_id=planned.distribution.plan_id))
+    assert node.stop(signal.SIGINT) == 0, node.output()
+    session = session_of(tmp_path)
+    (logged,) = read_log(session).plans
+    assert logged.info.settings['graph_type'] == 'lattice'
+    assert logged.info.start_heading == pytest.approx(np.pi / 2)
+    assert main(['replay', str(session), '--json']) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc['mismatches'] == 0 and len(doc['dispatches']) == 1
 
 
 def test_sigkill_keeps_every_answered_plan_and_dispatch(start_node, client, tmp_path):
