@@ -46,11 +46,10 @@ def turning_radius(points: np.ndarray) -> float:
     does). Vertices inside a straight stretch are skipped first, so points added along the
     segments do not change it. A polyline whose vertices lie on arcs of radius >= M and on
     straights tangent to them scores >= M; turning back on itself scores 0."""
-    p = np.asarray(points, dtype=float).reshape(-1, 2)
-    p = p[np.concatenate([[True], np.any(p[1:] != p[:-1], axis=1)])]
+    p = without_repeats(np.asarray(points, dtype=float).reshape(-1, 2))
     if p.shape[0] >= 3:
         d1, d2 = p[1:-1] - p[:-2], p[2:] - p[1:-1]
-        through = (np.abs(_cross(d1, d2)) <= 1e-12 * np.linalg.norm(d1, axis=1)
+        through = (np.abs(cross(d1, d2)) <= 1e-12 * np.linalg.norm(d1, axis=1)
                    * np.linalg.norm(d2, axis=1)) & (np.einsum('ij,ij->i', d1, d2) > 0)
         p = p[np.concatenate([[True], ~through, [True]])]
     if p.shape[0] < 3:
@@ -58,14 +57,22 @@ def turning_radius(points: np.ndarray) -> float:
     u, v, w = p[:-2], p[1:-1], p[2:]
     a, b = np.linalg.norm(v - u, axis=1), np.linalg.norm(w - v, axis=1)
     c = np.linalg.norm(w - u, axis=1)
-    twice_area = np.abs(_cross(v - u, w - u))
+    twice_area = np.abs(cross(v - u, w - u))
     back = twice_area <= 1e-12 * a * b          # collinear but not straight through: reversing
     radius = a * b * c / (2 * np.where(back, 1.0, twice_area))
     return float(np.min(np.where(back, 0.0, radius)))
 
 
-def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    return u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
+def cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """The z component of ``u x v`` for planar vectors (broadcasting over leading axes)."""
+    return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
+
+
+def without_repeats(points: np.ndarray) -> np.ndarray:
+    """A polyline's points (``(n, 2)``) without consecutive repeats."""
+    if points.shape[0] < 2:
+        return points
+    return points[np.concatenate([[True], np.any(points[1:] != points[:-1], axis=1)])]
 
 
 def point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -83,9 +90,6 @@ def point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.nd
 def segment_distance(a1: np.ndarray, b1: np.ndarray, a2: np.ndarray, b2: np.ndarray
                      ) -> np.ndarray:
     """Distance between segments ``a1[i] b1[i]`` and ``a2[i] b2[i]`` (0 where they cross)."""
-    def cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
-        return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
-
     d1, d2 = b1 - a1, b2 - a2
     crossing = (cross(d1, a2 - a1) * cross(d1, b2 - a1) < 0) & \
         (cross(d2, a1 - a2) * cross(d2, b1 - a2) < 0)

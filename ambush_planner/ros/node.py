@@ -396,8 +396,7 @@ class AmbushPlannerNode(LifecycleNode):
                           start=start, goal=goal, settings=settings,
                           time_limit=float(self.params['solver_time_limit']),
                           start_zones=start_zones, mission_id=mission_id,
-                          start_heading=start_heading if settings.graph_type == 'lattice'
-                          else None,
+                          start_heading=start_heading if settings.uses_start_heading else None,
                           world=world, rewards=rewards, reward_message=reward_message)
 
     def query_inputs(self, start, goal_pose, radius: float, k: int,

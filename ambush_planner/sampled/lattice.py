@@ -48,11 +48,6 @@ SAME_PLACE = 1e-9
 RADIUS_TOLERANCE = 1e-9
 
 
-def lattice_step(turning_radius: float, spacing: float) -> float:
-    """The lattice step (m) for ``turning_radius`` M (m) nearest the graph ``spacing`` (m)."""
-    return turning_radius / (turn_steps(turning_radius, spacing) * TURN_FACTOR)
-
-
 class _Chains:
     """Directed polylines between vertices, each segment an arc, interior points new vertices."""
 
@@ -96,7 +91,7 @@ def lattice_game_graph(world: World, spacing: float, turning_radius: float,
     free)."""
     space = world.space
     n = turn_steps(turning_radius, spacing)
-    step = lattice_step(turning_radius, spacing)
+    step = turning_radius / (n * TURN_FACTOR)
     rows, cols = lattice_shape(space.bounds, step)
     if rows * cols * NUM_HEADINGS > MAX_VERTICES:
         raise InvalidSettingsError(
@@ -122,18 +117,18 @@ def lattice_game_graph(world: World, spacing: float, turning_radius: float,
         u, v = u[both], v[both]
         polylines = point_xy[u][:, None, :] + step * primitive.points[None]
         polylines[:, -1] = point_xy[v]
-        a, b = polylines[:, :-1].reshape(-1, 2), polylines[:, 1:].reshape(-1, 2)
-        ok = space.segments_free(a, b).reshape(u.size, polylines.shape[1] - 1).all(axis=1)
+        ok = _free_polylines(world, polylines)
         chains.add(u[ok] * NUM_HEADINGS + primitive.start, v[ok] * NUM_HEADINGS + primitive.end,
                    polylines[ok])
     reach = 2.0 * turning_radius + step
     start_vertex = None if start is None else chains.vertex(start)
     goal_vertex = None if goal is None else chains.vertex(goal)
+    tree = cKDTree(point_xy) if point_xy.shape[0] else None
     for vertex, pose, leaving, heading in ((start_vertex, start, False, start_heading),
                                            (goal_vertex, goal, True, None)):
-        if vertex is not None:
-            _pose_arcs(world, chains, point_xy, vertex, pose, turning_radius, reach, leaving,
-                       heading)
+        if vertex is not None and tree is not None:
+            _pose_arcs(world, chains, point_xy, tree, vertex, pose, turning_radius, reach,
+                       leaving, heading)
     if start_vertex is not None and goal_vertex is not None and start_heading is None \
             and np.hypot(*(goal - start)) <= reach \
             and space.segments_free(start[None], goal[None])[0]:
@@ -164,15 +159,14 @@ def lattice_game_graph(world: World, spacing: float, turning_radius: float,
                           'vehicle has no route to the goal on the maneuver lattice') from None
 
 
-def _pose_arcs(world: World, chains: _Chains, point_xy: np.ndarray, vertex: int,
+def _pose_arcs(world: World, chains: _Chains, point_xy: np.ndarray, tree: cKDTree, vertex: int,
                pose: np.ndarray, turning_radius: float, reach: float, leaving: bool,
                heading: float | None = None) -> None:
-    """Arcs between the pose ``vertex`` at ``pose`` and the states within ``reach``: into them
-    (a start, ``leaving`` False) or out of them (a goal). A start with a ``heading`` (rad)
-    joins each state by its shortest free Dubins path instead of a single arc."""
-    if point_xy.shape[0] == 0:
-        return
-    near = np.asarray(cKDTree(point_xy).query_ball_point(pose, reach), dtype=np.int64)
+    """Arcs between the pose ``vertex`` at ``pose`` and the states within ``reach`` (of the
+    lattice points ``point_xy``, indexed by ``tree``): into them (a start, ``leaving`` False)
+    or out of them (a goal). A start with a ``heading`` (rad) joins each state by its shortest
+    free Dubins path instead of a single arc."""
+    near = np.asarray(tree.query_ball_point(pose, reach), dtype=np.int64)
     limit = (1.0 + RADIUS_TOLERANCE) / turning_radius
     found: list[tuple[int, float, np.ndarray]] = []        # (state, length, polyline)
     for p in near:
@@ -208,15 +202,19 @@ def _pose_arcs(world: World, chains: _Chains, point_xy: np.ndarray, vertex: int,
             chains.add(pose_side, states, polylines)
 
 
-def _free_polylines(world: World, polylines: list[np.ndarray]) -> np.ndarray:
-    """Whether each polyline lies in the free space (all its segments, in one check)."""
-    if not polylines:
+def _free_polylines(world: World, polylines: np.ndarray | list[np.ndarray]) -> np.ndarray:
+    """Whether each polyline (an ``(N, m, 2)`` array, or a list of ``(m_i, 2)`` arrays) lies in
+    the free space: all its segments, checked in one batch."""
+    if len(polylines) == 0:
         return np.zeros(0, dtype=bool)
-    a = np.vstack([points[:-1] for points in polylines])
-    b = np.vstack([points[1:] for points in polylines])
-    segment_free = world.space.segments_free(a, b)
-    counts = np.array([points.shape[0] - 1 for points in polylines])
-    return np.logical_and.reduceat(segment_free, np.cumsum(counts) - counts)
+    if isinstance(polylines, np.ndarray):
+        free = world.space.segments_free(polylines[:, :-1].reshape(-1, 2),
+                                         polylines[:, 1:].reshape(-1, 2))
+        return free.reshape(polylines.shape[0], -1).all(axis=1)
+    a = np.concatenate([points[:-1] for points in polylines])
+    b = np.concatenate([points[1:] for points in polylines])
+    counts = np.array([len(points) - 1 for points in polylines])
+    return np.logical_and.reduceat(world.space.segments_free(a, b), np.cumsum(counts) - counts)
 
 
 def _with_terminals(world: World, graph: RoadGraph, tails: np.ndarray, heads: np.ndarray,

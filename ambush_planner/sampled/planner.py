@@ -7,7 +7,6 @@ routes as polylines in map metres -> the continuous guarantee. Pure: no ROS.
 from __future__ import annotations
 
 import dataclasses
-import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -20,6 +19,7 @@ from shapely.ops import nearest_points
 
 from ..builders import RoadGraph, add_vertices, build_graph
 from ..certificate import shortest_path_costs
+from ..checks import finite_float
 from ..errors import InvalidMapError, InvalidSettingsError, SolverTimeout
 from ..exposure import TOLERANCE as EXPOSURE_TOLERANCE
 from ..game import AmbushGame
@@ -192,7 +192,8 @@ def build(world: Map, settings: SampledGameSettings, *,
         if with_sites or (with_offsets and polygon_map) else None
     gg = _game_graph(w, settings, rng, start_xy, goal_xy,
                      None if gaps is None else gaps.cut_count,
-                     _heading(start_heading) if start_xy is not None else None)
+                     None if start_heading is None or start_xy is None else
+                     finite_float(start_heading, 'start_heading (rad)', InvalidSettingsError))
     field = _reward_field(w, settings, rewards, start_xy, goal_xy, start_zones)
     sites = ambush_sites(w.region, settings.ambush_spacing_m, settings.ambush_sampling, rng,
                          margin)
@@ -418,20 +419,6 @@ def _guarantee(built: SampledGame, routes: list[PlannedRoute]) -> Guarantee:
     return continuous_guarantee(routes, built.rewards, built.world.region,
                                 settings.ambush_radius, settings.guarantee_spacing_m,
                                 settings.num_ambushes)
-
-
-def _heading(heading: float | None) -> float | None:
-    """A start heading (rad) checked finite, or None."""
-    if heading is None:
-        return None
-    try:
-        value = float(heading)
-    except (TypeError, ValueError):
-        raise InvalidSettingsError(f'start_heading must be a number (rad), got {heading!r}') \
-            from None
-    if not math.isfinite(value):
-        raise InvalidSettingsError(f'start_heading must be finite, got {heading!r}')
-    return value
 
 
 def _root(world: World, start: np.ndarray | None) -> np.ndarray | None:

@@ -174,6 +174,12 @@ class SampledGameSettings:
             else self.ambush_radius
 
     @property
+    def uses_start_heading(self) -> bool:
+        """Whether a plan depends on the direction the vehicle faces at the start: on the
+        maneuver lattice only (other graphs ignore it)."""
+        return self.graph_type == 'lattice'
+
+    @property
     def smoothing_on(self) -> bool:
         """Whether routes are smoothed: as asked, never on the maneuver lattice (whose routes
         already respect the turning radius, which shortcuts would break)."""

@@ -28,7 +28,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from ..free_space import FreeSpace
-from ..geometry import points_within, segments_near_points
+from ..geometry import points_within, segments_near_points, without_repeats
 from .capture import TIE_TOLERANCE
 
 #: A turn of more than this (degrees of heading change; an angle under 100 degrees between
@@ -89,7 +89,7 @@ class ZoneCheck:
 
 def smooth_route(points: np.ndarray, space: FreeSpace, zones: ZoneCheck) -> np.ndarray:
     """``points`` (``(N, 2)``, m) shortcut and chamfered (see the module docstring)."""
-    line = _dedupe(np.asarray(points, dtype=float))
+    line = without_repeats(np.asarray(points, dtype=float))
     for _ in range(SHORTCUT_PASSES):
         shorter = _shortcut(line, space, zones)
         if shorter.shape[0] == line.shape[0]:
@@ -105,7 +105,7 @@ def smooth_route(points: np.ndarray, space: FreeSpace, zones: ZoneCheck) -> np.n
 
 def turn_angles(points: np.ndarray) -> np.ndarray:
     """The heading change (degrees, 0 = straight on) at each interior point of a polyline."""
-    d = np.diff(_dedupe(np.asarray(points, dtype=float)), axis=0)
+    d = np.diff(without_repeats(np.asarray(points, dtype=float)), axis=0)
     if d.shape[0] < 2:
         return np.zeros(0)
     cross = d[:-1, 0] * d[1:, 1] - d[:-1, 1] * d[1:, 0]
@@ -171,7 +171,7 @@ def _chamfer(line: np.ndarray, space: FreeSpace, zones: ZoneCheck) -> np.ndarray
             changed = True
         last = k
     out.extend(line[last + 1:])
-    return _dedupe(np.array(out)) if changed else None
+    return without_repeats(np.array(out)) if changed else None
 
 
 def _cut_corner(a: np.ndarray, corner: np.ndarray, b: np.ndarray, space: FreeSpace,
@@ -189,14 +189,3 @@ def _cut_corner(a: np.ndarray, corner: np.ndarray, b: np.ndarray, space: FreeSpa
         if zones.no_more_entries(np.array([a, corner, b]), np.array([a, p, q, b])):
             return [p, q]
     return None
-
-
-def _dedupe(points: np.ndarray) -> np.ndarray:
-    """``points`` without consecutive repeats."""
-    if points.shape[0] < 2:
-        return points
-    keep = np.ones(points.shape[0], dtype=bool)
-    keep[1:] = np.any(points[1:] != points[:-1], axis=1)
-    return points[keep]
-
-

@@ -26,7 +26,7 @@ from shapely.geometry import LineString
 
 from ..builders import RoadGraph
 from ..errors import NoPathError
-from ..geometry import point_segment_distance
+from ..geometry import point_segment_distance, without_repeats
 from .world import World
 
 #: Fallback when no vertex lies within the connection radius of a pose: try this many nearest.
@@ -75,10 +75,7 @@ class GameGraph:
     def route_points(self, arcs: np.ndarray) -> np.ndarray:
         """The polyline (``(N, 2)``, metres) BLUE drives along the arcs of one route."""
         ids = np.concatenate([self.seg_a[arcs[:1]], self.seg_b[arcs]])
-        points = self.points[ids]
-        keep = np.ones(points.shape[0], dtype=bool)
-        keep[1:] = np.any(points[1:] != points[:-1], axis=1)
-        return points[keep]
+        return without_repeats(self.points[ids])
 
 
 def attach_terminals(world: World, graph: RoadGraph, start: np.ndarray | None,
