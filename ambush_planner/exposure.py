@@ -178,21 +178,22 @@ class _Segments:
         i, j = i[keep], j[keep]
         close = segment_distance(self.a[piece[i]], self.b[piece[i]], self.a[piece[j]],
                                  self.b[piece[j]]) <= 2 * radius * (1 + ROUNDING)
-        links = np.unique(np.column_stack([cell[i[close]], route[i[close]], route[j[close]]]),
-                          axis=0)
-        links = np.vstack([links, links[:, [0, 2, 1]]])        # partners both ways
-        near = np.unique(np.column_stack([cell, route]), axis=0)
-        if near.size == 0:
+        # (cell, route) pairs and (cell, route, partner) links as sorted integer keys.
+        n_routes = np.int64(self.probs.size)
+        key = np.unique(cell * n_routes + route)
+        if key.size == 0:
             result[chosen] = 0.0
             return result
-        n_routes = self.probs.size
-        key = near[:, 0] * n_routes + near[:, 1]
-        total = self.probs[near[:, 1]].copy()
-        if links.size:
-            at = np.searchsorted(key, links[:, 0] * n_routes + links[:, 1])
-            np.add.at(total, at, self.probs[links[:, 2]])
+        total = self.probs[key % n_routes]
+        link = np.unique((cell[i[close]] * n_routes + route[i[close]]) * n_routes
+                         + route[j[close]])
+        if link.size:
+            pair, partner = link // n_routes, link % n_routes
+            mate = (pair // n_routes) * n_routes + partner          # partners both ways
+            np.add.at(total, np.searchsorted(key, pair), self.probs[partner])
+            np.add.at(total, np.searchsorted(key, mate), self.probs[pair % n_routes])
         best = np.zeros(points.shape[0])
-        np.maximum.at(best, near[:, 0], total)
+        np.maximum.at(best, key // n_routes, total)
         result[chosen] = best[chosen]
         return result
 

@@ -6,14 +6,16 @@ Two implementations of one :class:`FreeSpace` protocol, both vectorised:
   Points by ``shapely.contains_xy``; a segment is free when both ends are and it crosses no
   boundary edge (an STRtree of the boundary's edges).
 - :class:`GridFreeSpace`: a boolean mask of free cells (row 0 = bottom). A segment is free
-  when every cell it passes through is (the exact supercover: the cells between consecutive
-  crossings of grid lines), so no corner is cut.
+  when every cell it passes through is (the exact supercover: the cells it enters at each
+  grid-line crossing), so no corner is cut. A free bounding box (a summed-area table) or a
+  probe point inside an occupied cell decides most segments first, with the same answer.
 
 Coordinates are metres in the map frame.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Protocol
 
 import numpy as np
@@ -26,6 +28,11 @@ from .polygon import PolygonEnvironment
 
 #: Largest number of grid-line crossings examined at once (bounds memory on long segments).
 CROSSINGS_PER_CHUNK = 4_000_000
+#: Cells between the points a segment is first probed at, and the most points per segment.
+SAMPLE_STEP, MAX_SAMPLES = 2.0, 256
+#: A probe this close to a grid line (in cells) decides nothing: rounding could put it in a
+#: cell the segment only touches.
+LINE_CLEARANCE = 1e-6
 
 
 class FreeSpace(Protocol):
@@ -125,9 +132,7 @@ class GridFreeSpace:
     def _free_at(self, col: np.ndarray, row: np.ndarray) -> np.ndarray:
         h, w = self.free.shape
         inside = (row >= 0) & (row < h) & (col >= 0) & (col < w)
-        out = np.zeros(row.shape, dtype=bool)
-        out[inside] = self.free[row[inside], col[inside]]
-        return out
+        return self.free.ravel().take(np.where(inside, row * w + col, 0)) & inside
 
     def contains(self, xy: np.ndarray) -> np.ndarray:
         xy = np.asarray(xy, dtype=float).reshape(-1, 2)
@@ -137,48 +142,95 @@ class GridFreeSpace:
     def segments_free(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         a = np.asarray(a, dtype=float).reshape(-1, 2)
         b = np.asarray(b, dtype=float).reshape(-1, 2)
-        ok = np.ones(a.shape[0], dtype=bool)
-        if a.shape[0] == 0:
-            return ok
         u0, v0 = self._cells(a)
         u1, v1 = self._cells(b)
+        # Two shortcuts decide most segments exactly as the supercover would: a bounding box
+        # of free cells (one cell of margin for rounding) frees it, and a point of it well
+        # inside an occupied cell blocks it. The rest take the supercover.
+        ok = self._box_free(u0, v0, u1, v1)
+        rest = np.flatnonzero(~ok)
+        if rest.size == 0:
+            return ok
+        u0, v0, u1, v1 = u0[rest], v0[rest], u1[rest], v1[rest]
         crossings = np.abs(np.floor(u1) - np.floor(u0)) + np.abs(np.floor(v1) - np.floor(v0)) + 2
         cumulative = np.cumsum(crossings)
         cuts = np.searchsorted(cumulative, CROSSINGS_PER_CHUNK
                                * np.arange(1, int(cumulative[-1] // CROSSINGS_PER_CHUNK) + 1))
-        edges = np.unique(np.concatenate([[0], cuts, [a.shape[0]]]))
+        edges = np.unique(np.concatenate([[0], cuts, [rest.size]]))
         for start, end in zip(edges[:-1], edges[1:]):
-            ok[start:end] = self._supercover_free(u0[start:end], v0[start:end],
-                                                  u1[start:end], v1[start:end])
+            part = np.arange(start, end)
+            part = part[~self._sample_blocked(u0[part], v0[part], u1[part], v1[part])]
+            ok[rest[part]] = self._supercover_free(u0[part], v0[part], u1[part], v1[part])
         return ok
+
+    @cached_property
+    def _occupied_below(self) -> np.ndarray:
+        """``S[r, c]``: how many of the cells ``[0, r) x [0, c)`` are occupied."""
+        h, w = self.free.shape
+        table = np.zeros((h + 1, w + 1), dtype=np.int32)
+        np.cumsum(np.cumsum(~self.free, axis=0, dtype=np.int32), axis=1, out=table[1:, 1:])
+        return table
+
+    def _box_free(self, u0: np.ndarray, v0: np.ndarray, u1: np.ndarray,
+                  v1: np.ndarray) -> np.ndarray:
+        """Whether each segment's cell box, grown by one cell, lies in the grid and is free."""
+        h, w = self.free.shape
+        with np.errstate(invalid='ignore'):
+            c0, c1 = np.floor(np.minimum(u0, u1)) - 1, np.floor(np.maximum(u0, u1)) + 2
+            r0, r1 = np.floor(np.minimum(v0, v1)) - 1, np.floor(np.maximum(v0, v1)) + 2
+            inside = (c0 >= 0) & (r0 >= 0) & (c1 <= w) & (r1 <= h)
+        c0, c1, r0, r1 = (np.where(inside, x, 0).astype(np.int64) for x in (c0, c1, r0, r1))
+        table = self._occupied_below
+        occupied = table[r1, c1] - table[r0, c1] - table[r1, c0] + table[r0, c0]
+        return inside & (occupied == 0)
+
+    def _sample_blocked(self, u0: np.ndarray, v0: np.ndarray, u1: np.ndarray,
+                        v1: np.ndarray) -> np.ndarray:
+        """Whether a point of each segment, one every :data:`SAMPLE_STEP` cells and farther
+        than :data:`LINE_CLEARANCE` from every grid line, lies in an occupied cell (so the
+        segment passes through it)."""
+        n = u0.size
+        samples = np.ceil(np.maximum(np.abs(u1 - u0), np.abs(v1 - v0)) / SAMPLE_STEP)
+        count = np.clip(samples, 1, MAX_SAMPLES).astype(np.int64)
+        owner = np.repeat(np.arange(n), count)
+        t = (np.arange(owner.size) - np.repeat(np.cumsum(count) - count, count) + 0.5) \
+            / count[owner]
+        u, v = u0[owner] + t * (u1 - u0)[owner], v0[owner] + t * (v1 - v0)[owner]
+        col, row = np.floor(u), np.floor(v)
+        clear = (np.minimum(u - col, col + 1 - u) > LINE_CLEARANCE) \
+            & (np.minimum(v - row, row + 1 - v) > LINE_CLEARANCE)
+        blocked = clear & ~self._free_at(col.astype(np.int64), row.astype(np.int64))
+        return np.bincount(owner[blocked], minlength=n) > 0
 
     def _supercover_free(self, u0: np.ndarray, v0: np.ndarray, u1: np.ndarray,
                          v1: np.ndarray) -> np.ndarray:
-        """Whether every cell each segment (in cell units) passes through is free."""
+        """Whether every cell each segment (in cell units) passes through is free.
+
+        A segment passes through its first cell and through the cell it enters at each grid
+        line it crosses; where a crossing meets a grid corner, the cell whose lower-left
+        corner that is counts too (a cell it only touches). No sort: each crossing names its
+        cells."""
         n = u0.size
-        params = [np.zeros(n), np.ones(n)]
-        owners = [np.arange(n), np.arange(n)]
-        for p0, p1 in ((u0, u1), (v0, v1)):
+        du, dv = u1 - u0, v1 - v0
+        owners = [np.arange(n)]
+        cols, rows = [_cell_after(u0, du)], [_cell_after(v0, dv)]
+        for p0, p1, dp, q0, dq, along, across in ((u0, u1, du, v0, dv, cols, rows),
+                                                  (v0, v1, dv, u0, du, rows, cols)):
             low, high = np.minimum(p0, p1), np.maximum(p0, p1)
             first = np.floor(low) + 1                 # grid lines strictly after the start ...
             count = np.maximum(np.ceil(high) - first, 0).astype(np.int64)   # ... before the end
             owner = np.repeat(np.arange(n), count)
-            offset = np.arange(owner.size) - np.repeat(np.cumsum(count) - count, count)
-            line = first[owner] + offset
-            delta = (p1 - p0)[owner]
-            params.append((line - p0[owner]) / np.where(delta == 0, 1.0, delta))
-            owners.append(owner)
-        t = np.concatenate(params)
-        owner = np.concatenate(owners)
-        order = np.lexsort((t, owner))
-        t, owner = t[order], owner[order]
-        same = owner[1:] == owner[:-1]
-        mid_t = 0.5 * (t[1:] + t[:-1])[same]
-        seg = owner[1:][same]
-        col = np.floor(u0[seg] + mid_t * (u1 - u0)[seg]).astype(np.int64)
-        row = np.floor(v0[seg] + mid_t * (v1 - v0)[seg]).astype(np.int64)
-        blocked = ~self._free_at(col, row)
-        return np.bincount(seg[blocked], minlength=n) == 0
+            line = first[owner] + (np.arange(owner.size)
+                                   - np.repeat(np.cumsum(count) - count, count))
+            q = q0[owner] + (line - p0[owner]) / dp[owner] * dq[owner]
+            line_cell = line.astype(np.int64)
+            owners += [owner, owner]
+            along += [np.where(dp[owner] > 0, line_cell, line_cell - 1), line_cell]
+            across += [_cell_after(q, dq[owner]), np.floor(q).astype(np.int64)]
+        ok = np.ones(n, dtype=bool)
+        ok[np.concatenate(owners)[~self._free_at(np.concatenate(cols),
+                                                  np.concatenate(rows))]] = False
+        return ok
 
     def sample(self, rng: np.random.Generator, count: int) -> np.ndarray:
         """Uniform over the free cells' area: a free cell uniformly, then a point in it."""
@@ -189,6 +241,11 @@ class GridFreeSpace:
         jitter = rng.random((count, 2))
         return np.column_stack([self.origin[0] + (cols[pick] + jitter[:, 0]) * self.resolution,
                                 self.origin[1] + (rows[pick] + jitter[:, 1]) * self.resolution])
+
+
+def _cell_after(p: np.ndarray, dp: np.ndarray) -> np.ndarray:
+    """The cell index (along one axis) just after coordinate ``p`` moving by ``dp``."""
+    return np.where(dp < 0, np.ceil(p) - 1, np.floor(p)).astype(np.int64)
 
 
 def _rejection_sample(space: FreeSpace, rng: np.random.Generator, count: int) -> np.ndarray:

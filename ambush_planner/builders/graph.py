@@ -65,7 +65,12 @@ def canonical_edges(pairs: np.ndarray) -> np.ndarray:
     """Undirected edges as unique ``(min, max)`` rows without self-loops, sorted."""
     pairs = np.sort(np.asarray(pairs, dtype=np.int64).reshape(-1, 2), axis=1)
     pairs = pairs[pairs[:, 0] != pairs[:, 1]]
-    return np.unique(pairs, axis=0) if pairs.size else pairs
+    if not pairs.size:
+        return pairs
+    width = np.int64(pairs[:, 1].max()) + 1         # (u, v) -> u * width + v keeps the order
+    key = np.sort(pairs[:, 0] * width + pairs[:, 1])
+    key = key[np.concatenate([[True], key[1:] != key[:-1]])]
+    return np.column_stack([key // width, key % width])
 
 
 def gamma_star(free_area: float, dimension: int = 2) -> float:

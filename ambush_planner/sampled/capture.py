@@ -60,9 +60,11 @@ def _entering_pairs(gg: GameGraph, arcs: np.ndarray, sites: np.ndarray, radius: 
     if arcs.size == 0 or num_sites == 0:
         return empty, empty.copy()
     tree = cKDTree(sites)
-    p, s = points_within(gg.points, sites, radius, tree)
-    # One extra all-zero row stands for the "outside every zone" tail of virtual arcs.
-    zones = sp.csr_matrix((np.ones(p.size), (p, s)), shape=(num_points + 1, num_sites))
+    # The zones of the points these arcs end at (the others' rows stay empty); one extra
+    # all-zero row stands for the "outside every zone" tail of virtual arcs.
+    ends = np.unique(np.concatenate([gg.seg_a[arcs], gg.seg_b[arcs]]))
+    p, s = points_within(gg.points[ends], sites, radius, tree)
+    zones = sp.csr_matrix((np.ones(p.size), (ends[p], s)), shape=(num_points + 1, num_sites))
     tail_rows = np.where(gg.tail_virtual[arcs], num_points, gg.seg_a[arcs])
     if rule == 'nodes':
         reached = zones[np.where(gg.heads[arcs] >= gg.graph.num_vertices, num_points,
@@ -116,16 +118,25 @@ def _stencil_pairs(gg: GameGraph, sites: np.ndarray, radius: float
     window = np.arange(-reach, reach + 2)
     offsets = np.stack(np.meshgrid(window, window, indexing='ij'), axis=-1).reshape(-1, 2)
     where = (offsets - shift) * step             # the sites relative to the tail (m)
+    # The site index on a grid padded by the window, so that every stencil cell of a covered
+    # arc's tail falls inside it (-1: no site there).
+    tail = base[covered].astype(np.int64) - low
+    pad_low = np.maximum(reach - tail.min(axis=0), 0)
+    padded_shape = np.maximum(shape, tail.max(axis=0) + reach + 2) + pad_low
+    padded = np.full(padded_shape, -1, dtype=np.int64)
+    padded[pad_low[0]:pad_low[0] + shape[0], pad_low[1]:pad_low[1] + shape[1]] = index
+    flat, width = padded.ravel(), padded_shape[1]
+    move_code = np.full(gg.num_arcs, -1, dtype=np.int64)
+    move_code[covered] = (unit[covered, 0].astype(np.int64) + 1) * 3 + unit[covered, 1] + 1
     found_arcs, found_sites = [], []
-    for move in {tuple(m) for m in unit[covered].astype(int)}:
-        head = np.asarray(move, dtype=float) * step
+    for code in np.flatnonzero(np.bincount(move_code[covered], minlength=9)):
+        head = np.array([code // 3 - 1, code % 3 - 1], dtype=float) * step
         near = point_segment_distance(where, np.zeros(2), head) <= radius
         stencil = offsets[near & (np.hypot(where[:, 0], where[:, 1]) > radius)]
-        arcs = np.flatnonzero(covered & np.all(unit == move, axis=1))
-        cell = base[arcs].astype(np.int64)[:, None, :] + stencil[None] - low
-        inside = ((cell >= 0) & (cell < shape)).all(axis=2)
-        site = np.full(inside.shape, -1, dtype=np.int64)
-        site[inside] = index[cell[inside][:, 0], cell[inside][:, 1]]
+        arcs = np.flatnonzero(move_code == code)
+        cell = base[arcs].astype(np.int64) - low + pad_low
+        site = flat[(cell[:, 0] * width + cell[:, 1])[:, None]
+                    + (stencil[:, 0] * width + stencil[:, 1])[None, :]]
         hit = site >= 0
         found_arcs.append(np.broadcast_to(arcs[:, None], hit.shape)[hit])
         found_sites.append(site[hit])

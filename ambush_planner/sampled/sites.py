@@ -138,10 +138,16 @@ class RewardField:
     def _within_safe(self, xy: np.ndarray, margin: float) -> np.ndarray:
         """Points whose disc of radius ``margin`` lies within the safe radius of one safe geometry."""
         inside = np.zeros(xy.shape[0], dtype=bool)
-        points = shapely.points(xy)
         for geometry, radius in self.safe:
-            if radius > margin:
-                inside |= shapely.distance(geometry, points) + margin <= radius
+            if radius <= margin:
+                continue
+            # Only points in the geometry's box grown by radius - margin can be inside.
+            x0, y0, x1, y1 = geometry.bounds
+            grow = (radius - margin) * (1 + 1e-9) + 1e-9
+            near = np.flatnonzero((xy[:, 0] >= x0 - grow) & (xy[:, 0] <= x1 + grow)
+                                  & (xy[:, 1] >= y0 - grow) & (xy[:, 1] <= y1 + grow))
+            inside[near] |= shapely.distance(geometry, shapely.points(xy[near])) + margin \
+                <= radius
         return inside
 
 

@@ -36,6 +36,8 @@ from .capture import TIE_TOLERANCE
 MAX_TURN_DEG = 80.0
 #: Shortcuts reach at most this many points ahead (longer ones come from a second pass).
 WINDOW = 48
+#: Free shortcuts zone-checked at once, the farthest first (the farthest allowed one wins).
+ZONE_BATCH = 8
 #: Passes of each kind.
 SHORTCUT_PASSES, CHAMFER_PASSES = 2, 4
 #: Chamfer set-backs tried, as fractions of the shorter leg, the largest first.
@@ -122,9 +124,16 @@ def _shortcut(line: np.ndarray, space: FreeSpace, zones: ZoneCheck) -> np.ndarra
     kept, i = [0], 0
     while i < n - 1:
         ahead = np.arange(i + 2, min(n, i + 1 + WINDOW))
-        ok = space.segments_free(np.repeat(line[i:i + 1], ahead.size, axis=0), line[ahead])
-        ok[ok] = own.no_more_entries(i, ahead[ok])
-        i = int(ahead[ok].max()) if ok.any() else i + 1
+        free = ahead[space.segments_free(np.repeat(line[i:i + 1], ahead.size, axis=0),
+                                         line[ahead])]
+        jump = i + 1
+        for stop in range(free.size, 0, -ZONE_BATCH):   # the farthest free points first
+            batch = free[max(stop - ZONE_BATCH, 0):stop]
+            allowed = batch[own.no_more_entries(i, batch)]
+            if allowed.size:
+                jump = int(allowed.max())
+                break
+        i = jump
         kept.append(i)
     return line[kept]
 

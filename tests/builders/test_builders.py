@@ -157,6 +157,32 @@ def test_grid_supercover_matches_dense_sampling():
     assert np.mean(fast == dense) > 0.995
 
 
+def test_grid_shortcuts_decide_as_the_supercover():
+    # Thick obstacles and scattered cells; segments anywhere, on half cells, on grid lines and
+    # diagonals through cell corners (where rounding decides which cells are touched).
+    rng = np.random.default_rng(3)
+    free = rng.random((60, 60)) > 0.01
+    free[10:25, 10:25] = free[35:50, 5:20] = False
+    space = GridFreeSpace(free, 0.5, (1.0, -2.0))
+    n = 4000
+    corner = np.array([1.0, -2.0]) + 0.5 * rng.integers(0, 60, size=(n, 2))
+    steps = rng.integers(-12, 13, size=n)
+    a = np.vstack([rng.uniform([1.0, -2.0], [31.0, 28.0], size=(n, 2)),
+                   np.array([1.0, -2.0]) + 0.25 * rng.integers(0, 120, size=(n, 2)),
+                   corner, corner])
+    b = np.vstack([a[:n] + rng.normal(scale=4.0, size=(n, 2)),
+                   a[n:2 * n] + 0.25 * rng.integers(-30, 31, size=(n, 2)),
+                   corner + 0.5 * np.column_stack([steps, steps]),
+                   corner + 0.5 * np.column_stack([steps, -steps])])
+    u0, v0 = space._cells(a)
+    u1, v1 = space._cells(b)
+    # Both shortcuts decide many of these segments ...
+    assert space._box_free(u0, v0, u1, v1).mean() > 0.2
+    assert space._sample_blocked(u0, v0, u1, v1).mean() > 0.2
+    # ... and every answer is the supercover's.
+    assert np.array_equal(space.segments_free(a, b), space._supercover_free(u0, v0, u1, v1))
+
+
 def test_grid_segment_check_catches_a_corner_clip():
     free = np.ones((3, 3), dtype=bool)
     free[1, 2] = False                                  # cell x in [2, 3), y in [1, 2)
