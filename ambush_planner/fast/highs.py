@@ -25,8 +25,9 @@ INF: float = float(highspy.kHighsInf) if highspy is not None else float('inf')
 def new_highs(*, tolerance: float) -> Any:
     """A silent HiGHS instance set up for repeated dual/primal simplex re-solves.
 
-    Presolve is off (it would discard the basis that makes re-solves cheap); ``tolerance`` is
-    HiGHS's primal and dual feasibility tolerance.
+    Presolve is off (it would discard the basis that makes re-solves cheap; the master turns
+    it on for the first solve of a large seed); ``tolerance`` is HiGHS's primal and dual
+    feasibility tolerance.
     """
     if highspy is None:
         raise SolverError(f'the fast solver needs the highspy package, which failed to import: '

@@ -25,11 +25,15 @@ from ..game import AmbushGame
 from .highs import INF, failed, hit_time_limit, is_optimal, new_highs, status_text
 
 
+#: The first solve of a master with more columns than this runs HiGHS's presolve (on a large
+#: seed it folds the routes' chains of arcs away; re-solves keep it off for the basis).
+PRESOLVE_ABOVE = 5_000
 #: HiGHS's ``simplex_dual_edge_weight_strategy`` values: let HiGHS choose (dual steepest edge,
 #: switching to Devex when it is too costly), and Devex.
 PRICING_CHOOSE, PRICING_DEVEX = -1, 1
-#: Re-solves after one that took fewer simplex iterations than this are priced with Devex.
-DEVEX_BELOW = 300
+#: Re-solves after one that took fewer simplex iterations than this, or than this share of
+#: the master's rows, are priced with Devex.
+DEVEX_BELOW, DEVEX_ROW_SHARE = 300, 0.25
 
 
 @dataclass(frozen=True)
@@ -171,16 +175,20 @@ class RestrictedMaster:
         """Re-solve from the current basis. Raises SolverTimeout / SolverError.
 
         Pricing: HiGHS's default (dual steepest edge) unless the previous re-solve took fewer
-        than :data:`DEVEX_BELOW` iterations, then Devex. Steepest edge needs fewer iterations
-        but HiGHS recomputes its weights exactly after new rows: ~0.1 s per re-solve on a
-        50k-vertex game even when it then takes five iterations (Devex: ~0.01 s); in the hard
-        regime re-solves take thousands of iterations, and Devex throughout made a replan 3×
-        slower. See docs/solver.md.
+        than :data:`DEVEX_BELOW` iterations or :data:`DEVEX_ROW_SHARE` of the rows, then
+        Devex. Steepest edge needs fewer iterations but HiGHS recomputes its weights exactly
+        after new rows: ~0.1 s per re-solve on a 50k-vertex game even when it then takes five
+        iterations (Devex: ~0.01 s); in the hard regime re-solves take thousands of
+        iterations, and Devex throughout made a replan 3× slower. See docs/solver.md.
         """
         highs = self._highs
-        short = self._last_iterations is not None and self._last_iterations < DEVEX_BELOW
+        short = self._last_iterations is not None and self._last_iterations < max(
+            DEVEX_BELOW, DEVEX_ROW_SHARE * self._num_rows)
         highs.setOptionValue('simplex_dual_edge_weight_strategy',
                              PRICING_DEVEX if short else PRICING_CHOOSE)
+        first = self._last_iterations is None
+        highs.setOptionValue('presolve', 'on' if first and self._num_cols > PRESOLVE_ABOVE
+                             else 'off')
         # HiGHS's time limit counts its run time over all calls on this instance.
         limit = INF if time_limit is None else highs.getRunTime() + float(time_limit)
         highs.setOptionValue('time_limit', limit)

@@ -24,7 +24,14 @@ from ambush_planner import (
 )
 from ambush_planner.demo_map import demo_map
 from ambush_planner.fast import FastOptions, WarmStart, solve_fast
-from ambush_planner.fast.master import DEVEX_BELOW, PRICING_CHOOSE, PRICING_DEVEX, RestrictedMaster
+from ambush_planner.fast import master as master_module
+from ambush_planner.fast.master import (
+    DEVEX_BELOW,
+    DEVEX_ROW_SHARE,
+    PRICING_CHOOSE,
+    PRICING_DEVEX,
+    RestrictedMaster,
+)
 from ambush_planner.fast.oracles import ShortestPaths
 from ambush_planner.sampled import SampledGameSettings
 from ambush_planner.sampled.planner import build
@@ -176,12 +183,33 @@ def test_master_prices_short_re_solves_with_devex():
     master.solve()
     assert pricing() == PRICING_DEVEX
     master.add_arcs(np.arange(game.num_arcs))
-    assert master.solve().simplex_iterations >= DEVEX_BELOW        # the whole graph: a long one
+    long = max(DEVEX_BELOW, DEVEX_ROW_SHARE * master._num_rows)
+    assert master.solve().simplex_iterations >= long             # the whole graph: a long one
     whole = master.solve()
     assert pricing() == PRICING_CHOOSE
     master.reset_basis()
     assert master.solve().objective == pytest.approx(whole.objective, abs=1e-12)
     assert pricing() == PRICING_CHOOSE           # a solve from scratch is never short
+
+
+@pytest.mark.parametrize('k', [1, 2])
+def test_a_large_seed_is_presolved_on_its_first_solve_only(monkeypatch, k):
+    # Every master counts as large here; the optimum and the certificate must not change.
+    monkeypatch.setattr(master_module, 'PRESOLVE_ABOVE', 0)
+    presolve: list[str] = []
+    solve_master = RestrictedMaster.solve
+
+    def recorded(self, time_limit=None):
+        solution = solve_master(self, time_limit)
+        presolve.append(self._highs.getOptionValue('presolve')[1])
+        return solution
+
+    monkeypatch.setattr(RestrictedMaster, 'solve', recorded)
+    game = grid_game(60, 40, rewards='random', num_ambushes=k, seed=60 + k)
+    result = solve_fast(game)
+    assert result.method == 'fast' and 'fallback' not in result.stats
+    assert_same_optimum(result, solve_lp(game))
+    assert len(presolve) > 1 and presolve[0] == 'on' and set(presolve[1:]) == {'off'}
 
 
 def test_fallback_and_its_absence():
