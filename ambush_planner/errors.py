@@ -18,7 +18,13 @@ class SolverError(AmbushPlannerError):
 
 
 class SolverTimeout(SolverError):
-    """The solve exceeded its time limit."""
+    """The solve exceeded its time limit. ``best``: the best solution found before it (a
+    :class:`~ambush_planner.result.GameResult` whose certificate brackets the optimum, not
+    closed), or None when there was none."""
+
+    def __init__(self, message: str, best: object | None = None) -> None:
+        super().__init__(message)
+        self.best = best
 
 
 class SolveCancelled(SolverError):

@@ -176,8 +176,13 @@ class _Segments:
         j = start[cell[i]] + (np.arange(i.size) - np.repeat(np.cumsum(n) - n, n))
         keep = route[i] < route[j]
         i, j = i[keep], j[keep]
-        close = segment_distance(self.a[piece[i]], self.b[piece[i]], self.a[piece[j]],
-                                 self.b[piece[j]]) <= 2 * radius * (1 + ROUNDING)
+        # Routes share pieces: measure each pair of distinct pieces once.
+        n_pieces = np.int64(self.a.shape[0])
+        first, second = np.minimum(piece[i], piece[j]), np.maximum(piece[i], piece[j])
+        pairs, which = np.unique(first * n_pieces + second, return_inverse=True)
+        lo, hi = pairs // n_pieces, pairs % n_pieces
+        close = (segment_distance(self.a[lo], self.b[lo], self.a[hi], self.b[hi])
+                 <= 2 * radius * (1 + ROUNDING))[which.ravel()]
         # (cell, route) pairs and (cell, route, partner) links as sorted integer keys.
         n_routes = np.int64(self.probs.size)
         key = np.unique(cell * n_routes + route)

@@ -89,8 +89,8 @@ def add_game_arguments(p: argparse.ArgumentParser) -> None:
                    help='reward layer (map_server YAML, 0..100 scaled to alpha 0..1)')
     p.add_argument('--seed', type=int, help='seed of the sampling (default OS entropy)')
     p.add_argument('--time-limit', type=float, default=DEFAULT_TIME_LIMIT, metavar='S',
-                   help='seconds the plan may take (default %(default)s): site rounds stop in '
-                        'time and the best plan found is returned with its guarantee')
+                   help='seconds the solve may take (default %(default)s): it stops with the '
+                        'best routes found and their guarantee (the certificate then has a gap)')
 
 
 def read_map(path: str | Path) -> PolygonEnvironment | OccupancyGrid:
@@ -169,6 +169,7 @@ def summary(result: SampledPlan, polygon_map: bool = False) -> dict:
         'smoothed': result.smoothed,
         'site_rounds': result.site_rounds,
         'rounds_seconds': result.rounds_seconds,
+        'stopped_after': result.stopped_after,
         'routes': [{'probability': p, 'points': pts} for p, pts in result.routes],
         'red': [{'x': r.x, 'y': r.y, 'probability': r.probability, 'reward': r.reward}
                 for r in result.red],
@@ -233,6 +234,9 @@ def run(args: argparse.Namespace) -> int:
           f'{result.shortest_length:.2f} m{budget})')
     print(f'certificate: upper {result.certificate.upper:.9g}, lower '
           f'{result.certificate.lower:.9g}, gap {result.certificate.gap:.2e}')
+    if result.stopped_after is not None:
+        print(f'the time limit stopped the solver after {result.stopped_after} rounds: these '
+              'are the best routes found, not an optimum (the value above holds for them)')
     rounds = (f', {result.site_rounds} site rounds {result.rounds_seconds:.2f} s'
               if result.site_rounds else '')
     print(f'time: build {result.build_seconds:.2f} s, solve {result.solve_seconds:.2f} s{rounds}')

@@ -61,6 +61,8 @@ class FastOptions:
       :class:`~ambush_planner.errors.SolverError`).
     - ``sparse``: hand out a basic optimal BLUE distribution (:mod:`.sparse`: few routes,
       the same value, the certificate recomputed) instead of the optimal flow's decomposition.
+    - ``stop_after``: stop after this many rounds as a time limit would (None: never); replay
+      uses it to reproduce a solve that the time limit stopped.
     """
 
     seed_rounds: int = 10
@@ -71,10 +73,13 @@ class FastOptions:
     highs_tolerance: float = 1e-10
     fallback: bool = True
     sparse: bool = True
+    stop_after: int | None = None
 
     def __post_init__(self) -> None:
-        for name in ('seed_rounds', 'seed_sites', 'sites_per_round', 'max_rounds'):
+        for name in ('seed_rounds', 'seed_sites', 'sites_per_round', 'max_rounds', 'stop_after'):
             value = getattr(self, name)
+            if name == 'stop_after' and value is None:
+                continue
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
                 raise InvalidGameError(f'FastOptions.{name} must be an integer >= 1, got {value!r}')
         for name in ('gap', 'highs_tolerance'):
@@ -84,8 +89,33 @@ class FastOptions:
                                        f'got {value!r}')
 
 
+@dataclass(frozen=True)
+class _Best:
+    """The best the rounds found so far: BLUE's flow with the lowest upper bound, RED's duals
+    with the highest lower bound (and that round's length price), the rounds run, the stats."""
+
+    flow: np.ndarray
+    red: np.ndarray
+    price: float
+    upper: float
+    rounds: int
+    stats: dict
+
+
 class _Fallback(Exception):
     """The exact loop cannot finish on its own: solve the one-shot LP instead."""
+
+    def __init__(self, reason: str, best: _Best | None = None) -> None:
+        super().__init__(reason)
+        self.best = best
+
+
+class _Stopped(Exception):
+    """The time limit (or ``FastOptions.stop_after``) ended the rounds."""
+
+    def __init__(self, reason: str, best: _Best) -> None:
+        super().__init__(reason)
+        self.best = best
 
 
 def solve_fast(game: AmbushGame, *, time_limit: float | None = None,
@@ -96,9 +126,11 @@ def solve_fast(game: AmbushGame, *, time_limit: float | None = None,
 
     ``warm_start``: hints for *this* game, usually ``WarmStart.from_previous(game, old_game,
     old_result)`` after a map change; they only choose where the search starts. Raises
-    :class:`~ambush_planner.errors.SolverTimeout` past ``time_limit`` seconds and
-    :class:`~ambush_planner.errors.NoPathError` when the sink is unreachable. ``progress``
-    gets a :data:`~ambush_planner.progress.SOLVER_ROUND` report after every round.
+    :class:`~ambush_planner.errors.NoPathError` when the sink is unreachable and
+    :class:`~ambush_planner.errors.SolverTimeout` past ``time_limit`` seconds (or after
+    ``options.stop_after`` rounds); its ``best`` is then the best flow the finished rounds
+    found, with a certificate that brackets the optimum (None if no round finished).
+    ``progress`` gets a :data:`~ambush_planner.progress.SOLVER_ROUND` report after every round.
     """
     started = time.perf_counter()
     opts = options or FastOptions()
@@ -106,16 +138,25 @@ def solve_fast(game: AmbushGame, *, time_limit: float | None = None,
         warm_start.check_fits(game)
     deadline = None if time_limit is None else started + float(time_limit)
     try:
-        flow, red, price, value, stats = _generate(game, opts, warm_start, deadline, progress)
+        flow, red, price, value, stats = _generate(game, opts, warm_start, deadline, progress,
+                                                   time_limit)
         result = finish(game, value, flow, red, method=METHOD, started=started, stats=stats,
                         length_price=price)
         if not result.certificate.closes():
             raise _Fallback('the certificate of the restricted master did not close '
                             f'(gap {result.certificate.gap:.3g})')
+    except _Stopped as stop:
+        raise SolverTimeout(str(stop), best=_stopped_result(game, stop.best, started, opts)) \
+            from None
     except _Fallback as reason:
         if not opts.fallback:
             raise SolverError(f'the fast solver could not finish: {reason}') from None
-        result = solve_lp(game, time_limit=_remaining(deadline))
+        try:
+            result = solve_lp(game, time_limit=_remaining(deadline))
+        except SolverTimeout as exc:
+            best = None if reason.best is None else _stopped_result(game, reason.best, started,
+                                                                  opts)
+            raise SolverTimeout(f'{exc} (after the fast solver: {reason})', best=best) from None
         result = dataclasses.replace(result, method=f'{METHOD}->{result.method}',
                                      stats=dict(result.stats, fallback=str(reason)))
     if opts.sparse:
@@ -126,11 +167,27 @@ def solve_fast(game: AmbushGame, *, time_limit: float | None = None,
     return dataclasses.replace(result, solve_seconds=time.perf_counter() - started)
 
 
+def _stopped_result(game: AmbushGame, best: _Best, started: float,
+                    opts: FastOptions) -> GameResult:
+    """The best flow of rounds that did not finish, certified: its value is RED's best reply
+    on every site (an upper bound on the optimum), the certificate's lower bound RED's best
+    duals; ``stats['stopped_after']`` counts the rounds. With ``opts.sparse`` its routes are
+    remixed by the route LP (:mod:`.sparse`: fewer routes, a value no higher)."""
+    result = finish(game, best.upper, best.flow, best.red, method=METHOD, started=started,
+                    stats=dict(best.stats, stopped_after=best.rounds), length_price=best.price)
+    if opts.sparse:
+        result = sparsify(game, result, tolerance=opts.highs_tolerance)
+    return dataclasses.replace(result, solve_seconds=time.perf_counter() - started)
+
+
 def _generate(game: AmbushGame, opts: FastOptions, warm_start: WarmStart | None,
-              deadline: float | None, progress: ProgressCallback | None = None
+              deadline: float | None, progress: ProgressCallback | None = None,
+              time_limit: float | None = None
               ) -> tuple[np.ndarray, np.ndarray, float, float, dict]:
     """The seed and the master/oracle loop; returns BLUE's flow, RED's duals, the length price,
-    the value and stats."""
+    the value and stats. Raises :class:`_Stopped` when the time limit or ``opts.stop_after``
+    ends the rounds (SolverTimeout if none finished) and :class:`_Fallback` when they cannot
+    finish on their own."""
     k = game.num_ambushes
     paths = ShortestPaths(game)
     master = RestrictedMaster(game, tolerance=opts.highs_tolerance)
@@ -144,13 +201,26 @@ def _generate(game: AmbushGame, opts: FastOptions, warm_start: WarmStart | None,
     budget = game.max_length if game.budgeted else 0.0
     best_upper, best_flow = np.inf, np.zeros(game.num_arcs)
     reset = False
+
+    def best() -> _Best:
+        return _Best(best_flow, best_red, best_price, float(best_upper), totals['iterations'],
+                     dict(stats, **totals, master_arcs=master.num_arcs,
+                          master_sites=master.num_sites, lower=best_lower, upper=best_upper))
+
+    def out_of_time() -> Exception:
+        reason = (f'the fast solver did not close the gap within the time limit of '
+                  f'{time_limit:g} s ({totals["iterations"]} rounds, bounds '
+                  f'[{best_lower:.9g}, {best_upper:.9g}])')
+        return _Stopped(reason, best()) if totals['iterations'] else SolverTimeout(reason)
+
     while True:
         remaining = _remaining(deadline)
         if remaining is not None and remaining <= 0:
-            raise SolverTimeout('the fast solver did not close the gap within the time limit '
-                                f'({totals["iterations"]} rounds, bounds [{best_lower:.9g}, '
-                                f'{best_upper:.9g}])')
-        solution = master.solve(remaining)
+            raise out_of_time()
+        try:
+            solution = master.solve(remaining)
+        except SolverTimeout:
+            raise out_of_time() from None
         totals['iterations'] += 1
         totals['simplex_iterations'] += solution.simplex_iterations
         totals['master_seconds'] += solution.seconds
@@ -178,16 +248,20 @@ def _generate(game: AmbushGame, opts: FastOptions, warm_start: WarmStart | None,
                       overloaded.size, progress)
         if best_upper - best_lower <= tolerance:
             break
+        if opts.stop_after is not None and totals['iterations'] >= opts.stop_after:
+            raise _Stopped(f'the fast solver stopped after {opts.stop_after} rounds (bounds '
+                           f'[{best_lower:.9g}, {best_upper:.9g}])', best())
         if totals['iterations'] >= opts.max_rounds:
             raise _Fallback(f'no convergence in {opts.max_rounds} rounds (bounds '
-                            f'[{best_lower:.9g}, {best_upper:.9g}], {master.num_sites} site rows)')
+                            f'[{best_lower:.9g}, {best_upper:.9g}], {master.num_sites} site rows)',
+                            best())
         added = master.add_sites(overloaded)
         if lower < solution.objective - tolerance / 2:
             added += master.add_arcs(reply.arcs)
         if added == 0:                          # numerical stall: one fresh solve, then give up
             if reset:
                 raise _Fallback('the restricted master stalled with a gap of '
-                                f'{best_upper - best_lower:.3g}')
+                                f'{best_upper - best_lower:.3g}', best())
             master.reset_basis()
             reset = True
     stats.update(totals, master_arcs=master.num_arcs, master_sites=master.num_sites,

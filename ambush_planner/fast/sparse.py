@@ -20,7 +20,9 @@ one site that every route crosses while BLUE needs many routes to keep the other
 value.
 
 RED's marginals are left as they are; the certificate is recomputed on the new distribution,
-and if it does not close (numerical trouble) the original distribution is kept.
+and if it does not close (numerical trouble) the original distribution is kept. A distribution
+that was not optimal (a solve the time limit stopped) is kept only if the route LP's is no
+worse: its RED best reply (the value then) is at most the original's.
 """
 from __future__ import annotations
 
@@ -92,9 +94,12 @@ def sparsify(game: AmbushGame, result: GameResult, *, tolerance: float = 1e-10,
     if len(sparse) < len(routes):
         flow = sparse.arc_marginals(game.num_arcs)
         certificate = certify(game, flow, result.red, result.length_price)
-        if certificate.closes():
+        closed = result.certificate.closes()
+        if certificate.closes() if closed else \
+                certificate.upper <= result.certificate.upper + ZERO:
             stats.update(routes=len(sparse), tight_sites=tight_sites(game, flow))
-            return dataclasses.replace(result, flow=flow, routes=sparse,
+            value = result.value if closed else min(result.value, certificate.upper)
+            return dataclasses.replace(result, value=value, flow=flow, routes=sparse,
                                        certificate=certificate, stats=stats)
     stats.update(routes=len(routes), tight_sites=tight_sites(game, result.flow))
     return dataclasses.replace(result, stats=stats)

@@ -44,6 +44,7 @@ class Health:
     reward_all_zero: bool = False
     plans: int = 0
     last_plan_seconds: float | None = None
+    stopped: int = 0                 # plans whose solve the time limit stopped
     timeouts: int = 0
     failures: int = 0
     last_failure: str = ''
@@ -71,9 +72,11 @@ class Health:
         with self._lock:
             self.reward_all_zero = all_zero
 
-    def note_plan(self, seconds: float) -> None:
+    def note_plan(self, seconds: float, stopped: bool = False) -> None:
+        """A plan was made in ``seconds``; ``stopped``: the time limit stopped its solve."""
         with self._lock:
             self.plans += 1
+            self.stopped += stopped
             self.last_plan_seconds = seconds
 
     def note_solve_failed(self, timeout: bool, message: str) -> None:
@@ -132,12 +135,16 @@ def _map(h: Health, now: float) -> Status:
 def _solver(h: Health) -> Status:
     values = (('plans', str(h.plans)),
               ('last plan (s)', '' if h.last_plan_seconds is None else f'{h.last_plan_seconds:.3f}'),
+              ('stopped by the time limit', str(h.stopped)),
               ('timeouts', str(h.timeouts)), ('failures', str(h.failures)),
               ('last failure', h.last_failure),
               *((f'queued ({lane})', str(n)) for lane, n in sorted(h.queued.items())))
     if h.timeouts or h.failures:
         return Status('solver', WARN, f'{h.timeouts} timeouts, {h.failures} failures; last: '
                                       f'{h.last_failure}', values)
+    if h.stopped:
+        return Status('solver', WARN, f'{h.plans} plans, {h.stopped} stopped by '
+                                      'solver_time_limit (the best routes found)', values)
     return Status('solver', OK, f'{h.plans} plans', values)
 
 

@@ -80,8 +80,9 @@ from .solve_worker import SolveLane
 POLL_PERIOD = 0.05
 #: Threads of the node's executor.
 EXECUTOR_THREADS = 8
-#: Extra seconds a request waits beyond ``solver_time_limit`` (queueing, returning the result);
-#: the plan itself (graph, LP, routes) is stopped at ``solver_time_limit``.
+#: Extra seconds a request waits beyond ``solver_time_limit`` (queueing, building the game,
+#: finishing the routes of a solve the limit stopped: the solver process has
+#: :data:`~ambush_planner.ros.plan_store.FINISH_SLACK` of them, returning the result).
 TIMEOUT_SLACK = 5.0
 
 #: Cells or vertices of a map message past which its memory is given back after handling.
@@ -465,7 +466,16 @@ class AmbushPlannerNode(LifecycleNode):
             raise
         except AmbushPlannerError as exc:
             self.health.note_solve_failed(isinstance(exc, SolverTimeout), str(exc))
-            raise RequestError(error_code_of(exc), str(exc)) from None
+            message = f'no plan within solver_time_limit = {inputs.time_limit:g} s: {exc}' \
+                if isinstance(exc, SolverTimeout) else str(exc)
+            raise RequestError(error_code_of(exc), message) from None
+        if sampled.stopped_after is not None:
+            self.get_logger().warning(
+                f'solver_time_limit = {inputs.time_limit:g} s stopped the solver after '
+                f'{sampled.stopped_after} rounds: handing out the best routes found, guaranteed '
+                f'{sampled.value:.6g} against an ambush anywhere (the optimum lies in '
+                f'[{sampled.certificate.lower:.6g}, {sampled.certificate.upper:.6g}] on the '
+                'sites)')
         return await self._recorded(self.store(inputs, sampled))
 
     async def _relax_goal(self, inputs: PlanInputs, tolerance: float) -> PlanInputs:
@@ -504,7 +514,7 @@ class AmbushPlannerNode(LifecycleNode):
         stored, new = self._plans.add(inputs, sampled, message)
         if new:
             self.health.note_plan(sampled.build_seconds + sampled.solve_seconds
-                                  + sampled.rounds_seconds)
+                                  + sampled.rounds_seconds, sampled.stopped_after is not None)
         if new and inputs.mission_id:
             self._distribution_pub.publish(message)
             self._markers_pub.publish(conversions.markers_msg(sampled, self.map_frame, stamp))

@@ -33,6 +33,10 @@ from ..sampled.planner import PlannedRoute
 #: point (mostly the message's PoseStamped objects), so this keeps the store under ~200 MB.
 MAX_STORED_PLANS = 100
 MAX_STORED_POINTS = 500_000
+#: Seconds the solver process has beyond the time limit for what the limit does not stop:
+#: building the game before the solve, and the routes and their guarantee after a solve that
+#: the limit stopped (less than the node's ``TIMEOUT_SLACK``, which a request waits).
+FINISH_SLACK = 4.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -78,8 +82,8 @@ class PlanInputs:
         return (plan, self.world.map, self.settings), dict(
             start=self.start, goal=self.goal, rewards=self.rewards,
             start_zones=self.start_zones, start_heading=self.start_heading,
-            time_limit=self.time_limit,
-            timeout=self.time_limit, **({'progress': progress} if progress else {}))
+            time_limit=self.time_limit, timeout=self.time_limit + FINISH_SLACK,
+            **({'progress': progress} if progress else {}))
 
 
 @dataclass(frozen=True, eq=False)
@@ -101,6 +105,9 @@ class StoredPlan:
     #: Site rounds the plan ran (``SampledPlan.site_rounds``): the time limit may stop them
     #: early, so a replay needs the count to solve the same game.
     site_rounds: int = 0
+    #: The fast solver's rounds when the time limit stopped it (``SampledPlan.stopped_after``;
+    #: None: solved to optimality), for a replay to stop where it did.
+    stopped_after: int | None = None
     #: Done once the plan's run-log record is on disk (its exception: the record failed).
     logged: Future = field(default_factory=lambda: _done())
 
@@ -113,7 +120,8 @@ class StoredPlan:
         return cls(plan_id=plan_id, inputs=inputs, message=message, value=sampled.value,
                    method=sampled.result.method,
                    routes=tuple(r._replace(points=p) for r, p in zip(sampled.routes, padded)),
-                   solved=weakref.ref(sampled), site_rounds=sampled.site_rounds)
+                   solved=weakref.ref(sampled), site_rounds=sampled.site_rounds,
+                   stopped_after=sampled.stopped_after)
 
     def sample_index(self, rng: np.random.Generator | None = None) -> int:
         """Index of a route drawn with its probability: for the same ``rng``, the same draw as

@@ -317,7 +317,7 @@ class Recorder(NullRecorder):
             reward_sha256=reward_sha, start=list(inputs.start), goal=list(inputs.goal),
             time_limit=float(inputs.time_limit), settings=dataclasses.asdict(inputs.settings),
             solver=stored.method, site_rounds=stored.site_rounds, mission_id=inputs.mission_id,
-            start_heading=inputs.start_heading,
+            start_heading=inputs.start_heading, stopped_after=stored.stopped_after,
             start_zones=None if inputs.start_zones is None else [
                 {'points': [list(p) for p in zone.points], 'radius': zone.radius}
                 for zone in inputs.start_zones])

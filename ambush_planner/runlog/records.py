@@ -52,8 +52,9 @@ class PlanInfo:
     ``{"points": [[x, y], ...], "radius": r}`` (None: the start's disc); ``mission_id``: the
     mission the plan was for (``''``: a query); ``site_rounds``: the site rounds the plan ran
     (fewer than the settings allow when the time limit stopped them); ``start_heading``: the
-    direction (rad) the vehicle faced at the start, on the maneuver lattice (None: free). Logs
-    written before these fields read as None and ``''``.
+    direction (rad) the vehicle faced at the start, on the maneuver lattice (None: free);
+    ``stopped_after``: the fast solver's rounds when the time limit stopped it (None: solved to
+    optimality). Logs written before these fields read as None and ``''``.
     """
 
     plan_id: str
@@ -73,6 +74,7 @@ class PlanInfo:
     mission_id: str = ''
     site_rounds: int | None = None
     start_heading: float | None = None
+    stopped_after: int | None = None
 
 
 @dataclass(frozen=True)

@@ -185,7 +185,7 @@ def inputs_key(entry: PlanEntry) -> str:
     info = entry.info
     return json.dumps([info.map_sha256, info.reward_sha256, info.settings, info.site_rounds,
                        info.start, info.goal, info.start_zones, info.solver,
-                       info.start_heading], sort_keys=True,
+                       info.start_heading, info.stopped_after], sort_keys=True,
                       default=str)
 
 
@@ -196,7 +196,7 @@ def resolve(entry: PlanEntry, world: Any, rewards: Any) -> SampledPlan:
                 start=tuple(info.start) if info.start is not None else None,
                 goal=tuple(info.goal) if info.goal is not None else None,
                 rewards=rewards, method=solve_method(info.solver), time_limit=None,
-                start_heading=info.start_heading,
+                start_heading=info.start_heading, stop_after=info.stopped_after,
                 start_zones=None if info.start_zones is None else tuple(
                     SafeZone.along(zone['points'], zone['radius']) for zone in info.start_zones))
 

@@ -80,6 +80,10 @@ class SampledPlan:
     sites with positive probability, most probable first. ``graph``: the road graph, start and
     goal included; ``game_graph`` the LP's directed graph; ``game`` the LP data (with the
     sites the site rounds added; ``site_rounds`` of them ran, taking ``rounds_seconds``).
+    ``stopped_after``: set when the time limit stopped the fast solver after that many rounds:
+    the routes are then the best flow found (``lp_value`` its worst site, above the optimum;
+    the certificate brackets the optimum, not closed) and ``value`` their guarantee, sound as
+    always; None: solved to optimality.
     """
 
     settings: SampledGameSettings
@@ -96,6 +100,7 @@ class SampledPlan:
     rounds_seconds: float = 0.0      # time spent in them (s)
     shortest_length: float = 0.0     # m
     smoothed: bool = False           # routes smoothed (their guarantee no higher than the graph's)
+    stopped_after: int | None = None  # the fast solver's rounds when the time limit stopped it
 
     @property
     def graph(self) -> RoadGraph:
@@ -241,7 +246,7 @@ def plan(world: Map, settings: SampledGameSettings, *,
          rewards: OccupancyGrid | None = None, method: str = 'auto',
          time_limit: float | None = DEFAULT_TIME_LIMIT, start_zones: Sequence[SafeZone] | None = None,
          progress: ProgressCallback | None = None,
-         start_heading: float | None = None) -> SampledPlan:
+         start_heading: float | None = None, stop_after: int | None = None) -> SampledPlan:
     """Solve the sampled ambush game on ``world`` (a polygon environment or occupancy grid).
 
     ``start``/``goal`` are map-frame positions (m); for a polygon environment ``None`` means
@@ -254,7 +259,8 @@ def plan(world: Map, settings: SampledGameSettings, *,
     :class:`~ambush_planner.progress.Progress` per stage (graph built, each fast-solver
     round, each solved game, each site round). ``start_heading`` (rad, counter-clockwise from
     +x, map frame): the direction the vehicle faces at ``start``; the maneuver lattice leaves
-    the start along it (None: any direction); other graphs ignore it.
+    the start along it (None: any direction); other graphs ignore it. ``stop_after``: the fast
+    solver stops after this many rounds as its time limit would (replay of a stopped plan).
 
     With site rounds (``settings.site_rounds``; on by default for polygon maps) the LP is
     solved again with RED's sites where BLUE's routes were exposed (:func:`refine_sites`);
@@ -262,21 +268,25 @@ def plan(world: Map, settings: SampledGameSettings, *,
     would not is skipped (the last solved plan is returned), leaving the rest of the time to
     finish that plan.
 
+    When ``time_limit`` stops the first solve after the fast solver finished a round, the plan
+    of the best flow found is returned (``stopped_after`` set; no site rounds, no smoothing).
+
     Raises StartOutsideMapError, GoalOutsideMapError, StartOccupiedError, GoalOccupiedError,
     NoPathError (start and goal not connected), InvalidMapError, InvalidSettingsError and
-    SolverTimeout (when the first solve exceeds ``time_limit``).
+    SolverTimeout (when the first solve exceeds ``time_limit`` with no round finished).
     """
     deadline = None if time_limit is None else time.perf_counter() + ROUNDS_SHARE * time_limit
     built = build(world, settings, start=start, goal=goal, rewards=rewards,
                   start_zones=start_zones, start_heading=start_heading)
     return plan_built(built, method=method, time_limit=time_limit, progress=progress,
-                      rounds_deadline=deadline)
+                      rounds_deadline=deadline, stop_after=stop_after)
 
 
 def plan_built(built: SampledGame, *, method: str = 'auto',
                time_limit: float | None = DEFAULT_TIME_LIMIT,
                progress: ProgressCallback | None = None,
-               rounds_deadline: float | None = None) -> SampledPlan:
+               rounds_deadline: float | None = None,
+               stop_after: int | None = None) -> SampledPlan:
     """:func:`plan` from the built game on: the solve and the site rounds. The rounds end by
     ``rounds_deadline`` (a ``time.perf_counter()`` instant; default :data:`ROUNDS_SHARE` of
     ``time_limit`` from now)."""
@@ -289,11 +299,19 @@ def plan_built(built: SampledGame, *, method: str = 'auto',
                     f'{built.game_graph.graph.num_edges} edges, {built.game.num_sites} sites'))
     # Each round's plan is finished with its smoothed routes; the last one is compared with
     # its graph routes once, at the end.
-    result = finish_plan(built, solve(built.game, method, time_limit=time_limit,
-                                      progress=progress), compare=False)
+    try:
+        solved, stopped = solve(built.game, method, time_limit=time_limit, progress=progress,
+                                stop_after=stop_after), None
+    except SolverTimeout as exc:
+        if exc.best is None:
+            raise
+        solved, stopped = exc.best, int(exc.best.stats['stopped_after'])
+    # A plan the time limit stopped keeps its graph routes: smoothing many routes takes time.
+    result = dataclasses.replace(finish_plan(built, solved, compare=False,
+                                             smooth=stopped is None), stopped_after=stopped)
     report(_solved(result, 0))
     started, rounds = time.perf_counter(), 0
-    for _ in range(settings.site_rounds_for(built.world.source is not None)):
+    for _ in range(0 if stopped else settings.site_rounds_for(built.world.source is not None)):
         more = refine_sites(built, result)
         if more is None:
             break
@@ -342,18 +360,19 @@ def refine_sites(built: SampledGame, result: SampledPlan) -> SampledGame | None:
     return dataclasses.replace(built, game=game)
 
 
-def finish_plan(built: SampledGame, result: GameResult, *, compare: bool = True) -> SampledPlan:
+def finish_plan(built: SampledGame, result: GameResult, *, compare: bool = True,
+                smooth: bool = True) -> SampledPlan:
     """A :class:`SampledPlan` from a built game and its solution: polylines (smoothed if the
-    settings say so), RED's sites and the continuous guarantee. ``compare``: hand out the
-    smoothed routes only if their guarantee is no higher than the graph routes' (False: the
-    smoothed ones, compared later by :func:`prefer_lower_guarantee`)."""
+    settings say so and ``smooth``), RED's sites and the continuous guarantee. ``compare``:
+    hand out the smoothed routes only if their guarantee is no higher than the graph routes'
+    (False: the smoothed ones, compared later by :func:`prefer_lower_guarantee`)."""
     game, gg, settings = built.game, built.game_graph, built.settings
     routes = _graph_routes(built, result)
     order = np.argsort(-result.red, kind='stable')
     red = [AmbushSite(float(game.site_xy[j, 0]), float(game.site_xy[j, 1]), float(result.red[j]),
                       float(game.site_rewards[j])) for j in order if result.red[j] > RED_TOLERANCE]
     started = time.perf_counter()
-    smoothed = bool(settings.smoothing_on and routes)
+    smoothed = bool(smooth and settings.smoothing_on and routes)
     if smoothed:
         zones = ZoneCheck(game.site_xy, settings.reach_m, settings.capture)
         routes = [PlannedRoute(r.probability, smooth_route(r.points, built.world.space, zones))

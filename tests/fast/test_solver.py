@@ -22,6 +22,7 @@ from ambush_planner import (
     solve_lp,
     solve_uniform,
 )
+from ambush_planner.certificate import red_best_reply_value
 from ambush_planner.demo_map import demo_map
 from ambush_planner.fast import FastOptions, WarmStart, solve_fast
 from ambush_planner.fast import master as master_module
@@ -210,6 +211,35 @@ def test_a_large_seed_is_presolved_on_its_first_solve_only(monkeypatch, k):
     assert result.method == 'fast' and 'fallback' not in result.stats
     assert_same_optimum(result, solve_lp(game))
     assert len(presolve) > 1 and presolve[0] == 'on' and set(presolve[1:]) == {'off'}
+
+
+def test_a_time_limit_hands_back_the_best_flow_found_and_stop_after_repeats_it():
+    # Sites every R / 13: a cold solve needs more than 60 rounds of ~0.02 s. Stopped by its
+    # time limit, it hands back the best flow its finished rounds found, certified as a bracket.
+    game = grid_game(30, 100)
+    optimum = solve_lp(game).value
+    with pytest.raises(SolverTimeout, match='time limit of 0.5 s') as stopped:
+        solve_fast(game, time_limit=0.5)
+    best = stopped.value.best
+    rounds = best.stats['stopped_after']
+    assert rounds >= 1 and not best.certificate.closes()
+    assert best.certificate.lower <= optimum + 1e-9 <= best.certificate.upper + 2e-9
+    # Its value is what RED gets against its routes on every site, above the optimum.
+    assert best.value == pytest.approx(red_best_reply_value(game, best.flow), abs=1e-9)
+    assert best.value >= optimum - 1e-9
+    assert best.routes.probabilities.sum() == pytest.approx(1.0, abs=1e-9)
+    # The same number of rounds, without a clock, gives the same answer.
+    with pytest.raises(SolverTimeout, match=f'after {rounds} rounds') as again:
+        solve_fast(game, options=FastOptions(stop_after=rounds))
+    repeat = again.value.best
+    assert np.array_equal(repeat.flow, best.flow) and np.array_equal(repeat.red, best.red)
+    assert repeat.value == best.value
+    # Before any round ends there is nothing to hand back.
+    with pytest.raises(SolverTimeout) as nothing:
+        solve_fast(game, time_limit=1e-9)
+    assert nothing.value.best is None
+    with pytest.raises(InvalidGameError, match='stop_after'):
+        FastOptions(stop_after=0)
 
 
 def test_fallback_and_its_absence():

@@ -49,6 +49,15 @@ def test_warnings_say_what_is_wrong():
     assert p['draws'].level == WARN and 'predictable' in p['draws'].message
 
 
+def test_a_plan_the_time_limit_stopped_warns():
+    h = Health()
+    h.note_plan(0.4)
+    h.note_plan(2.1, stopped=True)
+    p = parts(h)['solver']
+    assert p.level == WARN and '1 stopped by solver_time_limit' in p.message
+    assert dict(p.values)['stopped by the time limit'] == '1'
+
+
 def test_a_stale_map_warns_only_while_a_mission_drives():
     h = Health()
     h.note_map('map', 'x', now=0.0)

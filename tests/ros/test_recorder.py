@@ -175,6 +175,32 @@ def test_a_lattice_plan_with_a_heading_is_logged_and_replays_with_zero_mismatche
     assert doc['mismatches'] == 0 and len(doc['dispatches']) == 1
 
 
+def test_a_plan_the_time_limit_stopped_is_handed_out_logged_and_replayed_exactly(
+        start_node, client, tmp_path, capsys):
+    """Sites every R / 10 on a 0.25 m grid: the first solve needs far more than the 0.5 s
+    limit. The node hands out the best routes found (the certificate open), the plan record
+    holds the solver's rounds, and replay stops there too: zero mismatches."""
+    node = start_node(parameters={**LOGGED, 'log_dir': str(tmp_path / 'logs'),
+                                  'graph_spacing': 0.25, 'ambush_spacing': 0.1,
+                                  'capture': 'nodes', 'solver_time_limit': 0.5})
+    MapPublisher(client).publish(occupancy_grid_msg(corridor_map()))
+    planned = plan_when_map_arrives(client, plan_request(), timeout=60)
+    assert planned.error_code == PlanRoute.Response.NONE, planned.error_msg
+    distribution = planned.distribution
+    assert distribution.certificate_gap > 1e-7
+    assert distribution.game_value == distribution.guaranteed_value
+    client.call(DispatchRoute, f'{NODE}/dispatch',
+                DispatchRoute.Request(plan_id=distribution.plan_id))
+    assert node.stop(signal.SIGINT) == 0, node.output()
+    assert 'stopped the solver after' in node.output()
+    session = session_of(tmp_path)
+    (logged,) = read_log(session).plans
+    assert logged.info.stopped_after >= 1
+    assert main(['replay', str(session), '--json']) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc['mismatches'] == 0 and len(doc['dispatches']) == 1
+
+
 def test_sigkill_keeps_every_answered_plan_and_dispatch(start_node, client, tmp_path):
     node = logged_node(start_node, tmp_path)
     MapPublisher(client).publish(occupancy_grid_msg(corridor_map()))

@@ -17,6 +17,8 @@ from ambush_planner.errors import (GoalOccupiedError, GoalOutsideMapError, Inval
 from ambush_planner.occupancy import OccupancyGrid
 from ambush_planner.sampled import SampledGameSettings, plan
 
+from ..ros.maps import GOAL, START, corridor_map
+
 DEMO = files('ambush_planner') / 'data' / 'demo_city.yaml'
 SMALL = {'grid': dict(graph_spacing=0.4), 'prm': dict(num_samples=250),
          'rrg': dict(num_samples=400)}
@@ -171,6 +173,25 @@ def test_grid_needs_start_and_goal_and_time_limit_is_passed_on():
     with pytest.raises(SolverTimeout):
         plan(corridor(), SampledGameSettings(ambush_radius=1.0, graph_spacing=0.3),
              time_limit=1e-4)
+
+
+def test_a_plan_the_time_limit_stops_hands_out_the_best_routes_with_their_guarantee():
+    # Sites every R / 10 on a 0.25 m grid: the first solve needs far more than 0.5 s.
+    grid = corridor_map()
+    settings = SampledGameSettings(ambush_radius=1.0, graph_spacing=0.25, ambush_spacing=0.1,
+                                   capture='nodes', seed=0)
+    stopped = plan(grid, settings, start=START, goal=GOAL, time_limit=0.5)
+    assert stopped.stopped_after >= 1 and not stopped.certificate.closes()
+    assert not stopped.smoothed and stopped.site_rounds == 0
+    # The value users read is the routes' guarantee, sound as for any plan.
+    assert stopped.value == stopped.guarantee.value >= stopped.guarantee.attained
+    assert stopped.value >= stopped.lp_value - 1e-9 >= stopped.certificate.lower - 1e-9
+    # Stopped after the same rounds without a clock (replay), the plan is the same.
+    again = plan(grid, settings, start=START, goal=GOAL, time_limit=None,
+                 stop_after=stopped.stopped_after)
+    assert again.stopped_after == stopped.stopped_after and again.value == stopped.value
+    assert [r.probability for r in again.routes] == [r.probability for r in stopped.routes]
+    assert all(np.array_equal(a.points, b.points) for a, b in zip(again.routes, stopped.routes))
 
 
 @pytest.mark.parametrize('kwargs, match', [

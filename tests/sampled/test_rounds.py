@@ -79,11 +79,12 @@ def test_a_round_that_runs_out_of_time_leaves_the_last_plan(monkeypatch):
     real = module.solve
     calls = []
 
-    def solve(game, method='auto', *, time_limit=None, progress=None):
+    def solve(game, method='auto', *, time_limit=None, progress=None, stop_after=None):
         calls.append(time_limit)
         if len(calls) > 1:
             raise SolverTimeout('out of time')
-        return real(game, method, time_limit=time_limit, progress=progress)
+        return real(game, method, time_limit=time_limit, progress=progress,
+                    stop_after=stop_after)
 
     monkeypatch.setattr(module, 'solve', solve)
     env = corridor_with_hole()
