@@ -50,7 +50,7 @@
     vehicle_pose_topic: 'vehicle_pose'
     # directory of the MCAP run logs; empty = off (read-only)
     log_dir: '~/.ros/ambush_planner/logs'
-    # seconds the solve may take: it stops with the best routes found and their guarantee (certificate_gap > 0); TIMEOUT if no solver round ends
+    # seconds a plan may take: the solve stops at 3/4 of it with the best routes found and their guarantee (certificate_gap > 0); TIMEOUT if no solver round ends
     solver_time_limit: 60.0
     # frame of maps, poses and paths (read-only)
     map_frame: 'map'

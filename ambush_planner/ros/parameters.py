@@ -93,9 +93,10 @@ SPECS: dict[str, Spec] = {
                                read_only=True),
     'log_dir': Spec('~/.ros/ambush_planner/logs', 'directory of the MCAP run logs; empty = off',
                     read_only=True),
-    'solver_time_limit': Spec(DEFAULT_TIME_LIMIT, 'seconds the solve may take: it stops with '
-                              'the best routes found and their guarantee (certificate_gap > 0); '
-                              'TIMEOUT if no solver round ends', 1e-3, BIG),
+    'solver_time_limit': Spec(DEFAULT_TIME_LIMIT, 'seconds a plan may take: the solve stops at '
+                              '3/4 of it with the best routes found and their guarantee '
+                              '(certificate_gap > 0); TIMEOUT if no solver round ends',
+                              1e-3, BIG),
     'map_frame': Spec('map', 'frame of maps, poses and paths', read_only=True),
     'max_map_cells': Spec(16_000_000, 'maps with more cells are rejected', 1, 2**31 - 1),
     'autostart': Spec(True, 'configure and activate at start-up (false: wait for a lifecycle '

@@ -33,9 +33,12 @@ from ..sampled.planner import PlannedRoute
 #: point (mostly the message's PoseStamped objects), so this keeps the store under ~200 MB.
 MAX_STORED_PLANS = 100
 MAX_STORED_POINTS = 500_000
+#: The share of the time limit the solve gets: a solve it stops leaves the rest for its
+#: routes' guarantee (on hundreds of routes, seconds).
+SOLVE_SHARE = 0.75
 #: Seconds the solver process has beyond the time limit for what the limit does not stop:
-#: building the game before the solve, and the routes and their guarantee after a solve that
-#: the limit stopped (less than the node's ``TIMEOUT_SLACK``, which a request waits).
+#: building the game before the solve, and finishing the routes of a solve that the limit
+#: stopped (less than the node's ``TIMEOUT_SLACK``, which a request waits).
 FINISH_SLACK = 4.0
 
 
@@ -82,7 +85,7 @@ class PlanInputs:
         return (plan, self.world.map, self.settings), dict(
             start=self.start, goal=self.goal, rewards=self.rewards,
             start_zones=self.start_zones, start_heading=self.start_heading,
-            time_limit=self.time_limit, timeout=self.time_limit + FINISH_SLACK,
+            time_limit=SOLVE_SHARE * self.time_limit, timeout=self.time_limit + FINISH_SLACK,
             **({'progress': progress} if progress else {}))
 
 

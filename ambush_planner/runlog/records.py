@@ -42,9 +42,9 @@ class PlanInfo:
     """What one published plan was computed from.
 
     ``settings``: the :class:`~ambush_planner.sampled.SampledGameSettings` fields (``seed`` is
-    the world's graph seed). ``start``/``goal``: map-frame metres. ``time_limit``: seconds
-    given to the solver. ``map_topic``/``reward_topic`` name the channels of this file that
-    hold the map and the reward map (``''``: no reward layer); ``*_sha256`` are
+    the world's graph seed). ``start``/``goal``: map-frame metres. ``time_limit``: the node's
+    ``solver_time_limit`` (s; the solve had ``SOLVE_SHARE`` of it). ``map_topic`` and
+    ``reward_topic`` name the channels of this file that hold the map and the reward map (``''``: no reward layer); ``*_sha256`` are
     :func:`~ambush_planner.runlog.messages.map_digest` of the maps the node planned on.
     ``world_version``/``reward_version`` count accepted maps in the session. ``solver``: the
     method that solved it (``GameResult.method``: ``uniform``, ``fast``, ``lp:highs-ds``, ...).
