@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import subprocess
 import sys
 import time
 
@@ -32,7 +31,7 @@ import numpy as np
 from ambush_planner.environments import district
 from ambush_planner.sampled import SampledGameSettings
 from ambush_planner.sampled.planner import plan
-from bench_solver import peak_mib
+from bench_solver import peak_mib, run_script
 
 RADIUS = 10.0                    # m
 
@@ -69,9 +68,7 @@ def main(argv: list[str] | None = None) -> int:
           f'{"solve":>11} | {"certified":>9} | {"smooth+guar":>11} | {"plan()":>7} | '
           f'{"value":>12} {"LP value":>12} {"gap":>8} routes rounds {"MiB":>6}')
     for seed in (int(s) for s in args.seeds.split(',') if s):
-        done = subprocess.run([sys.executable, __file__, '--child', str(seed), '--k',
-                               str(args.k)], capture_output=True, text=True, check=True)
-        row = json.loads(done.stdout.strip().splitlines()[-1])
+        row = run_script(__file__, [str(seed), '--k', str(args.k)])
         whole = row['map'] + row['plan']
 
         def share(key: str) -> str:

@@ -108,7 +108,8 @@ def child(method: str, path: str, limit: float | None) -> None:
 
 
 def run_child(method: str, path: Path, limit: float | None) -> dict:
-    return run_script(__file__, method, path, [] if limit is None else ['--limit', str(limit)])
+    return run_script(__file__, [method, str(path),
+                                 *([] if limit is None else ['--limit', str(limit)])])
 
 
 def cell(row: dict, key: str, spec: str) -> str:

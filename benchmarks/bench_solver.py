@@ -225,16 +225,16 @@ def run_child(method: str, path: Path, time_limit: float | None,
     extra = [] if time_limit is None else ['--time-limit', str(time_limit)]
     if old is not None:
         extra += ['--old', str(old)]
-    return run_script(__file__, method, path, extra)
+    return run_script(__file__, [method, str(path), *extra])
 
 
-def run_script(script: str, method: str, path: Path, extra: list[str]) -> dict:
-    """Run ``script --child method path *extra`` in a fresh interpreter; its last stdout line
-    (JSON) as a dict."""
-    cmd = [sys.executable, script, '--child', method, str(path), *extra]
+def run_script(script: str, args: list[str]) -> dict:
+    """Run ``script --child *args`` in a fresh interpreter; its last stdout line (JSON) as a
+    dict."""
+    cmd = [sys.executable, script, '--child', *args]
     done = subprocess.run(cmd, capture_output=True, text=True, check=False)
     if done.returncode != 0:
-        raise RuntimeError(f'{method} child failed:\n{done.stderr}')
+        raise RuntimeError(f'child {" ".join(args)} failed:\n{done.stderr}')
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 

@@ -264,9 +264,8 @@ def _generate(game: AmbushGame, opts: FastOptions, warm_start: WarmStart | None,
                                 f'{best_upper - best_lower:.3g}', best())
             master.reset_basis()
             reset = True
-    stats.update(totals, master_arcs=master.num_arcs, master_sites=master.num_sites,
-                 lower=best_lower, upper=best_upper)
-    return best_flow, best_red, best_price, 0.5 * (best_lower + best_upper), stats
+    final = best()
+    return final.flow, final.red, final.price, 0.5 * (best_lower + best_upper), final.stats
 
 
 def _seed_master(game: AmbushGame, paths: ShortestPaths, master: RestrictedMaster,
