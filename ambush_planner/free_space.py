@@ -232,6 +232,20 @@ class GridFreeSpace:
                                                   np.concatenate(rows))]] = False
         return ok
 
+    def polygon(self, grow: float = 0.0) -> Polygon | MultiPolygon:
+        """The union of the closed free cells, each grown by ``grow`` m on every side (a small
+        ``grow`` joins cells that meet only at a corner): runs of free cells along each row
+        as rectangles, merged."""
+        padded = np.pad(self.free, ((0, 0), (1, 1)))
+        change = np.diff(padded.astype(np.int8), axis=1)
+        rows, begins = np.nonzero(change == 1)
+        _, ends = np.nonzero(change == -1)
+        x0, y0 = self.origin
+        r = self.resolution
+        boxes = shapely.box(x0 + begins * r - grow, y0 + rows * r - grow,
+                            x0 + ends * r + grow, y0 + (rows + 1) * r + grow)
+        return shapely.union_all(boxes)
+
     def sample(self, rng: np.random.Generator, count: int) -> np.ndarray:
         """Uniform over the free cells' area: a free cell uniformly, then a point in it."""
         rows, cols = np.nonzero(self.free)

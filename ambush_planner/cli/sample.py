@@ -11,12 +11,14 @@ import sys
 import time
 from pathlib import Path
 
+from ..continuous.chains import BlockingChain
 from ..errors import InvalidSettingsError
 from ..geometry import turning_radius
 from ..occupancy import OccupancyGrid
 from ..polygon import PolygonEnvironment
 from ..progress import Progress
 from ..sampled import SampledGameSettings, SampledPlan, make_world, plan
+from ..sampled.chain_bound import bound_value, chain_bound
 from ..sampled.settings import (CAPTURE_RULES, DEFAULT_TIME_LIMIT, GRAPH_TYPES, SITE_SAMPLINGS,
                                 default)
 from .output import print_json
@@ -34,6 +36,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument('--max-length-ratio', type=float, default=default('max_length_ratio'),
                    metavar='B', help='keep the expected route length within B times the '
                    'shortest path (B >= 1; default 0: no budget); see `ambush-planner front`')
+    p.add_argument('--lower-bound', action='store_true',
+                   help='also find RED\'s blocking chain between --start and --goal (uniform '
+                   'rewards): no plan concedes less than its bound, so value / bound bounds '
+                   'how far the plan is from the optimum')
     p.add_argument('--json', action='store_true', help='print one JSON object')
     p.add_argument('--plot', metavar='OUT.png', help='write a figure like the paper\'s Fig. 8')
     p.set_defaults(run=run)
@@ -208,14 +214,33 @@ def game_inputs(args: argparse.Namespace) -> tuple[PolygonEnvironment | Occupanc
         start_heading=None if args.start_heading is None else math.radians(args.start_heading))
 
 
+def lower_bound(args: argparse.Namespace, world: PolygonEnvironment | OccupancyGrid,
+                settings: SampledGameSettings, inputs: dict) -> BlockingChain | None:
+    """RED's blocking chain for ``--lower-bound`` (None without it); refuses what it cannot
+    bound with :class:`InvalidSettingsError`."""
+    if not getattr(args, 'lower_bound', False):
+        return None
+    if inputs['start'] is None or inputs['goal'] is None:
+        raise InvalidSettingsError('--lower-bound needs --start and --goal (with source and '
+                                   'sink segments the optimum is 1/l_R: ambush-planner polygon)')
+    if inputs['rewards'] is not None:
+        raise InvalidSettingsError('--lower-bound holds for uniform rewards: drop --rewards')
+    return chain_bound(world, settings, inputs['start'], inputs['goal'])
+
+
 def run(args: argparse.Namespace) -> int:
     world, settings, inputs = game_inputs(args)
+    chain = lower_bound(args, world, settings, inputs)
     result = plan(world, settings, progress=stderr_progress(), **inputs)
+    bound = None if chain is None else float(bound_value(chain, settings.num_ambushes))
     if args.plot:
         from ..figures.sampled import save_plans
-        save_plans([result], world, args.plot, columns=1, width=7.0)
+        save_plans([result], world, args.plot, columns=1, width=7.0, chains=[chain])
     if args.json:
-        print_json(summary(result, isinstance(world, PolygonEnvironment)))
+        document = summary(result, isinstance(world, PolygonEnvironment))
+        if chain is not None:
+            document['lower_bound'] = {'value': bound, 'chain': chain.centres.tolist()}
+        print_json(document)
         return 0
     s = result.settings
     if s.graph_type == 'lattice':
@@ -229,6 +254,10 @@ def run(args: argparse.Namespace) -> int:
     print(f'value against an ambush anywhere: {result.value:.6g} (attained '
           f'{result.guarantee.attained:.6g})   LP value on the sampled sites: '
           f'{result.lp_value:.6g}')
+    if chain is not None:
+        print(f'lower bound: {bound:.6g} (RED\'s blocking chain of {chain.length} discs'
+              + (f'; value / bound = {result.value / bound:.4g})' if bound else
+                 ': none found)'))
     budget = f'; budget {s.max_length_ratio:g} x the shortest' if s.max_length_ratio else ''
     print(f'expected route length: {result.expected_length:.2f} m (shortest path '
           f'{result.shortest_length:.2f} m{budget})')

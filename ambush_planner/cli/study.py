@@ -8,8 +8,8 @@ from dataclasses import asdict, replace
 from pathlib import Path
 
 from ..errors import InvalidSettingsError
-from ..sampled.study import (BELOW, WITHIN, ExactnessConfig, Study, StudyConfig, converged_level,
-                             run_exactness, summarise, summarise_exactness)
+from ..sampled.study import (BELOW, EXACTNESS_MAPS, WITHIN, ExactnessConfig, Study, StudyConfig,
+                             converged_level, run_exactness, summarise, summarise_exactness)
 from .site_flags import add_site_generation_flags
 
 
@@ -39,6 +39,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         'their rasterized grids, exposure / optimum and guarantee / exposure')
     p.add_argument('--radii', metavar='R,R,...',
                    help='--exactness: the radii R (m; default 0.5,0.8,1.2)')
+    p.add_argument('--maps', metavar='KIND,...',
+                   help='--exactness: polygon, grid or both (default polygon,grid)')
     p.add_argument('--skip-example', action='store_true', help='only the random environments')
     p.add_argument('--resume', action='store_true',
                    help='keep the rows already in DIR/study.csv and run only the missing ones')
@@ -87,6 +89,12 @@ def run_exactness_study(args: argparse.Namespace) -> int:
         changes['num_environments'] = _positive(args.environments, '--environments')
     if args.radii:
         changes['radii'] = tuple(_numbers(args.radii, '--radii', float))
+    if args.maps:
+        maps = tuple(m.strip() for m in args.maps.split(','))
+        if not maps or any(m not in EXACTNESS_MAPS for m in maps):
+            raise InvalidSettingsError(f'--maps takes {", ".join(EXACTNESS_MAPS)} (comma '
+                                       f'separated), got {args.maps!r}')
+        changes['maps'] = maps
     config = replace(ExactnessConfig(), **changes)
     out = Path(args.out)
     rows = run_exactness(config, out / 'exactness.csv',
@@ -95,12 +103,13 @@ def run_exactness_study(args: argparse.Namespace) -> int:
     from ..figures.sampled import save_exactness_figure
     figure = save_exactness_figure(rows, out / 'exactness.png')
     print(f'  {"map":7} {"R":>4} {"plans":>5} {"timed out":>9} {"exposure x l_R":>14} '
-          f'{"max":>6} {"<= 1.02":>7} {"guarantee / exposure max":>24} {"<= 1.05":>7} '
-          f'{"mean s":>6} {"max s":>6}')
+          f'{"max":>6} {"<= 1.02":>7} {"exposure x chain":>16} {"max":>6} {"<= 1.02":>7} '
+          f'{"guarantee / exposure max":>24} {"<= 1.05":>7} {"mean s":>6} {"max s":>6}')
     for s in summarise_exactness(rows):
         print(f'  {s.map:7} {s.radius:4g} {s.plans:5d} {s.timed_out:9d} '
               f'{s.mean_exposure_ratio:14.3f} {s.max_exposure_ratio:6.3f} '
-              f'{s.exposure_within:7.0%} {s.max_guarantee_ratio:24.4f} {s.guarantee_within:7.0%} '
+              f'{s.exposure_within:7.0%} {s.mean_bound_ratio:16.3f} {s.max_bound_ratio:6.3f} '
+              f'{s.bound_within:7.0%} {s.max_guarantee_ratio:24.4f} {s.guarantee_within:7.0%} '
               f'{s.mean_seconds:6.1f} {s.max_seconds:6.1f}')
     print(f'wrote {out / "exactness.csv"}, {figure}')
     return 0

@@ -2,7 +2,8 @@
 
 - :func:`draw_plan`: like the paper's Fig. 8: the map, the graph (thin grey), BLUE's routes
   as handed out (blue, width proportional to each route's probability), RED's sites as discs
-  of radius R shaded by their probability, start and goal.
+  of radius R shaded by their probability, start and goal; RED's blocking chain (a lower
+  bound, :mod:`~ambush_planner.sampled.chain_bound`) as dashed purple discs when given.
 - :func:`save_study_figures`: the paper's Figs. 9 and 10 from the study's rows.
 """
 from __future__ import annotations
@@ -18,6 +19,7 @@ from matplotlib.collections import LineCollection, PatchCollection
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
+from ..continuous.chains import BlockingChain
 from ..occupancy import OccupancyGrid
 from ..polygon import PolygonEnvironment
 from ..sampled.planner import SampledPlan
@@ -25,6 +27,7 @@ from .continuous import ROUTE_COLOUR, draw_environment
 
 RED_COLOUR = '#d62728'
 GRAPH_COLOUR = '#c8c8c8'
+CHAIN_COLOUR = '#4a148c'
 #: Graphs with more edges than this are drawn without their unused edges (too dense to see).
 MAX_DRAWN_EDGES = 40_000
 
@@ -57,8 +60,9 @@ def draw_map(ax: Axes, world: PolygonEnvironment | OccupancyGrid) -> None:
 
 
 def draw_plan(ax: Axes, result: SampledPlan, world: PolygonEnvironment | OccupancyGrid,
-              title: str | None = None) -> None:
-    """One solved plan on its map (see the module docstring)."""
+              title: str | None = None, chain: BlockingChain | None = None) -> None:
+    """One solved plan on its map (see the module docstring), with RED's blocking ``chain``
+    (dashed discs) if given."""
     draw_map(ax, world)
     gg = result.game_graph
     graph = result.graph
@@ -82,6 +86,10 @@ def draw_plan(ax: Axes, result: SampledPlan, world: PolygonEnvironment | Occupan
                                          linewidths=[0.4 + 4.0 * r.probability / top
                                                      for r in result.routes],
                                          capstyle='round', joinstyle='round', zorder=5))
+    if chain is not None and chain.length:
+        ax.add_collection(PatchCollection([Circle(tuple(c), chain.radius) for c in chain.centres],
+                                          facecolors='none', edgecolors=CHAIN_COLOUR,
+                                          linestyles='--', linewidths=1.5, zorder=6))
     for vertex, marker, label in ((gg.start_vertex, 'o', 'start'), (gg.goal_vertex, 's', 'goal')):
         if vertex is not None:
             x, y = graph.xy[vertex]
@@ -94,8 +102,10 @@ def draw_plan(ax: Axes, result: SampledPlan, world: PolygonEnvironment | Occupan
 
 def save_plans(plans: Sequence[SampledPlan], world: PolygonEnvironment | OccupancyGrid,
                path: str | Path, *, columns: int = 3, titles: Sequence[str] | None = None,
-               width: float = 4.2, dpi: int = 110) -> None:
-    """Several plans of one map side by side (e.g. increasing densities, as in Fig. 8)."""
+               width: float = 4.2, dpi: int = 110,
+               chains: Sequence[BlockingChain | None] | None = None) -> None:
+    """Several plans of one map side by side (e.g. increasing densities, as in Fig. 8), each
+    with its blocking chain from ``chains`` if given."""
     rows = (len(plans) + columns - 1) // columns
     x0, y0, x1, y1 = world.bounds
     aspect = (y1 - y0) / max(x1 - x0, 1e-9)
@@ -103,7 +113,8 @@ def save_plans(plans: Sequence[SampledPlan], world: PolygonEnvironment | Occupan
     FigureCanvasAgg(fig)
     for i, result in enumerate(plans):
         ax = fig.add_subplot(rows, min(columns, len(plans)), i + 1)
-        draw_plan(ax, result, world, None if titles is None else titles[i])
+        draw_plan(ax, result, world, None if titles is None else titles[i],
+                  None if chains is None else chains[i])
     fig.tight_layout()
     save_png(fig, path, dpi)
 
@@ -213,21 +224,23 @@ def _radius(rows: list[dict]) -> str:
 
 def save_exactness_figure(rows: list[dict], path: str | Path, dpi: int = 100) -> Path:
     """The exactness study (:func:`~ambush_planner.sampled.study.exactness_rows`): per plan,
-    exposure / optimum (top) and guarantee / exposure (bottom), polygon maps and their
-    rasterized grids, one colour per R; the goals (1.02 and 1.05) dashed."""
+    exposure / the polygon's optimum (top), exposure x RED's chain (the ratio to a proven
+    bound of the plan's own map, middle) and guarantee / exposure (bottom), polygon maps and
+    their rasterized grids, one colour per R; the goals (1.02 and 1.05) dashed."""
     path = Path(path)
-    fig = Figure(figsize=(8, 6))
+    fig = Figure(figsize=(8, 8.5))
     FigureCanvasAgg(fig)
     radii = sorted({float(r['radius']) for r in rows})
     colours = ['#1f77b4', '#ff7f0e', '#2ca02c', '#9467bd', '#8c564b']
     panels = (('exposure_ratio', 1.02, 'exposure / polygon optimum 1/l_R'),
+              ('bound_ratio', 1.02, 'exposure x chain (>= exposure / optimum)'),
               ('guarantee_ratio', 1.05, 'guarantee / exposure'))
     for i, (column, goal, ylabel) in enumerate(panels):
-        ax = fig.add_subplot(2, 1, i + 1)
+        ax = fig.add_subplot(len(panels), 1, i + 1)
         for j, (kind, marker) in enumerate((('polygon', 'o'), ('grid', 's'))):
             for k, radius in enumerate(radii):
                 group = [r for r in rows if r['map'] == kind and float(r['radius']) == radius
-                         and r[column] not in ('', 'nan')]
+                         and r.get(column) not in (None, '', 'nan')]
                 x = [int(r['environment']) + 0.15 * (3 * j + k - 2) for r in group]
                 ax.scatter(x, [float(r[column]) for r in group], s=12, marker=marker,
                            facecolors=colours[k % len(colours)] if kind == 'polygon' else 'none',

@@ -22,6 +22,7 @@ from ..continuous.cut import ambush_cut
 from ..environments import paper_example, random_environment, rasterize
 from ..errors import NoPathError, SolverTimeout
 from ..polygon import PolygonEnvironment
+from .chain_bound import chain_bound
 from .planner import plan
 from .settings import SampledGameSettings
 
@@ -174,7 +175,9 @@ class Study:
 #: Columns of the exactness study (:func:`exactness_rows`).
 EXACTNESS_FIELDS = ('environment', 'radius', 'map', 'l_R', 'optimum', 'value', 'attained',
                     'lp_value', 'exposure_ratio', 'guarantee_ratio', 'settled', 'num_vertices',
-                    'site_rounds', 'robust', 'seconds')
+                    'site_rounds', 'robust', 'seconds', 'chain', 'bound_ratio')
+#: The map kinds of the exactness study.
+EXACTNESS_MAPS = ('polygon', 'grid')
 
 
 @dataclass(frozen=True)
@@ -183,13 +186,14 @@ class ExactnessConfig:
     ``seed``), each planned with the default settings as a polygon map (source and sink
     segments) and rasterized at ``resolution`` (m) as an occupancy grid (start and goal at
     mid-left and mid-right, ``margin`` m from the sides; safe discs 2R), for each R of
-    ``radii``."""
+    ``radii``; ``maps``: which of the two."""
 
     num_environments: int = 50
     radii: tuple[float, ...] = (0.5, 0.8, 1.2)
     resolution: float = 0.05
     margin: float = 0.075
     seed: int = 2024
+    maps: tuple[str, ...] = EXACTNESS_MAPS
 
 
 def exactness_rows(config: ExactnessConfig, progress: Callable[[str], None] = lambda m: None,
@@ -197,7 +201,10 @@ def exactness_rows(config: ExactnessConfig, progress: Callable[[str], None] = la
     """One row per plan: its value against an ambush anywhere (``value``, the guarantee) and
     the best actual ambush point (``attained``) against the polygon's optimum ``1/l_R``
     (``exposure_ratio = attained * l_R``) and against each other (``guarantee_ratio =
-    value / attained``), with the plan's wall time. ``done`` keys ``(environment, radius,
+    value / attained``), with the plan's wall time. ``chain``: the number of discs of RED's
+    blocking chain, ``l_R`` on a polygon map, :func:`chain_bound` with the grid's point
+    start and goal (NaN unchecked); ``bound_ratio = attained * chain`` bounds the plan's
+    exposure over its own map's optimum from above. ``done`` keys ``(environment, radius,
     map)`` are skipped."""
     done = done or set()
     for e in range(config.num_environments):
@@ -209,12 +216,12 @@ def exactness_rows(config: ExactnessConfig, progress: Callable[[str], None] = la
         for radius in config.radii:
             l_r = ambush_cut(env, radius).l_R
             for kind, world, where in (('polygon', env, {}), ('grid', grid, terminals)):
-                if (e, float(radius), kind) in done:
+                if kind not in config.maps or (e, float(radius), kind) in done:
                     continue
+                settings = SampledGameSettings(ambush_radius=radius, seed=0)
                 started = time.perf_counter()
                 try:
-                    result = plan(world, SampledGameSettings(ambush_radius=radius, seed=0),
-                                  **where)
+                    result = plan(world, settings, **where)
                 except NoPathError:
                     continue
                 except SolverTimeout:        # the first solve did not end: no plan, say so
@@ -224,7 +231,8 @@ def exactness_rows(config: ExactnessConfig, progress: Callable[[str], None] = la
                            'optimum': 1 / l_r, 'value': nan, 'attained': nan, 'lp_value': nan,
                            'exposure_ratio': nan, 'guarantee_ratio': nan, 'settled': False,
                            'num_vertices': 0, 'site_rounds': 0, 'robust': None,
-                           'seconds': time.perf_counter() - started}
+                           'seconds': time.perf_counter() - started,
+                           'chain': _chain(world, settings, where, l_r), 'bound_ratio': nan}
                     continue
                 seconds = time.perf_counter() - started
                 g = result.guarantee
@@ -235,23 +243,36 @@ def exactness_rows(config: ExactnessConfig, progress: Callable[[str], None] = la
                        else float('nan'), 'settled': g.settled,
                        'num_vertices': result.num_vertices, 'site_rounds': result.site_rounds,
                        'robust': result.settings.robust, 'seconds': seconds}
+                row['chain'] = _chain(world, settings, where, l_r)
+                row['bound_ratio'] = g.attained * row['chain']
                 progress(f'env {e} R = {radius:g} {kind}: exposure x l_R = '
-                         f'{row["exposure_ratio"]:.4f}, guarantee / exposure = '
+                         f'{row["exposure_ratio"]:.4f}, exposure x chain = '
+                         f'{row["bound_ratio"]:.4f}, guarantee / exposure = '
                          f'{row["guarantee_ratio"]:.4f} ({seconds:.1f} s)')
                 yield row
+
+
+def _chain(world, settings: SampledGameSettings, where: dict, l_r: int) -> float:
+    """The discs of RED's blocking chain: ``l_R`` with segments, else :func:`chain_bound`."""
+    if not where:
+        return float(l_r)
+    chain = chain_bound(world, settings, where['start'], where['goal'])
+    return float(chain.length) if chain.separated else float('nan')
 
 
 def run_exactness(config: ExactnessConfig, csv_path: Path,
                   progress: Callable[[str], None] = lambda m: None,
                   resume: bool = False) -> list[dict]:
-    """:func:`exactness_rows` into ``csv_path`` as they come (``resume`` keeps the rows there)."""
+    """:func:`exactness_rows` into ``csv_path`` as they come (``resume`` keeps the rows there,
+    with empty cells for columns they lack)."""
     rows = read_rows(csv_path) if resume and csv_path.exists() else []
     done = {(int(r['environment']), float(r['radius']), r['map']) for r in rows}
     csv_path.parent.mkdir(parents=True, exist_ok=True)
-    with open(csv_path, 'a' if rows else 'w', newline='') as out:
-        writer = csv.DictWriter(out, fieldnames=EXACTNESS_FIELDS)
-        if not rows:
-            writer.writeheader()
+    with open(csv_path, 'w', newline='') as out:
+        writer = csv.DictWriter(out, fieldnames=EXACTNESS_FIELDS, restval='')
+        writer.writeheader()
+        writer.writerows(rows)
+        out.flush()
         for row in exactness_rows(config, progress, done):
             writer.writerow(row)
             out.flush()
@@ -275,6 +296,9 @@ class ExactnessSummary:
     sound: float                      # share with value >= attained (always 1)
     mean_seconds: float
     max_seconds: float
+    mean_bound_ratio: float = float('nan')   # exposure x chain: the ratio to a proven bound
+    max_bound_ratio: float = float('nan')
+    bound_within: float = float('nan')       # share with bound_ratio <= 1.02
 
 
 def summarise_exactness(rows: list[dict]) -> list[ExactnessSummary]:
@@ -292,6 +316,8 @@ def summarise_exactness(rows: list[dict]) -> list[ExactnessSummary]:
                 continue
             exp = np.array([float(r['exposure_ratio']) for r in group])
             gua = np.array([float(r['guarantee_ratio']) for r in group])
+            bound = np.array([float(r.get('bound_ratio') or 'nan') for r in group])
+            bound = bound[np.isfinite(bound)]
             sec = all_sec
             out.append(ExactnessSummary(
                 map=kind, radius=radius, plans=len(group), timed_out=len(all_sec) - len(group),
@@ -301,7 +327,11 @@ def summarise_exactness(rows: list[dict]) -> list[ExactnessSummary]:
                 guarantee_within=float(np.mean(gua <= 1.05 + 1e-9)),
                 sound=float(np.mean([float(r['value']) >= float(r['attained']) - 1e-12
                                      for r in group])),
-                mean_seconds=float(sec.mean()), max_seconds=float(sec.max())))
+                mean_seconds=float(sec.mean()), max_seconds=float(sec.max()),
+                mean_bound_ratio=float(bound.mean()) if bound.size else float('nan'),
+                max_bound_ratio=float(bound.max()) if bound.size else float('nan'),
+                bound_within=float(np.mean(bound <= 1.02 + 1e-9)) if bound.size
+                else float('nan')))
     return out
 
 

@@ -36,6 +36,37 @@ def test_json_document_on_the_demo_city(capsys, tmp_path):
     assert plot.stat().st_size > 10_000 and plot.read_bytes()[:4] == b'\x89PNG'
 
 
+def test_the_lower_bound_proves_the_demo_city_plan_optimal(capsys):
+    # One disc across each of the three east-west streets (each at most 2R wide, blocks
+    # between them) cuts every route: no plan concedes less than 1/3, and the plan's 1/3
+    # against an ambush anywhere meets it.
+    assert main(['sample', DEMO, *CITY, '--lower-bound', '--json']) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc['lower_bound']['value'] == pytest.approx(1 / 3, abs=1e-12)
+    assert len(doc['lower_bound']['chain']) == 3
+    assert doc['value'] == pytest.approx(doc['lower_bound']['value'], abs=1e-9)
+    assert main(['sample', DEMO, *CITY, '--lower-bound']) == 0
+    assert "lower bound: 0.333333 (RED's blocking chain of 3 discs; value / bound = 1)" \
+        in capsys.readouterr().out
+
+
+@pytest.mark.parametrize('extra, message', [
+    ([], '--lower-bound needs --start and --goal'),
+    (['--rewards', 'REWARDS'], '--lower-bound holds for uniform rewards'),
+])
+def test_the_lower_bound_refuses_what_it_cannot_bound(capsys, tmp_path, extra, message):
+    path = tmp_path / 'corridor.json'
+    path.write_text(json.dumps(corridor(10, 6).to_dict()))
+    if extra:
+        rewards = tmp_path / 'rewards.yaml'
+        (tmp_path / 'rewards.pgm').write_bytes(b'P5 2 2 255\n' + bytes([255] * 4))
+        rewards.write_text('image: rewards.pgm\nresolution: 5\norigin: [0, 0, 0]\n'
+                           'negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.2\n')
+        extra = ['--start', '1,3', '--goal', '9,3', '--rewards', str(rewards)]
+    assert main(['sample', str(path), '--radius', '1', '--lower-bound', *extra]) == 2
+    assert message in capsys.readouterr().err
+
+
 def test_text_summary_on_a_polygon_map_with_prm(capsys, tmp_path):
     path = tmp_path / 'corridor.json'
     corridor(8.0, 4.0).to_json(path)

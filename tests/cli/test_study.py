@@ -58,4 +58,17 @@ def test_the_exactness_study_writes_rows_a_figure_and_a_table(capsys, tmp_path):
     assert float(rows['polygon']['exposure_ratio']) == pytest.approx(1.0, abs=1e-9)
     for row in rows.values():
         assert 1.0 - 1e-12 <= float(row['guarantee_ratio']) <= 1.05
+        # RED's chain is a proven lower bound: no plan's exposure falls below it
+        assert float(row['bound_ratio']) >= 1.0 - 1e-9
+    assert float(rows['polygon']['chain']) == float(rows['polygon']['l_R'])
     assert (tmp_path / 'exactness.png').read_bytes()[:4] == b'\x89PNG'
+
+
+def test_the_exactness_study_runs_one_map_kind_and_refuses_others(tmp_path):
+    import csv
+    from ambush_planner.cli import main
+    assert main(['study', '--exactness', '--environments', '1', '--radii', '1.2',
+                 '--maps', 'grid', '--out', str(tmp_path)]) == 0
+    with open(tmp_path / 'exactness.csv', newline='') as f:
+        assert [r['map'] for r in csv.DictReader(f)] == ['grid']
+    assert main(['study', '--exactness', '--maps', 'grids', '--out', str(tmp_path)]) == 2

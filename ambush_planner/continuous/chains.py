@@ -1,0 +1,410 @@
+"""RED's blocking chains in the game with a point start and goal (metres, map frame).
+
+With a point start ``s`` and goal ``t``, RED may stand anywhere in its region except the open
+safe discs of radius ``rho`` around them. If closed discs of radius ``R`` at ``n`` such points
+cut every ``s -> t`` path of the free space ``F``, RED choosing one of them uniformly catches
+every route with probability at least ``1/n``: ``1/n`` is a lower bound on the game value,
+whatever BLUE does. It is the point game's counterpart of ``1/l_R`` (Section III), and exact
+where a plan's exposure meets it.
+
+**The chain graph.** Nodes are the obstacles (the outside of ``F``'s outer ring and each of its
+holes, cost 0) and candidate ambush points (cost 1): a lattice over RED's region, points on the
+safe circles, and the straight chains of Section III between two obstacles (``ceil(d / 2R)``
+points evenly along the shortest segment from an edge of one to the other, one edge of that
+cost). Two points at most
+``2R`` apart are joined (their closed discs meet), a point and an obstacle when its disc
+reaches it. A closed walk of the graph traces a closed curve covered by the discs and the
+obstacles: point to point along the segment between them, point to obstacle along the
+shortest segment, and inside an obstacle.
+
+**Separation by parity.** Fix a path ``gamma`` from ``s`` to ``t`` inside ``F``. A closed curve
+that avoids ``s`` and ``t`` and crosses ``gamma`` an odd number of times separates them (its
+winding numbers about them differ). ``gamma`` meets no obstacle, so the parts inside
+obstacles never cross it, and the parity of a walk is the sum of its segments' crossings.
+The cheapest separating chain is therefore the cheapest walk from
+``(o, even)`` to ``(o, odd)`` in the graph's parity double cover, over obstacles ``o``; rings
+of points alone (around a safe disc of radius ``rho``, at least :func:`ring_floor` points)
+are searched from the safe circles when no chain through an obstacle is that cheap. The curve
+avoids ``s`` and ``t``: it lies in the discs, whose centres are ``rho > R`` from them, and in
+obstacles. The proof in full: ``docs/exactness.md``.
+
+**Checked.** The chain found is verified on its own (:func:`discs_separate_points`): ``F``
+minus the discs, each a polygon between ``R (1 + DISC_TOLERANCE / 2)`` and
+``R (1 + DISC_TOLERANCE)``, leaves ``s`` and ``t`` in different pieces. The lattice makes the
+search an upper bound on the least chain, so the result is a proven lower bound ``1/n`` of the
+value, not always the greatest one.
+"""
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass
+from fractions import Fraction
+
+import numpy as np
+import scipy.sparse as sp
+import shapely
+from scipy.sparse.csgraph import dijkstra
+from scipy.spatial import cKDTree
+from shapely.geometry import LineString, MultiPolygon, Point, Polygon
+
+from ..errors import NoPathError
+from .cut import ambush_count, check_radius
+from .separation import DISC_TOLERANCE, components, disc
+
+XY = tuple[float, float]
+#: Lattice step of the candidate points, in units of R (coarser when that would exceed
+#: MAX_POINTS points).
+SPACING = 0.2
+MAX_POINTS = 12_000
+#: Points on each safe circle, per radian.
+CIRCLE_POINTS_PER_RADIAN = 48
+#: Relative slack on the reach tests (points count as joined within ``2R (1 - SLACK)``, a point
+#: and an obstacle within ``R (1 - SLACK)``): the verification's discs then surely meet.
+SLACK = 1e-9
+#: Extra weight of every hop of the search (sparse matrices drop zero weights).
+HOP = 1e-6
+#: Offset of the lattice from RED's region's corner, in steps (irrational: keeps the points
+#: off the grid lines and cell centres of rasterized maps, where crossings would be degenerate).
+LATTICE_OFFSET = (math.sqrt(2) - 1, math.sqrt(3) - 1)
+#: Where the path gamma crosses each triangle edge, as a fraction of it (irrational, as above).
+CROSSING_AT = (math.sqrt(5) - 1) / 2
+
+
+@dataclass(frozen=True)
+class BlockingChain:
+    """Ambush points (``centres``, ``(n, 2)``) whose closed discs of radius ``radius`` cut
+    every start -> goal path; ``separated`` says the geometric check confirmed it."""
+
+    centres: np.ndarray
+    radius: float
+    separated: bool
+
+    @property
+    def length(self) -> int:
+        return int(self.centres.shape[0])
+
+    @property
+    def lower_bound(self) -> Fraction:
+        """``1/n``: what RED's uniform choice of the chain's points guarantees (0 unchecked)."""
+        return Fraction(1, self.length) if self.separated and self.length else Fraction(0)
+
+
+def blocking_chain(free: Polygon | MultiPolygon, start: XY, goal: XY, radius: float,
+                   safe_radius: float, red_region: Polygon | None = None,
+                   spacing: float | None = None) -> BlockingChain:
+    """The cheapest chain of discs of radius ``radius`` found that separates ``start`` from
+    ``goal`` in ``free``, with centres in ``red_region`` (default: ``free``'s outer ring and
+    what it encloses) at least ``safe_radius`` from both. ``spacing``: the candidate lattice's
+    step (m, default ``SPACING * R``). :class:`NoPathError` when no free path joins them.
+    """
+    radius = check_radius(radius)
+    s, t = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
+    part = _part_holding(free, s, t)
+    region = red_region if red_region is not None else Polygon(part.exterior)
+    obstacles = [Polygon(part.exterior)] + [Polygon(ring) for ring in part.interiors]
+    gamma = free_path(part, s, t)
+    safe = max(float(safe_radius), 0.0)
+    points = _candidates(region, s, t, radius, safe, spacing)
+    if safe <= radius:              # a disc may hold a terminal: one ambush catches every route
+        near = np.flatnonzero(np.linalg.norm(points - s, axis=1) <= radius * (1 - SLACK))
+        if near.size:
+            return BlockingChain(points[near[:1]], radius, True)
+    graph = _ChainGraph(obstacles, points, radius, gamma)
+    graph.add_straight_chains(lambda xy: _allowed(xy, region, s, t, safe))
+    best = graph.cheapest_separating_walk(ring_floor(radius, safe),
+                                          _ring_sources(points, s, t, safe, radius))
+    if best is None:
+        return BlockingChain(np.zeros((0, 2)), radius, False)
+    centres = np.array(best, dtype=float).reshape(-1, 2)
+    return BlockingChain(centres, radius, discs_separate_points(part, centres, radius, s, t))
+
+
+def discs_separate_points(free: Polygon, centres: np.ndarray, radius: float, start: np.ndarray,
+                          goal: np.ndarray, tolerance: float = DISC_TOLERANCE) -> bool:
+    """Whether ``free`` minus closed discs of radius ``radius (1 + tolerance)`` at ``centres``
+    leaves ``start`` and ``goal`` in different pieces (both outside the discs)."""
+    blocked = shapely.union_all([disc(tuple(c), radius, tolerance) for c in centres])
+    if blocked.intersects(Point(start)) or blocked.intersects(Point(goal)):
+        return False
+    for piece in components(free.difference(blocked)):
+        if piece.intersects(Point(start)):
+            return not piece.intersects(Point(goal))
+    return False
+
+
+def free_path(free: Polygon, start: np.ndarray, goal: np.ndarray) -> LineString:
+    """A path from ``start`` to ``goal`` inside ``free`` over the triangles of a constrained
+    Delaunay triangulation: centroid, a point of the shared edge, next centroid (each piece
+    inside one triangle, none along an edge)."""
+    triangles = shapely.get_parts(shapely.constrained_delaunay_triangles(free))
+    corners = shapely.get_coordinates(shapely.get_exterior_ring(triangles)).reshape(-1, 4, 2)
+    corners = corners[:, :3]
+    owner = {}
+    neighbours: list[list[tuple[int, np.ndarray]]] = [[] for _ in range(len(triangles))]
+    for i, tri in enumerate(corners):
+        for a, b in ((0, 1), (1, 2), (2, 0)):
+            key = tuple(sorted((tuple(tri[a]), tuple(tri[b]))))
+            if key in owner:
+                j = owner.pop(key)
+                middle = tri[a] + CROSSING_AT * (tri[b] - tri[a])
+                neighbours[i].append((j, middle))
+                neighbours[j].append((i, middle))
+            else:
+                owner[key] = i
+    first = _triangle_at(triangles, start)
+    last = _triangle_at(triangles, goal)
+    came: dict[int, tuple[int, np.ndarray] | None] = {first: None}
+    queue = deque([first])
+    while queue and last not in came:
+        i = queue.popleft()
+        for j, middle in neighbours[i]:
+            if j not in came:
+                came[j] = (i, middle)
+                queue.append(j)
+    if last not in came:
+        raise NoPathError('no free path joins the start and the goal')
+    centroid = corners.mean(axis=1)
+    points = [goal, centroid[last]]
+    step = came[last]
+    while step is not None:
+        points += [step[1], centroid[step[0]]]
+        step = came[step[0]]
+    points.append(start)
+    return LineString(points[::-1])
+
+
+class _ChainGraph:
+    """The chain graph (module docstring): obstacles ``0 .. m-1``, points ``m ..``."""
+
+    def __init__(self, obstacles: list[Polygon], points: np.ndarray, radius: float,
+                 gamma: LineString) -> None:
+        self.obstacles, self.points, self.radius, self.gamma = obstacles, points, radius, gamma
+        self.m = len(obstacles)
+        self.tails: list[np.ndarray] = []
+        self.heads: list[np.ndarray] = []
+        self.costs: list[np.ndarray] = []
+        self.odd: list[np.ndarray] = []
+        self.chains: dict[tuple[int, int, bool], np.ndarray] = {}   # (a, b, odd) -> centres
+        self._join_points()
+        self._join_obstacles()
+
+    def _add(self, tails: np.ndarray, heads: np.ndarray, costs: np.ndarray,
+             odd: np.ndarray) -> None:
+        self.tails.append(tails)
+        self.heads.append(heads)
+        self.costs.append(costs)
+        self.odd.append(odd)
+
+    def _join_points(self) -> None:
+        tree = cKDTree(self.points)
+        pairs = tree.query_pairs(2 * self.radius * (1 - SLACK), output_type='ndarray')
+        a, b = self.points[pairs[:, 0]], self.points[pairs[:, 1]]
+        self._add(pairs[:, 0] + self.m, pairs[:, 1] + self.m, np.zeros(len(pairs)),
+                  self._odd(a, b))
+
+    def _join_obstacles(self) -> None:
+        xy = shapely.points(self.points)
+        for k, obstacle in enumerate(self.obstacles):
+            # the outer obstacle is what lies outside the outer ring: measure to the ring
+            target = obstacle.exterior if k == 0 else obstacle
+            near = np.flatnonzero(shapely.dwithin(xy, target, self.radius * (1 - SLACK)))
+            if k == 0:
+                outside = ~shapely.contains_xy(obstacle, self.points[:, 0], self.points[:, 1])
+                near = np.union1d(near, np.flatnonzero(outside))
+            if near.size == 0:
+                continue
+            ends = shapely.get_coordinates(shapely.shortest_line(xy[near], target))
+            ends = ends.reshape(-1, 2, 2)
+            self._add(near + self.m, np.full(near.size, k), np.zeros(near.size),
+                      self._odd(ends[:, 0], ends[:, 1]))
+
+    def add_straight_chains(self, allowed) -> None:
+        """Section III's straight chains between obstacles, along the shortest segment from
+        each edge of one obstacle's ring to another obstacle (so every local gap is offered,
+        such as both sides of a hole): of those whose points are all ``allowed``, the cheapest
+        of each parity per pair."""
+        best: dict[tuple[int, int, bool], tuple[int, float, np.ndarray]] = {}
+        for i, obstacle in enumerate(self.obstacles):
+            ring = np.asarray(obstacle.exterior.coords)
+            edges = shapely.linestrings(np.stack([ring[:-1], ring[1:]], axis=1))
+            for j, other in enumerate(self.obstacles):
+                if j == i:
+                    continue
+                target = other.exterior if j == 0 else other
+                ends = shapely.get_coordinates(shapely.shortest_line(edges, target))
+                ends = np.unique(ends.reshape(-1, 4), axis=0).reshape(-1, 2, 2)
+                odd = self._odd(ends[:, 0], ends[:, 1])
+                for (p, q), flip in zip(ends, odd):
+                    length = float(np.linalg.norm(q - p))
+                    count = ambush_count(length, self.radius)
+                    key = (min(i, j), max(i, j), bool(flip))
+                    if key in best and (best[key][0], best[key][1]) <= (count, length):
+                        continue
+                    centres = p + (np.arange(count)[:, None] + 0.5) / max(count, 1) * (q - p)
+                    if count and not allowed(centres).all():
+                        continue
+                    best[key] = (count, length, centres)
+        for (i, j, flip), (count, _, centres) in best.items():
+            self.chains[(i, j, flip)] = self.chains[(j, i, flip)] = centres
+            self._add(np.array([i]), np.array([j]), np.array([float(count)]), np.array([flip]))
+
+    def _odd(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Whether each segment ``a -> b`` crosses ``gamma`` an odd number of times."""
+        odd = np.zeros(len(a), dtype=bool)
+        if len(a) == 0:
+            return odd
+        near = shapely.dwithin(shapely.points(a), self.gamma,
+                               np.linalg.norm(b - a, axis=1) + 1e-12)
+        idx = np.flatnonzero(near)
+        if idx.size == 0:
+            return odd
+        g = np.asarray(self.gamma.coords)
+        lines = shapely.linestrings(np.stack([a[idx], b[idx]], axis=1))
+        pieces = shapely.linestrings(np.stack([g[:-1], g[1:]], axis=1))
+        tree = shapely.STRtree(pieces)
+        hit_line, hit_piece = tree.query(lines, predicate='intersects')
+        if hit_line.size:
+            crossings = _proper_crossings(a[idx][hit_line], b[idx][hit_line],
+                                          g[:-1][hit_piece], g[1:][hit_piece])
+            counts = np.bincount(hit_line, weights=crossings, minlength=idx.size)
+            odd[idx] = counts.astype(np.int64) % 2 == 1
+        return odd
+
+    def cheapest_separating_walk(self, ring_floor: int, ring_sources: np.ndarray) -> list | None:
+        """The centres of the cheapest odd closed walk (module docstring), or None: from the
+        obstacles, and also from the points ``ring_sources`` unless it costs ``ring_floor``
+        at most."""
+        tails, heads = np.concatenate(self.tails), np.concatenate(self.heads)
+        extra, odd = np.concatenate(self.costs), np.concatenate(self.odd)
+        n = self.m + len(self.points)
+        node_cost = np.r_[np.zeros(self.m), np.ones(len(self.points))]
+        # both directions; entering a node pays its cost, a straight chain its points
+        u, v = np.r_[tails, heads], np.r_[heads, tails]
+        weight = node_cost[v] + np.r_[extra, extra]
+        flip = np.r_[odd, odd]
+        rows = np.r_[u, u + n]
+        cols = np.r_[np.where(flip, v + n, v), np.where(flip, v, v + n)]
+        # a sparse matrix drops zero weights: every hop pays HOP more, rounded away at the end
+        graph = _matrix(rows, cols, np.r_[weight, weight] + HOP, 2 * n)
+        best = _best_return(graph, np.arange(self.m), n, None)
+        if best is None or round(best[0]) > ring_floor:
+            best = _best_return(graph, ring_sources + self.m, n, best)
+        if best is None:
+            return None
+        _, first, pred = best
+        walk = [first + n]
+        while walk[-1] != first:
+            walk.append(int(pred[walk[-1]]))
+            if walk[-1] < 0:
+                return None
+        centres: dict[tuple, None] = {}
+        walk.reverse()
+        for x, y in zip(walk[:-1], walk[1:]):
+            a, b = x % n, y % n
+            if b >= self.m:
+                centres[tuple(self.points[b - self.m])] = None
+            elif a < self.m:
+                chain = self.chains.get((a, b, (x >= n) != (y >= n)), ())
+                centres.update(dict.fromkeys(map(tuple, chain)))
+        return list(centres)
+
+
+def ring_floor(radius: float, safe_radius: float) -> int:
+    """Least number of discs of radius ``radius`` in a closed ring around a point whose
+    centres keep ``safe_radius`` from it: a pair of neighbours (at most ``2R`` apart) spans
+    at most ``2 asin(R / rho)`` of the turn about it."""
+    if safe_radius <= radius:
+        return 1
+    return math.ceil(math.pi / math.asin(radius / safe_radius) * (1 - 1e-12))
+
+
+def _ring_sources(points: np.ndarray, s: np.ndarray, t: np.ndarray, safe: float,
+                  radius: float) -> np.ndarray:
+    """Indices of points next to the safe circles, where a ring around a safe disc starts."""
+    out = []
+    for centre in (s, t):
+        near = np.flatnonzero(np.linalg.norm(points - centre, axis=1) <= safe + 0.25 * radius)
+        out.append(near[:: max(1, near.size // 24)])
+    return np.concatenate(out)
+
+
+def _proper_crossings(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray
+                      ) -> np.ndarray:
+    """1 where segment ``ab`` crosses segment ``cd``, counting a crossing at ``c`` but not at
+    ``d`` (so a path's shared vertices count once), else 0."""
+    def cross(o, p, q):
+        return (p[:, 0] - o[:, 0]) * (q[:, 1] - o[:, 1]) - (p[:, 1] - o[:, 1]) * (q[:, 0] - o[:, 0])
+    side_c, side_d = cross(a, b, c), cross(a, b, d)
+    side_a, side_b = cross(c, d, a), cross(c, d, b)
+    # a vertex of the path on the line of ab counts on the positive side, from both pieces
+    return (((side_c >= 0) != (side_d >= 0)) & ((side_a > 0) != (side_b > 0))).astype(float)
+
+
+def _matrix(rows: np.ndarray, cols: np.ndarray, data: np.ndarray, size: int) -> sp.csr_matrix:
+    """A CSR matrix keeping the least of repeated entries (CSR would add them)."""
+    graph = sp.csr_matrix((data, (rows, cols)), shape=(size, size))
+    if graph.nnz == data.size:          # no entry repeated (the usual case)
+        return graph
+    order = np.lexsort((data, cols, rows))
+    rows, cols, data = rows[order], cols[order], data[order]
+    first = np.r_[True, (rows[1:] != rows[:-1]) | (cols[1:] != cols[:-1])]
+    return sp.csr_matrix((data[first], (rows[first], cols[first])), shape=(size, size))
+
+
+def _best_return(graph: sp.csr_matrix, sources: np.ndarray, n: int,
+                 best: tuple | None) -> tuple | None:
+    """``(cost, source, predecessors)`` of the cheapest walk from some ``(o, even)`` to
+    ``(o, odd)``, ``o`` in ``sources``, if cheaper than ``best``."""
+    if len(sources) == 0:
+        return best
+    dist, pred = dijkstra(graph, indices=sources, return_predecessors=True)
+    for row, o in enumerate(sources):
+        d = dist[row, o + n]
+        if np.isfinite(d) and (best is None or d < best[0]):
+            best = (float(d), int(o), pred[row])
+    return best
+
+
+def _part_holding(free: Polygon | MultiPolygon, s: np.ndarray, t: np.ndarray) -> Polygon:
+    """The piece of ``free`` holding both points; :class:`NoPathError` if there is none."""
+    for part in components(free):
+        if part.intersects(Point(s)):
+            if part.intersects(Point(t)):
+                return part
+            break
+    raise NoPathError('the start and the goal are not in one piece of the free space')
+
+
+def _triangle_at(triangles: np.ndarray, xy: np.ndarray) -> int:
+    hits = np.flatnonzero(shapely.intersects(triangles, Point(xy)))
+    if hits.size == 0:
+        raise NoPathError(f'({xy[0]:g}, {xy[1]:g}) is not in the free space')
+    return int(hits[0])
+
+
+def _allowed(xy: np.ndarray, region: Polygon, s: np.ndarray, t: np.ndarray,
+             safe: float) -> np.ndarray:
+    """Where RED may stand: in ``region``, at least ``safe`` from ``s`` and ``t``."""
+    xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+    return shapely.intersects_xy(region, xy[:, 0], xy[:, 1]) \
+        & (np.linalg.norm(xy - s, axis=1) >= safe) & (np.linalg.norm(xy - t, axis=1) >= safe)
+
+
+def _candidates(region: Polygon, s: np.ndarray, t: np.ndarray, radius: float, safe: float,
+                spacing: float | None) -> np.ndarray:
+    """The lattice over ``region`` and points on the safe circles, where RED may stand."""
+    x0, y0, x1, y1 = region.bounds
+    step = spacing if spacing is not None else SPACING * radius
+    step = max(step, math.sqrt((x1 - x0) * (y1 - y0) / MAX_POINTS))
+    xs = x0 + (LATTICE_OFFSET[0] + np.arange(math.ceil((x1 - x0) / step))) * step
+    ys = y0 + (LATTICE_OFFSET[1] + np.arange(math.ceil((y1 - y0) / step))) * step
+    grid = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
+    circles = []
+    if safe > 0:
+        count = math.ceil(2 * math.pi * CIRCLE_POINTS_PER_RADIAN)
+        angle = (np.arange(count) + 0.5) * 2 * math.pi / count
+        ring = np.stack([np.cos(angle), np.sin(angle)], axis=1) * safe * (1 + SLACK)
+        circles = [s + ring, t + ring]
+    points = np.vstack([grid] + circles)
+    return points[_allowed(points, region, s, t, safe)]
