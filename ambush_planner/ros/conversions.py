@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import array
 import math
+import struct
 from collections.abc import Sequence
 
 import numpy as np
@@ -20,6 +21,7 @@ from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point, Point32, Polygon, Pose, PoseStamped, Quaternion
 from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 from nav_msgs.msg import Path
+from rclpy.serialization import serialize_message
 from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
@@ -28,6 +30,11 @@ from ..polygon import PolygonEnvironment
 from ..runlog.messages import path_points, pose_xy, pose_yaw
 from ..sampled import SampledPlan
 from .mission import Mission
+
+#: Where a message's header stamp starts in its CDR bytes (after the encapsulation header),
+#: and its layout (little-endian int32 seconds, uint32 nanoseconds).
+CDR_STAMP = 4
+STAMP = struct.Struct('<iI')
 
 __all__ = ['markers_msg', 'mission_state_msg', 'occupancy_grid_msg', 'path_msg', 'path_points',
            'polygon_map_msg', 'pose_stamped', 'pose_xy', 'pose_yaw', 'quaternion_from_yaw',
@@ -104,6 +111,27 @@ def path_msg(points: np.ndarray, frame_id: str, stamp: Time | None = None) -> Pa
         pose.pose.orientation = quaternion_from_yaw(float(yaw))
         poses.append(pose)
     return Path(header=header, poses=poses)
+
+
+class PathTemplate:
+    """A route's ``nav_msgs/Path`` built and serialised once: a draw only sets the header's
+    stamp (the poses keep a zero stamp: the header's applies), in the message and in its CDR
+    bytes alike, so every realization of a route costs no conversion of its poses."""
+
+    def __init__(self, points: np.ndarray, frame_id: str) -> None:
+        self.frame_id = frame_id
+        self.poses = path_msg(points, frame_id).poses
+        self._cdr = serialize_message(Path(header=Header(frame_id=frame_id), poses=self.poses))
+
+    def message(self, stamp: Time) -> Path:
+        """The path stamped ``stamp`` (its poses are shared: do not modify them)."""
+        return Path(header=Header(frame_id=self.frame_id, stamp=stamp), poses=self.poses)
+
+    def serialized(self, stamp: Time) -> bytes:
+        """``serialize_message(self.message(stamp))``: the stamp written into the bytes (CDR:
+        a 4-byte encapsulation header, then ``header.stamp.sec``, ``header.stamp.nanosec``)."""
+        return self._cdr[:CDR_STAMP] + STAMP.pack(stamp.sec, stamp.nanosec) \
+            + self._cdr[CDR_STAMP + STAMP.size:]
 
 
 def route_distribution_msg(plan: SampledPlan, plan_id: str, frame_id: str,

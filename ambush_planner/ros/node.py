@@ -562,11 +562,11 @@ class AmbushPlannerNode(LifecycleNode):
         order): the route's index, its path and the record's future."""
         with self._lock:
             index = stored.sample_index(self._draw_rng)
-            path = conversions.path_msg(stored.routes[index].points, self.map_frame,
-                                        self.get_clock().now().to_msg())
-            record = self._recorder.dispatched(stored, index, path, requested, service,
-                                              mission_id, self._draw_seed)
-        return index, path, record
+            template = stored.path_template(index, self.map_frame)
+            stamp = self.get_clock().now().to_msg()
+            record = self._recorder.dispatched(stored, index, template.serialized(stamp),
+                                              requested, service, mission_id, self._draw_seed)
+        return index, template.message(stamp), record
 
     async def draw_for_caller(self, stored: StoredPlan, service: str) -> Path:
         """A realization of ``stored`` for the caller of ``service`` (never published), once

@@ -27,6 +27,7 @@ from ..routes import equal_point_counts, sample_index
 from ..progress import ProgressCallback
 from ..sampled import SafeZone, SampledPlan, plan
 from ..sampled.planner import PlannedRoute
+from .conversions import PathTemplate
 
 #: Plans kept for ``~/dispatch`` by id (the oldest are forgotten first), and a bound on their
 #: total route points: a stored plan holds its routes and its message, ~400 bytes per route
@@ -113,6 +114,8 @@ class StoredPlan:
     stopped_after: int | None = None
     #: Done once the plan's run-log record is on disk (its exception: the record failed).
     logged: Future = field(default_factory=lambda: _done())
+    #: The routes' dispatched paths, built once per map frame (see :meth:`path_template`).
+    _paths: dict = field(default_factory=dict, repr=False)
 
     @classmethod
     def of(cls, plan_id: str, inputs: PlanInputs, message: Any,
@@ -125,6 +128,16 @@ class StoredPlan:
                    routes=tuple(r._replace(points=p) for r, p in zip(sampled.routes, padded)),
                    solved=weakref.ref(sampled), site_rounds=sampled.site_rounds,
                    stopped_after=sampled.stopped_after)
+
+    def path_template(self, index: int, frame_id: str) -> PathTemplate:
+        """Route ``index``'s path in ``frame_id``, built on first use (callers hold the node's
+        draw lock)."""
+        templates = self._paths.get(frame_id)
+        if templates is None:
+            templates = self._paths[frame_id] = [None] * len(self.routes)
+        if templates[index] is None:
+            templates[index] = PathTemplate(np.asarray(self.routes[index].points), frame_id)
+        return templates[index]
 
     def sample_index(self, rng: np.random.Generator | None = None) -> int:
         """Index of a route drawn with its probability: for the same ``rng``, the same draw as

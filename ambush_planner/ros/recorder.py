@@ -90,7 +90,7 @@ class NullRecorder:
     def plan_route(self, request: Any, response: Any, received_ns: int) -> Future:
         return self._done()
 
-    def dispatched(self, stored: StoredPlan, index: int, path: Any, requested_plan_id: str,
+    def dispatched(self, stored: StoredPlan, index: int, path: bytes, requested_plan_id: str,
                    service: str, mission_id: str = '', seed: int = -1) -> Future:
         return self._done()
 
@@ -172,11 +172,12 @@ class Recorder(NullRecorder):
         return self._submit(lambda: self._write_exchange(request, response, received_ns, now,
                                                          sequence))
 
-    def dispatched(self, stored: StoredPlan, index: int, path: Any, requested_plan_id: str,
+    def dispatched(self, stored: StoredPlan, index: int, path: bytes, requested_plan_id: str,
                    service: str, mission_id: str = '', seed: int = -1) -> Future:
-        """A realized route about to be published or returned; call it in the order routes
-        are drawn (the node holds its lock), which numbers the draws; ``seed``: the draws'
-        seed parameter (-1: OS entropy)."""
+        """A realized route about to be published or returned (``path``: its
+        ``nav_msgs/Path``, serialised); call it in the order routes are drawn (the node holds
+        its lock), which numbers the draws; ``seed``: the draws' seed parameter (-1: OS
+        entropy)."""
         now = self._clock()
         with self._lock:
             self._draws += 1
@@ -348,7 +349,8 @@ class Recorder(NullRecorder):
         self._writer.write(layout.PLAN_ROUTE, f'{sequence:06d}', events,
                            {layout.EXCHANGE_RECORD: records.encode(info)}, sent_ns)
 
-    def _write_dispatch(self, info: records.DispatchInfo, path: Any, now: int) -> None:
-        message = self._message(self._topics.dispatched_path, layout.PATH, path, now)
+    def _write_dispatch(self, info: records.DispatchInfo, path: bytes, now: int) -> None:
+        message = LogMessage(topic=self._topics.dispatched_path, type=layout.PATH, qos=RELIABLE,
+                             data=path, log_time_ns=now, publish_time_ns=now)
         self._writer.write(layout.DISPATCH, f'{info.draw:06d}', [message],
                            {layout.DISPATCH_RECORD: records.encode(info)}, now)

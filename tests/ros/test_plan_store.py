@@ -53,3 +53,27 @@ def test_a_stored_plan_keeps_the_routes_but_not_the_graph_and_lp():
     assert ([r.probability for r in stored.routes], stored.value, stored.method) == expected
     assert [stored.sample_index(np.random.default_rng(s)) for s in range(20)] == draws
     assert stored.num_points == sum(len(r.points) for r in stored.routes) > 0
+
+
+def test_a_dispatched_path_and_its_record_are_one_message_whatever_the_stamp():
+    """A route's path is built once; each draw sets only the header stamp, in the message
+    handed out and in the bytes logged, which are that message serialised."""
+    from builtin_interfaces.msg import Time
+    from rclpy.serialization import deserialize_message, serialize_message
+    from nav_msgs.msg import Path
+
+    points = np.array([[0.0, 0.0], [1.0, 0.5], [2.0, 2.0], [3.5, 2.0]])
+    stored = StoredPlan(plan_id='0001', inputs=SimpleNamespace(), message=None, value=0.5,
+                        method='fast', routes=(SimpleNamespace(points=points, probability=1.0),),
+                        solved=lambda: None)
+    template = stored.path_template(0, 'map')
+    assert stored.path_template(0, 'map') is template           # built once per frame
+    assert stored.path_template(0, 'odom') is not template
+    for stamp in (Time(), Time(sec=1_765_000_000, nanosec=999_999_999), Time(sec=-5, nanosec=7)):
+        message = template.message(stamp)
+        assert template.serialized(stamp) == serialize_message(message)
+        back = deserialize_message(template.serialized(stamp), Path)
+        assert (back.header.stamp.sec, back.header.stamp.nanosec) == (stamp.sec, stamp.nanosec)
+        assert back.header.frame_id == 'map'
+        assert [(p.pose.position.x, p.pose.position.y) for p in back.poses] == \
+            [tuple(p) for p in points]
