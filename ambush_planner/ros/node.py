@@ -642,7 +642,8 @@ class AmbushPlannerNode(LifecycleNode):
 
     async def until_logged(self, future: ThreadFuture) -> None:
         """Wait, without holding an executor thread, until the run log has written a record
-        (every written file triggers ``_wake``); a failed write was reported by the log."""
+        (every group of written files triggers ``_wake``); a failed write was reported by the
+        log."""
         while not future.done():
             await self.next_wakeup()
 

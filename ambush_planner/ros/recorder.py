@@ -110,9 +110,9 @@ class NullRecorder:
 class Recorder(NullRecorder):
     """Writes the node's records in the background (see the module docstring).
 
-    ``clock`` gives the node's time in ns; ``on_written`` is called after every file (the node
-    wakes the coroutines waiting for their record); ``on_error`` gets a message when a file
-    could not be written.
+    ``clock`` gives the node's time in ns; ``on_written`` is called once the futures of a group
+    of files are set (the node wakes the coroutines waiting for their record); ``on_error``
+    gets a message when a file could not be written.
     """
 
     def __init__(self, writer: SessionWriter, topics: Topics, clock: Callable[[], int],
@@ -236,13 +236,15 @@ class Recorder(NullRecorder):
     def _submit(self, job: Callable[[], object], record: bool = True) -> Future:
         """Queue ``job``; a ``record`` job's outcome sets :attr:`error`."""
         future: Future = Future()
-        future.add_done_callback(self._done if record else self._wake)
+        if record:
+            future.add_done_callback(self._done)
         with self._lock:
             if not self._closed:
                 self._jobs.append((job, future))
                 self._lock.notify_all()
                 return future
         future.set_exception(RunLogError('the run log is closed'))
+        self._wake()
         return future
 
     def _write_loop(self) -> None:
@@ -275,8 +277,9 @@ class Recorder(NullRecorder):
                 future.set_result(None)
             else:
                 future.set_exception(error)
+        self._wake()                # once per group: its waiters find their records done
 
-    def _wake(self, future: Future) -> None:
+    def _wake(self) -> None:
         try:
             self._on_written()
         except Exception:  # noqa: BLE001 - a wake-up after rclpy shut down: nobody waits
@@ -289,7 +292,6 @@ class Recorder(NullRecorder):
             self._on_error(f'run log: a record was not written: {type(exc).__name__}: {exc}')
         else:
             self.error = ''
-        self._wake(future)
 
     def _message(self, topic: str, type_name: str, msg: Any, stamp_ns: int,
                  qos: Qos = RELIABLE) -> LogMessage:
