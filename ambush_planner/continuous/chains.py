@@ -199,9 +199,12 @@ class _ChainGraph:
     def _join_points(self) -> None:
         tree = cKDTree(self.points)
         pairs = tree.query_pairs(2 * self.radius * (1 - SLACK), output_type='ndarray')
+        # a segment no longer than 2R crosses gamma only if both ends are within 2R of it
+        near = shapely.dwithin(shapely.points(self.points), self.gamma, 2 * self.radius)
         a, b = self.points[pairs[:, 0]], self.points[pairs[:, 1]]
+        maybe = np.flatnonzero(near[pairs[:, 0]] & near[pairs[:, 1]])
         self._add(pairs[:, 0] + self.m, pairs[:, 1] + self.m, np.zeros(len(pairs)),
-                  self._odd(a, b))
+                  self._odd(a, b, maybe))
 
     def _join_obstacles(self) -> None:
         xy = shapely.points(self.points)
@@ -237,26 +240,28 @@ class _ChainGraph:
                 odd = self._odd(ends[:, 0], ends[:, 1])
                 for (p, q), flip in zip(ends, odd):
                     length = float(np.linalg.norm(q - p))
-                    count = ambush_count(length, self.radius)
+                    # distinct obstacles of F leave a passage however narrow: one disc at least
+                    count = max(1, ambush_count(length, self.radius))
                     key = (min(i, j), max(i, j), bool(flip))
                     if key in best and (best[key][0], best[key][1]) <= (count, length):
                         continue
-                    centres = p + (np.arange(count)[:, None] + 0.5) / max(count, 1) * (q - p)
-                    if count and not allowed(centres).all():
+                    centres = p + (np.arange(count)[:, None] + 0.5) / count * (q - p)
+                    if not allowed(centres).all():
                         continue
                     best[key] = (count, length, centres)
         for (i, j, flip), (count, _, centres) in best.items():
             self.chains[(i, j, flip)] = self.chains[(j, i, flip)] = centres
             self._add(np.array([i]), np.array([j]), np.array([float(count)]), np.array([flip]))
 
-    def _odd(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        """Whether each segment ``a -> b`` crosses ``gamma`` an odd number of times."""
+    def _odd(self, a: np.ndarray, b: np.ndarray, maybe: np.ndarray | None = None
+             ) -> np.ndarray:
+        """Whether each segment ``a -> b`` crosses ``gamma`` an odd number of times
+        (``maybe``: the indices of those that may cross; default: measured)."""
         odd = np.zeros(len(a), dtype=bool)
         if len(a) == 0:
             return odd
-        near = shapely.dwithin(shapely.points(a), self.gamma,
-                               np.linalg.norm(b - a, axis=1) + 1e-12)
-        idx = np.flatnonzero(near)
+        idx = maybe if maybe is not None else np.flatnonzero(shapely.dwithin(
+            shapely.points(a), self.gamma, np.linalg.norm(b - a, axis=1) + 1e-12))
         if idx.size == 0:
             return odd
         g = np.asarray(self.gamma.coords)
