@@ -11,11 +11,11 @@ where a plan's exposure meets it.
 holes, cost 0) and candidate ambush points (cost 1): a lattice over RED's region, points on the
 safe circles, and the straight chains of Section III between two obstacles (``ceil(d / 2R)``
 points evenly along the shortest segment from an edge of one to the other, one edge of that
-cost). Two points at most
-``2R`` apart are joined (their closed discs meet), a point and an obstacle when its disc
-reaches it. A closed walk of the graph traces a closed curve covered by the discs and the
-obstacles: point to point along the segment between them, point to obstacle along the
-shortest segment, and inside an obstacle.
+cost). Two points at most ``2R`` apart are joined (their closed discs meet), a point and an
+obstacle along the shortest segment to each edge of its ring the disc reaches (so a disc
+meeting an obstacle in two places joins it with both parities). A closed walk of the graph
+traces a closed curve covered by the discs and the obstacles: point to point along the
+segment between them, point to obstacle along its segment, and inside an obstacle.
 
 **Separation by parity.** Fix a path ``gamma`` from ``s`` to ``t`` inside ``F``. A closed curve
 that avoids ``s`` and ``t`` and crosses ``gamma`` an odd number of times separates them (its
@@ -207,20 +207,31 @@ class _ChainGraph:
                   self._odd(a, b, maybe))
 
     def _join_obstacles(self) -> None:
-        xy = shapely.points(self.points)
+        """A point and an obstacle its disc reaches, along the shortest segment to each edge of
+        the obstacle's ring within ``R``: a disc that meets an obstacle in several places (a
+        gap between two arms of it) joins it with both parities. A point inside an obstacle
+        joins it at no distance."""
+        rings = [np.asarray(o.exterior.coords) for o in self.obstacles]
+        starts = np.concatenate([r[:-1] for r in rings])
+        ends = np.concatenate([r[1:] for r in rings])
+        owner = np.repeat(np.arange(self.m), [len(r) - 1 for r in rings])
+        tree = shapely.STRtree(shapely.linestrings(np.stack([starts, ends], axis=1)))
+        point, edge = tree.query(shapely.points(self.points), predicate='dwithin',
+                                 distance=self.radius * (1 - SLACK))
+        xy = self.points[point]
+        a, d = starts[edge], ends[edge] - starts[edge]
+        along = np.clip(np.einsum('ij,ij->i', xy - a, d)
+                        / np.maximum(np.einsum('ij,ij->i', d, d), 1e-300), 0.0, 1.0)
+        odd = self._odd(xy, a + along[:, None] * d)
+        keys = np.unique(np.stack([point, owner[edge], odd], axis=1), axis=0)
+        inside = []
         for k, obstacle in enumerate(self.obstacles):
-            # the outer obstacle is what lies outside the outer ring: measure to the ring
-            target = obstacle.exterior if k == 0 else obstacle
-            near = np.flatnonzero(shapely.dwithin(xy, target, self.radius * (1 - SLACK)))
-            if k == 0:
-                outside = ~shapely.contains_xy(obstacle, self.points[:, 0], self.points[:, 1])
-                near = np.union1d(near, np.flatnonzero(outside))
-            if near.size == 0:
-                continue
-            ends = shapely.get_coordinates(shapely.shortest_line(xy[near], target))
-            ends = ends.reshape(-1, 2, 2)
-            self._add(near + self.m, np.full(near.size, k), np.zeros(near.size),
-                      self._odd(ends[:, 0], ends[:, 1]))
+            held = shapely.contains_xy(obstacle, self.points[:, 0], self.points[:, 1])
+            within = np.flatnonzero(~held if k == 0 else held)   # outside the outer ring
+            inside.append(np.stack([within, np.full(within.size, k),
+                                    np.zeros(within.size, dtype=np.int64)], axis=1))
+        keys = np.unique(np.concatenate([keys.reshape(-1, 3)] + inside), axis=0)
+        self._add(keys[:, 0] + self.m, keys[:, 1], np.zeros(len(keys)), keys[:, 2] == 1)
 
     def add_straight_chains(self, allowed) -> None:
         """Section III's straight chains between obstacles, along the shortest segment from

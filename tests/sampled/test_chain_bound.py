@@ -43,3 +43,18 @@ def test_no_plan_concedes_less_than_the_chain_bound(environment):
     result = plan(grid, settings, start=start, goal=goal)
     assert result.guarantee.attained >= float(bound_value(chain)) - 1e-9
     assert result.value >= result.guarantee.attained - 1e-12
+
+
+def test_cells_meeting_at_a_corner_leave_a_passage_one_disc_closes():
+    # A wall across the grid, made of two columns that meet only at one corner point: the
+    # start and goal are joined through that point alone, so one disc on it cuts every route
+    # (bound 1), and no chain costs nothing.
+    from ambush_planner.occupancy import OccupancyGrid
+    data = np.zeros((20, 40), dtype=np.int8)
+    data[:10, 20] = 100
+    data[10:, 21] = 100                       # cells (9, 20) and (10, 21) touch at (5.25, 2.5)
+    grid = OccupancyGrid(data=data, resolution=0.25)
+    chain = chain_bound(grid, SampledGameSettings(ambush_radius=R), (1.0, 2.5), (9.0, 2.5))
+    assert chain.separated and chain.length == 1
+    assert np.linalg.norm(chain.centres[0] - (5.25, 2.5)) <= R
+    assert bound_value(chain) == 1
