@@ -28,7 +28,8 @@ are searched from the safe circles when no chain through an obstacle is that che
 avoids ``s`` and ``t``: it lies in the discs, whose centres are ``rho > R`` from them, and in
 obstacles. The proof in full: ``docs/exactness.md``.
 
-**Checked.** The chain found is verified on its own (:func:`discs_separate_points`): ``F``
+**Checked.** The chain found is verified on its own
+(:func:`~ambush_planner.continuous.separation.discs_separate_points`): ``F``
 minus the discs, each a polygon between ``R (1 + DISC_TOLERANCE / 2)`` and
 ``R (1 + DISC_TOLERANCE)``, leaves ``s`` and ``t`` in different pieces. The lattice makes the
 search an upper bound on the least chain, so the result is a proven lower bound ``1/n`` of the
@@ -50,7 +51,7 @@ from shapely.geometry import LineString, MultiPolygon, Point, Polygon
 
 from ..errors import NoPathError
 from .cut import ambush_count, check_radius
-from .separation import DISC_TOLERANCE, components, disc
+from .separation import components, discs_separate_points
 
 XY = tuple[float, float]
 #: Lattice step of the candidate points, in units of R (coarser when that would exceed
@@ -118,19 +119,6 @@ def blocking_chain(free: Polygon | MultiPolygon, start: XY, goal: XY, radius: fl
         return BlockingChain(np.zeros((0, 2)), radius, False)
     centres = np.array(best, dtype=float).reshape(-1, 2)
     return BlockingChain(centres, radius, discs_separate_points(part, centres, radius, s, t))
-
-
-def discs_separate_points(free: Polygon, centres: np.ndarray, radius: float, start: np.ndarray,
-                          goal: np.ndarray, tolerance: float = DISC_TOLERANCE) -> bool:
-    """Whether ``free`` minus closed discs of radius ``radius (1 + tolerance)`` at ``centres``
-    leaves ``start`` and ``goal`` in different pieces (both outside the discs)."""
-    blocked = shapely.union_all([disc(tuple(c), radius, tolerance) for c in centres])
-    if blocked.intersects(Point(start)) or blocked.intersects(Point(goal)):
-        return False
-    for piece in components(free.difference(blocked)):
-        if piece.intersects(Point(start)):
-            return not piece.intersects(Point(goal))
-    return False
 
 
 def free_path(free: Polygon, start: np.ndarray, goal: np.ndarray) -> LineString:
@@ -301,8 +289,10 @@ class _ChainGraph:
         flip = np.r_[odd, odd]
         rows = np.r_[u, u + n]
         cols = np.r_[np.where(flip, v + n, v), np.where(flip, v, v + n)]
-        # a sparse matrix drops zero weights: every hop pays HOP more, rounded away at the end
-        graph = _matrix(rows, cols, np.r_[weight, weight] + HOP, 2 * n)
+        # a sparse matrix drops zero weights: every hop pays HOP more, rounded away at the end;
+        # no entry repeats (point pairs, point-obstacle-parity triples and obstacle pairs are
+        # each listed once), so CSR adds nothing up
+        graph = sp.csr_matrix((np.r_[weight, weight] + HOP, (rows, cols)), shape=(2 * n, 2 * n))
         best = _best_return(graph, np.arange(self.m), n, None)
         if best is None or round(best[0]) > ring_floor:
             best = _best_return(graph, ring_sources + self.m, n, best)
@@ -355,17 +345,6 @@ def _proper_crossings(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray
     side_a, side_b = cross(c, d, a), cross(c, d, b)
     # a vertex of the path on the line of ab counts on the positive side, from both pieces
     return (((side_c >= 0) != (side_d >= 0)) & ((side_a > 0) != (side_b > 0))).astype(float)
-
-
-def _matrix(rows: np.ndarray, cols: np.ndarray, data: np.ndarray, size: int) -> sp.csr_matrix:
-    """A CSR matrix keeping the least of repeated entries (CSR would add them)."""
-    graph = sp.csr_matrix((data, (rows, cols)), shape=(size, size))
-    if graph.nnz == data.size:          # no entry repeated (the usual case)
-        return graph
-    order = np.lexsort((data, cols, rows))
-    rows, cols, data = rows[order], cols[order], data[order]
-    first = np.r_[True, (rows[1:] != rows[:-1]) | (cols[1:] != cols[:-1])]
-    return sp.csr_matrix((data[first], (rows[first], cols[first])), shape=(size, size))
 
 
 def _best_return(graph: sp.csr_matrix, sources: np.ndarray, n: int,

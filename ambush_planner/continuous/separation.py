@@ -1,7 +1,8 @@
 """Geometric checks of the continuous game's strategies (metres, map frame).
 
 - :func:`discs_separate` checks RED's side: the closed discs of radius ``R`` around the ambush
-  points cut every source -> sink path of the free space.
+  points cut every source -> sink path of the free space; :func:`discs_separate_points` the
+  same between a point start and goal (:mod:`.chains`).
 - :func:`check_routes` checks BLUE's side: routes joining source to sink inside the free space,
   pairwise more than ``2R`` apart (so one ambush can catch at most one of them).
 
@@ -17,6 +18,7 @@ import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
+import numpy as np
 import shapely
 from shapely.geometry import LineString, Point, Polygon
 from shapely.ops import unary_union
@@ -92,6 +94,20 @@ def discs_separate(env: PolygonEnvironment, centers: Sequence[XY], radius: float
     crossing = crossing_components(env, rest)
     return SeparationReport(separated=not crossing, num_components=len(components(rest)),
                             crossing=len(crossing))
+
+
+def discs_separate_points(free: Polygon, centres: np.ndarray, radius: float, start: np.ndarray,
+                          goal: np.ndarray, tolerance: float = DISC_TOLERANCE) -> bool:
+    """RED's check with a point start and goal: whether ``free`` minus closed discs of radius
+    ``radius (1 + tolerance)`` at ``centres`` leaves ``start`` and ``goal`` in different pieces
+    (both outside the discs)."""
+    blocked = shapely.union_all([disc(tuple(c), radius, tolerance) for c in centres])
+    if blocked.intersects(Point(start)) or blocked.intersects(Point(goal)):
+        return False
+    for piece in components(free.difference(blocked)):
+        if piece.intersects(Point(start)):
+            return not piece.intersects(Point(goal))
+    return False
 
 
 @dataclass(frozen=True)

@@ -4,14 +4,14 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
-import shapely
 from shapely.geometry import box
 
-from ambush_planner.continuous.chains import (BlockingChain, blocking_chain,
-                                              discs_separate_points, free_path, ring_floor)
+from ambush_planner.continuous.chains import BlockingChain, blocking_chain, free_path, ring_floor
+from ambush_planner.continuous.separation import discs_separate_points
 from ambush_planner.environments import corridor, corridor_with_hole, rasterize
 from ambush_planner.errors import NoPathError
 from ambush_planner.free_space import GridFreeSpace
+from ambush_planner.sampled.chain_bound import free_polygon
 
 R = 0.5
 
@@ -19,7 +19,7 @@ R = 0.5
 def _grid_free(env, resolution=0.05):
     grid = rasterize(env, resolution).grid
     space = GridFreeSpace(grid.free_mask(), grid.resolution, grid.origin[:2])
-    return shapely.simplify(space.polygon(1e-9), 1e-8), box(*grid.bounds)
+    return free_polygon(space), box(*grid.bounds)
 
 
 def test_a_corridor_two_and_a_half_diameters_high_takes_three_discs():
