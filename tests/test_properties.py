@@ -87,7 +87,8 @@ MAP_PROPERTY = settings(max_examples=60, deadline=None, derandomize=True,
 
 
 def check_plan(plan) -> None:
-    check_result(plan.game, plan.result, value_bounded=False)
+    if plan.result is not None:                   # None: the exact routes, no LP solved
+        check_result(plan.game, plan.result, value_bounded=False)
     probabilities = np.array([r.probability for r in plan.routes])
     assert abs(probabilities.sum() - 1) <= 1e-9 and probabilities.min() >= 0
     # An ambush anywhere catches a route at most once: at most k times the reward (1 here).
@@ -186,5 +187,7 @@ def test_random_polygon_environments_never_crash(seed, radius, holes):
     event('planned')
     check_plan(result)
     assert result.guaranteed_value >= float(continuous.value) - 1e-9
-    # Gap sites (on by default here): RED holds the cut's C_ik, so the LP value is not below.
-    assert result.lp_value >= float(continuous.value) - 1e-9
+    if result.proven_optimal:                     # the exact routes: 1/l_R exactly
+        assert result.value == pytest.approx(float(continuous.value), abs=1e-9)
+    else:   # Gap sites (on by default here): RED holds the cut's C_ik, so the LP is not below.
+        assert result.lp_value >= float(continuous.value) - 1e-9

@@ -80,6 +80,11 @@ def add_game_arguments(p: argparse.ArgumentParser) -> None:
                    default=default('smoothing'),
                    help='shortcut and chamfer the routes in the free space without entering any '
                         'ambush zone more often (default on)')
+    p.add_argument('--exact-routes', action=argparse.BooleanOptionalAction,
+                   default=default('exact_routes'),
+                   help="polygon maps entered and left at their segments: hand out the "
+                        "continuous game's l_R routes 2R apart when their guarantee is no "
+                        'higher (default on)')
     p.add_argument('--ambushes', type=int, default=default('num_ambushes'), metavar='K',
                    help='number of ambushes')
     p.add_argument('--start', metavar='X,Y', help='start position (m); default the source segment')
@@ -129,6 +134,7 @@ def settings_from(args: argparse.Namespace, world: PolygonEnvironment | Occupanc
         site_rounds=args.site_rounds, capture=args.capture, safe_radius=args.safe_radius,
         vehicle_radius=args.vehicle_radius, occupied_threshold=args.occupied_threshold,
         unknown_is_occupied=not args.unknown_free, robust=args.robust, smoothing=args.smoothing,
+        exact_routes=args.exact_routes,
         max_length_ratio=getattr(args, 'max_length_ratio', default('max_length_ratio')),
         seed=args.seed)
     if args.nodes is None:
@@ -154,7 +160,7 @@ def summary(result: SampledPlan, polygon_map: bool = False) -> dict:
         'guarantee_attained': result.guarantee.attained,
         'expected_length': result.expected_length,
         'shortest_length': result.shortest_length,
-        'length_price': result.result.length_price,
+        'length_price': 0.0 if result.result is None else result.result.length_price,
         'num_vertices': result.num_vertices,
         'num_edges': result.num_edges,
         'num_ambush_sites': result.num_ambush_sites,
@@ -170,9 +176,12 @@ def summary(result: SampledPlan, polygon_map: bool = False) -> dict:
                      'offset_spacing': s.offset_spacing_m,
                      'site_rounds': s.site_rounds_for(polygon_map),
                      'max_length_ratio': s.max_length_ratio, 'smoothing': s.smoothing_on,
+                     'exact_routes': s.exact_routes,
                      'min_turning_radius': s.min_turning_radius_m
                      if s.graph_type == 'lattice' else None},
         'smoothed': result.smoothed,
+        'exact': None if result.exact is None else {'l_R': result.exact.l_R,
+                                                    'proven_optimal': result.proven_optimal},
         'site_rounds': result.site_rounds,
         'rounds_seconds': result.rounds_seconds,
         'stopped_after': result.stopped_after,
@@ -251,9 +260,14 @@ def run(args: argparse.Namespace) -> int:
     print(f'{s.graph_type} graph: {result.num_vertices} vertices, {result.num_edges} edges; '
           f'{result.num_ambush_sites} ambush sites (R = {s.ambush_radius:g} m, '
           f'{s.capture} rule{", robust" if s.robust else ""}, k = {s.num_ambushes})')
+    lp = 'not solved (the exact routes are proven)' if result.result is None \
+        else f'{result.lp_value:.6g}'
     print(f'value against an ambush anywhere: {result.value:.6g} (attained '
-          f'{result.guarantee.attained:.6g})   LP value on the sampled sites: '
-          f'{result.lp_value:.6g}')
+          f'{result.guarantee.attained:.6g})   LP value on the sampled sites: {lp}')
+    if result.exact is not None:
+        print(f"exact routes: the continuous game's {result.exact.l_R} routes, pairwise more "
+              'than 2R apart' + (f', proven optimal by RED\'s cut of {result.exact.l_R} discs'
+                                 if result.proven_optimal else ''))
     if chain is not None:
         print(f'lower bound: {bound:.6g} (RED\'s blocking chain of {chain.length} discs'
               + (f'; value / bound = {result.value / bound:.4g})' if bound else
@@ -261,14 +275,21 @@ def run(args: argparse.Namespace) -> int:
     budget = f'; budget {s.max_length_ratio:g} x the shortest' if s.max_length_ratio else ''
     print(f'expected route length: {result.expected_length:.2f} m (shortest path '
           f'{result.shortest_length:.2f} m{budget})')
-    print(f'certificate: upper {result.certificate.upper:.9g}, lower '
+    of = " of the continuous game (RED's cut, the routes' guarantee)" if result.proven_optimal \
+        else ' of the LP on the sampled sites' if result.exact is not None else ''
+    print(f'certificate{of}: upper {result.certificate.upper:.9g}, lower '
           f'{result.certificate.lower:.9g}, gap {result.certificate.gap:.2e}')
-    if result.stopped_after is not None:
+    if result.stopped_after is not None and result.exact is not None:
+        print(f'the time limit stopped the LP after {result.stopped_after} rounds (the routes '
+              "handed out are the continuous game's)")
+    elif result.stopped_after is not None:
         print(f'the time limit stopped the solver after {result.stopped_after} rounds: these '
               'are the best routes found, not an optimum (the value above holds for them)')
     rounds = (f', {result.site_rounds} site rounds {result.rounds_seconds:.2f} s'
               if result.site_rounds else '')
-    print(f'time: build {result.build_seconds:.2f} s, solve {result.solve_seconds:.2f} s{rounds}')
+    exact = f', exact routes {result.exact.seconds:.2f} s' if result.exact is not None else ''
+    print(f'time: build {result.build_seconds:.2f} s, solve {result.solve_seconds:.2f} s{rounds}'
+          f'{exact}, guarantee {result.guarantee_seconds:.2f} s')
     print(f'BLUE routes ({len(result.routes)}):')
     for p, pts in result.routes[:10]:
         print(f'  {p:.6f}  {len(pts)} points, ({pts[0, 0]:.2f}, {pts[0, 1]:.2f}) -> '

@@ -95,9 +95,9 @@ def draw_plan(ax: Axes, result: SampledPlan, world: PolygonEnvironment | Occupan
             x, y = graph.xy[vertex]
             ax.scatter([x], [y], marker=marker, s=40, c='#2ca02c', edgecolors='black', zorder=6)
             ax.annotate(label, (x, y), xytext=(4, 4), textcoords='offset points', fontsize=7)
+    solver = 'exact routes' if result.result is None else f'LP {result.lp_value:.3f}'
     ax.set_title(title or (f'{graph.kind}, |V| = {result.num_vertices}: value '
-                           f'{result.value:.3f} (ambush anywhere), LP {result.lp_value:.3f}'),
-                 fontsize=8)
+                           f'{result.value:.3f} (ambush anywhere), {solver}'), fontsize=8)
 
 
 def save_plans(plans: Sequence[SampledPlan], world: PolygonEnvironment | OccupancyGrid,

@@ -124,7 +124,7 @@ class StoredPlan:
         padded = equal_point_counts([np.asarray(r.points) for r in sampled.routes],
                                     sampled.settings.graph_spacing_m)
         return cls(plan_id=plan_id, inputs=inputs, message=message, value=sampled.value,
-                   method=sampled.result.method,
+                   method=sampled.method,
                    routes=tuple(r._replace(points=p) for r, p in zip(sampled.routes, padded)),
                    solved=weakref.ref(sampled), site_rounds=sampled.site_rounds,
                    stopped_after=sampled.stopped_after)

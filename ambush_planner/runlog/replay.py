@@ -157,7 +157,7 @@ def world_of(entry: PlanEntry) -> Any:
 #: that lacks one was recorded before it existed, so it replays with that behaviour, not with
 #: today's default (the logging node records every field, ``None`` included).
 LEGACY_SETTINGS: dict[str, Any] = {'gap_sites': False, 'offset_vertices': False,
-                                   'site_rounds': 0, 'smoothing': False}
+                                   'site_rounds': 0, 'smoothing': False, 'exact_routes': False}
 
 
 def settings_of(entry: PlanEntry) -> SampledGameSettings:
@@ -299,8 +299,8 @@ def replay_plan(entry: PlanEntry, check: str = 'exact',
     if check == 'equivalent':
         equivalent(report, Outcome.of_message(entry.distribution.value), replayed)
         return report, replayed
-    report.check('solver', replayed.result.method == info.solver,
-                 f'logged {info.solver}, replayed {replayed.result.method}')
+    report.check('solver', replayed.method == info.solver,
+                 f'logged {info.solver}, replayed {replayed.method}')
     compare(report, Outcome.of_message(entry.distribution.value), Outcome.of_plan(replayed))
     return report, replayed
 

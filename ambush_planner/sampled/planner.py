@@ -7,6 +7,7 @@ routes as polylines in map metres -> the continuous guarantee. Pure: no ROS.
 from __future__ import annotations
 
 import dataclasses
+import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -27,10 +28,12 @@ from ..geometry import polyline_length
 from ..occupancy import OccupancyGrid
 from ..progress import GRAPH_BUILT, SITE_ROUND, SOLVED, Progress, ProgressCallback
 from ..result import Certificate, GameResult
+from ..routes import sample_index
 from ..solvers import solve
 from .capture import capture_matrix
 from .gaps import gap_sites, world_gaps
 from .guarantee import Guarantee, continuous_guarantee, route_exposure
+from .exact import ExactRoutes, exact_routes
 from .lattice import lattice_game_graph
 from .offsets import offset_points
 from .rounds import add_sites, exposed_points
@@ -47,6 +50,8 @@ RED_TOLERANCE = 1e-9
 #: Site rounds run within this share of ``time_limit`` (from the start of the plan), so that
 #: the last round's plan is finished, not cut off, when the caller stops waiting at the limit.
 ROUNDS_SHARE = 0.5
+#: :attr:`SampledPlan.method` of a plan of the continuous game's routes solved without an LP.
+EXACT_METHOD = 'continuous'
 
 
 class PlannedRoute(NamedTuple):
@@ -76,8 +81,11 @@ class SampledPlan:
     within its tolerance of it when ``guarantee.settled``). ``lp_value``: the LP optimum (RED's
     expected reward on the sampled sites only). ``settings``: as resolved for the map.
     ``routes``: BLUE's distribution, most probable first, probabilities summing to 1 (the order
-    of ``result.routes``). ``red``: RED's
-    sites with positive probability, most probable first. ``graph``: the road graph, start and
+    of ``result.routes``), or the continuous game's routes when ``exact`` is set
+    (:mod:`~ambush_planner.sampled.exact`; ``proven_optimal``: ``value`` is the optimum, and
+    no LP was solved: ``result`` is None, ``method`` :data:`EXACT_METHOD`).
+    ``red``: RED's sites with positive probability, most probable first (the cut's points
+    when the exact routes are proven optimal). ``graph``: the road graph, start and
     goal included; ``game_graph`` the LP's directed graph; ``game`` the LP data (with the
     sites the site rounds added; ``site_rounds`` of them ran, taking ``rounds_seconds``).
     ``stopped_after``: set when the time limit stopped the fast solver after that many rounds:
@@ -87,7 +95,7 @@ class SampledPlan:
     """
 
     settings: SampledGameSettings
-    result: GameResult
+    result: GameResult | None
     game: AmbushGame
     game_graph: GameGraph
     routes: list[PlannedRoute]
@@ -101,6 +109,7 @@ class SampledPlan:
     shortest_length: float = 0.0     # m
     smoothed: bool = False           # routes smoothed (their guarantee no higher than the graph's)
     stopped_after: int | None = None  # the fast solver's rounds when the time limit stopped it
+    exact: ExactRoutes | None = None  # the routes are the continuous game's (see exact_routes)
 
     @property
     def graph(self) -> RoadGraph:
@@ -119,8 +128,13 @@ class SampledPlan:
 
     @property
     def lp_value(self) -> float:
-        """The LP optimum: RED's best on the sampled sites only."""
-        return self.result.value
+        """The LP optimum: RED's best on the sampled sites only (NaN: no LP was solved)."""
+        return math.nan if self.result is None else self.result.value
+
+    @property
+    def method(self) -> str:
+        """The solver that gave the routes: :data:`EXACT_METHOD` for the continuous game's."""
+        return EXACT_METHOD if self.result is None else self.result.method
 
     @property
     def guaranteed_value(self) -> float:
@@ -128,6 +142,12 @@ class SampledPlan:
 
     @property
     def certificate(self) -> Certificate:
+        """Bounds on the optimum: the LP's on the sampled sites, or, when the exact routes are
+        proven optimal, the continuous game's: RED's cut (``k / l_R``) below, the routes'
+        guarantee above."""
+        if self.exact is not None and self.exact.proven:
+            return Certificate(upper=self.guarantee.value, lower=float(self.exact.value))
+        assert self.result is not None
         return self.result.certificate
 
     @property
@@ -144,11 +164,17 @@ class SampledPlan:
 
     @property
     def solve_seconds(self) -> float:
-        return self.result.solve_seconds
+        return 0.0 if self.result is None else self.result.solve_seconds
+
+    @property
+    def proven_optimal(self) -> bool:
+        """Whether ``value`` is proven to be the optimum against an ambush anywhere (the
+        continuous game's routes on a cut where RED's reward is 1 everywhere)."""
+        return self.exact is not None and self.exact.proven
 
     def sample(self, rng: np.random.Generator | None = None) -> PlannedRoute:
         """One route drawn with its probability (``rng=None``: OS entropy, for deployment)."""
-        return self.routes[self.result.routes.sample_index(rng)]
+        return self.routes[sample_index(np.array([r.probability for r in self.routes]), rng)]
 
 
 @dataclass(frozen=True, eq=False)
@@ -164,6 +190,7 @@ class SampledGame:
     rewards: RewardField
     build_seconds: float
     shortest_length: float
+    at_segments: bool = False        # BLUE enters at the source segment, leaves at the sink's
 
 
 def build(world: Map, settings: SampledGameSettings, *,
@@ -219,7 +246,8 @@ def build(world: Map, settings: SampledGameSettings, *,
     if settings.max_length_ratio:
         game = dataclasses.replace(game, max_length=settings.max_length_ratio * shortest)
     return SampledGame(settings=settings, world=w, game_graph=gg, game=game, rewards=field,
-                       build_seconds=time.perf_counter() - started, shortest_length=shortest)
+                       build_seconds=time.perf_counter() - started, shortest_length=shortest,
+                       at_segments=start_xy is None and goal_xy is None)
 
 
 def _game_graph(world: World, settings: SampledGameSettings, rng: np.random.Generator,
@@ -297,6 +325,12 @@ def plan_built(built: SampledGame, *, method: str = 'auto',
     report = progress or (lambda _: None)
     report(Progress(GRAPH_BUILT, detail=f'{built.game_graph.graph.num_vertices} vertices, '
                     f'{built.game_graph.graph.num_edges} edges, {built.game.num_sites} sites'))
+    exact = exact_routes(built.world, settings, built.rewards, built.at_segments)
+    if exact is not None and exact.proven:
+        proven = exact_plan(built, exact)
+        if proven is not None:
+            report(_solved(proven, 0))
+            return proven
     # Each round's plan is finished with its smoothed routes; the last one is compared with
     # its graph routes once, at the end.
     try:
@@ -312,11 +346,11 @@ def plan_built(built: SampledGame, *, method: str = 'auto',
     report(_solved(result, 0))
     started, rounds = time.perf_counter(), 0
     for _ in range(0 if stopped else settings.site_rounds_for(built.world.source is not None)):
-        more = refine_sites(built, result)
-        if more is None:
+        if deadline is not None and time.perf_counter() >= deadline:
             break
+        more = refine_sites(built, result, deadline)
         remaining = None if deadline is None else deadline - time.perf_counter()
-        if remaining is not None and remaining <= 0:
+        if more is None or (remaining is not None and remaining <= 0):
             break
         report(Progress(SITE_ROUND, rounds + 1, detail=f'{more.game.num_sites} sites'))
         try:
@@ -330,19 +364,65 @@ def plan_built(built: SampledGame, *, method: str = 'auto',
     if rounds:
         result = dataclasses.replace(result, site_rounds=rounds,
                                      rounds_seconds=time.perf_counter() - started)
-    return result
+    return result if exact is None else prefer_exact(built, result, exact)
+
+
+def exact_plan(built: SampledGame, exact: ExactRoutes) -> SampledPlan | None:
+    """The plan of the continuous game's routes ``exact``, proven optimal, without an LP: its
+    routes each ``1 / l_R``, RED's points on the cut, the routes' guarantee; None if the exposure
+    evaluator measures them above ``k / l_R`` (beyond its tolerance)."""
+    started = time.perf_counter()
+    routes = _exact_routes(exact)
+    guarantee = _guarantee(built, routes)
+    if guarantee.value > float(exact.value) + EXPOSURE_TOLERANCE:
+        return None
+    return SampledPlan(settings=built.settings, result=None, game=built.game,
+                       game_graph=built.game_graph, routes=routes, red=_cut_sites(exact),
+                       guarantee=guarantee, frame_id=built.world.frame_id,
+                       build_seconds=built.build_seconds,
+                       guarantee_seconds=time.perf_counter() - started,
+                       shortest_length=built.shortest_length, exact=exact)
+
+
+def _exact_routes(exact: ExactRoutes) -> list[PlannedRoute]:
+    return [PlannedRoute(1.0 / exact.l_R, points) for points in exact.polylines]
+
+
+def _cut_sites(exact: ExactRoutes) -> list[AmbushSite]:
+    """RED's points on the cut, each ambushed with probability ``k / l_R``."""
+    return [AmbushSite(float(x), float(y), float(exact.value), float(alpha))
+            for (x, y), alpha in zip(exact.red_points, exact.red_rewards)]
+
+
+def prefer_exact(built: SampledGame, finished: SampledPlan, exact: ExactRoutes) -> SampledPlan:
+    """``finished`` with the continuous game's routes ``exact`` (each ``1 / l_R``) and RED's
+    points on the cut (each ``k / l_R``) if the routes' guarantee is no higher than
+    ``finished``'s (within the exposure evaluator's tolerance; RED's points only when the routes
+    are proven optimal), else ``finished`` as it is."""
+    started = time.perf_counter()
+    routes = _exact_routes(exact)
+    guarantee = _guarantee(built, routes)
+    seconds = finished.guarantee_seconds + time.perf_counter() - started
+    if guarantee.value > finished.guarantee.value + EXPOSURE_TOLERANCE:
+        return dataclasses.replace(finished, guarantee_seconds=seconds)
+    return dataclasses.replace(finished, routes=routes, guarantee=guarantee, smoothed=False,
+                               red=_cut_sites(exact) if exact.proven else finished.red,
+                               guarantee_seconds=seconds, exact=exact)
 
 
 def _solved(result: SampledPlan, site_round: int) -> Progress:
     certificate = result.certificate
+    solved = "the continuous game's routes" if result.result is None \
+        else f'value {result.lp_value:.6g} ({result.method})'
     return Progress(SOLVED, site_round, certificate.upper, certificate.lower,
-                    f'value {result.lp_value:.6g} ({result.result.method}), against an ambush '
-                    f'anywhere {result.value:.6g}')
+                    f'{solved}, against an ambush anywhere {result.value:.6g}')
 
 
-def refine_sites(built: SampledGame, result: SampledPlan) -> SampledGame | None:
+def refine_sites(built: SampledGame, result: SampledPlan,
+                 deadline: float | None = None) -> SampledGame | None:
     """One round of RED's site generation (:mod:`~ambush_planner.sampled.rounds`): ``built``
-    with sites where ``result``'s routes are exposed beyond its value, or None if nowhere."""
+    with sites where ``result``'s routes are exposed beyond its value, or None if nowhere;
+    the search for them ends at ``deadline`` (a ``time.perf_counter()`` instant)."""
     settings = built.settings
     margin, radius = settings.site_margin_m, settings.reach_m
 
@@ -350,7 +430,8 @@ def refine_sites(built: SampledGame, result: SampledPlan) -> SampledGame | None:
         return built.rewards.site_rewards(xy, margin)
 
     points = exposed_points(result.routes, result.guarantee.worst, result.lp_value,
-                            settings.num_ambushes, radius, rewards_at, built.world.region)
+                            settings.num_ambushes, radius, rewards_at, built.world.region,
+                            deadline)
     if points.shape[0] == 0:
         return None
     game = add_sites(built.game, built.game_graph, points, rewards_at(points), radius,

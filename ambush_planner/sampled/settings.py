@@ -85,6 +85,10 @@ class SampledGameSettings:
     - ``smoothing``: shortcut and chamfer every route inside the free space without entering
       any reach zone more often (:mod:`~ambush_planner.sampled.smoothing`); the smoothed routes
       are handed out when their guarantee is no higher than the graph routes'. Default on.
+    - ``exact_routes``: on a polygon map entered and left at its segments (vehicle radius 0, no
+      length budget, a road graph), hand out the continuous game's ``l_R`` routes pairwise
+      more than 2R apart (:mod:`~ambush_planner.sampled.exact`) when their guarantee is no
+      higher than the LP's routes'; when they are proven optimal no LP is solved. Default on.
     - ``guarantee_spacing``: the smallest cell side delta (m) down to which the continuous
       guarantee is refined (see :mod:`~ambush_planner.exposure`); default R / 1024.
     - ``seed``: seeds PRM*/RRG and random sites (``None``: fresh OS entropy).
@@ -111,6 +115,7 @@ class SampledGameSettings:
     robust: bool | None = None
     max_length_ratio: float = 0.0
     smoothing: bool = True
+    exact_routes: bool = True
     guarantee_spacing: float | None = None
     seed: int | None = None
 
@@ -139,8 +144,9 @@ class SampledGameSettings:
                 if value < 0:
                     raise InvalidSettingsError(f'{name} must be >= 0 m, got {value!r}')
                 object.__setattr__(self, name, value)
-        if not isinstance(self.smoothing, bool):
-            raise InvalidSettingsError(f'smoothing must be a bool, got {self.smoothing!r}')
+        for name in ('smoothing', 'exact_routes'):
+            if not isinstance(getattr(self, name), bool):
+                raise InvalidSettingsError(f'{name} must be a bool, got {getattr(self, name)!r}')
         if not isinstance(self.unknown_is_occupied, bool):
             raise InvalidSettingsError('unknown_is_occupied must be a bool, got '
                                        f'{self.unknown_is_occupied!r}')

@@ -20,14 +20,22 @@ Two passes, on each route's polyline (metres, map frame), ends kept:
    straight segment is free and passes the zone check replaces the points between;
 2. *chamfers*: a corner whose heading turns by more than :data:`MAX_TURN_DEG` is cut by a
    segment between its legs (at :data:`CHAMFER_FRACTIONS` of the shorter leg), which halves
-   the turn; repeated so that a U-turn becomes four moderate turns.
+   the turn; repeated so that a U-turn becomes four moderate turns. Asked to (``swing``), a
+   corner that cannot be cut (an obstacle fills it) is swung wide instead: its legs extended
+   past it and joined.
+
+The continuous game's separated routes are smoothed the same way under a
+:class:`SeparationCheck` (no new segment within 2R of another route) instead of the zones.
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import Protocol
+
 import numpy as np
+import shapely
 from scipy.spatial import cKDTree
 
-from ..free_space import FreeSpace
 from ..geometry import points_within, segments_near_points, without_repeats
 from .capture import TIE_TOLERANCE
 
@@ -89,8 +97,53 @@ class ZoneCheck:
         return bool(np.all(counts[1] <= counts[0]))
 
 
-def smooth_route(points: np.ndarray, space: FreeSpace, zones: ZoneCheck) -> np.ndarray:
-    """``points`` (``(N, 2)``, m) shortcut and chamfered (see the module docstring)."""
+class SeparationCheck:
+    """What smoothing one of BLUE's separated routes must keep: every segment farther than
+    ``separation`` (m) from the ``others`` (polylines, m). The same interface as
+    :class:`ZoneCheck`, with one zone: within ``separation`` of another route; a route that is
+    separated enters it nowhere, so a replacement may not enter it either."""
+
+    num_codes = 1
+
+    def __init__(self, others: Sequence[np.ndarray], separation: float) -> None:
+        self._others = shapely.multilinestrings(
+            [shapely.linestrings(np.asarray(o, dtype=float)) for o in others]) if others else None
+        if self._others is not None:
+            shapely.prepare(self._others)
+        self._separation = separation
+
+    def entries(self, tails: np.ndarray, heads: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The segments ``tails[i] -> heads[i]`` within the separation of another route, code 0."""
+        if self._others is None or tails.shape[0] == 0:
+            return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+        segments = shapely.linestrings(np.stack([tails, heads], axis=1))
+        near = np.flatnonzero(shapely.dwithin(segments, self._others, self._separation))
+        return near.astype(np.int64), np.zeros(near.size, dtype=np.int64)
+
+    def no_more_entries(self, old: np.ndarray, new: np.ndarray) -> bool:
+        """Whether polyline ``new`` comes within the separation of another route no more often
+        (by segment) than ``old``."""
+        return bool(self.entries(new[:-1], new[1:])[0].size
+                    <= self.entries(old[:-1], old[1:])[0].size)
+
+
+#: What a smoothed route must keep: the game's zones, or the other routes' separation.
+Zones = ZoneCheck | SeparationCheck
+
+
+class Space(Protocol):
+    """Where a smoothed route may run (a :class:`~ambush_planner.free_space.FreeSpace` is one)."""
+
+    def segments_free(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Whether each segment ``a[i] -> b[i]`` (m) lies where the route may run."""
+
+
+def smooth_route(points: np.ndarray, space: Space, zones: Zones,
+                 swing: bool = False) -> np.ndarray:
+    """``points`` (``(N, 2)``, m) shortcut and chamfered (see the module docstring);
+    ``swing``: a sharp corner that cannot be cut is rounded from outside instead (the legs
+    extended past it by :data:`CHAMFER_FRACTIONS` of the shorter one and joined), which
+    lengthens the route: for routes without a length budget."""
     line = without_repeats(np.asarray(points, dtype=float))
     for _ in range(SHORTCUT_PASSES):
         shorter = _shortcut(line, space, zones)
@@ -98,7 +151,7 @@ def smooth_route(points: np.ndarray, space: FreeSpace, zones: ZoneCheck) -> np.n
             break
         line = shorter
     for _ in range(CHAMFER_PASSES):
-        cut = _chamfer(line, space, zones)
+        cut = _chamfer(line, space, zones, swing)
         if cut is None:
             break
         line = cut
@@ -115,7 +168,7 @@ def turn_angles(points: np.ndarray) -> np.ndarray:
     return np.degrees(np.abs(np.arctan2(cross, dot)))
 
 
-def _shortcut(line: np.ndarray, space: FreeSpace, zones: ZoneCheck) -> np.ndarray:
+def _shortcut(line: np.ndarray, space: Space, zones: Zones) -> np.ndarray:
     """One greedy pass: from each kept point, jump to the farthest allowed point ahead."""
     n = line.shape[0]
     if n < 3:
@@ -142,7 +195,7 @@ class _EntryIndex:
     """The zone entries of a polyline's segments, to compare a jump ``i -> j`` with the
     segments ``i .. j-1`` it replaces."""
 
-    def __init__(self, line: np.ndarray, zones: ZoneCheck) -> None:
+    def __init__(self, line: np.ndarray, zones: Zones) -> None:
         self._line, self._zones = line, zones
         seg, code = zones.entries(line[:-1], line[1:])
         self._width = np.int64(line.shape[0] + 1)
@@ -162,8 +215,10 @@ class _EntryIndex:
         return ok
 
 
-def _chamfer(line: np.ndarray, space: FreeSpace, zones: ZoneCheck) -> np.ndarray | None:
-    """``line`` with its sharp corners cut where allowed, or None if none could be cut."""
+def _chamfer(line: np.ndarray, space: Space, zones: Zones,
+             swing: bool = False) -> np.ndarray | None:
+    """``line`` with its sharp corners cut (or swung, ``swing``) where allowed, or None if
+    none could be."""
     sharp = np.flatnonzero(turn_angles(line) > MAX_TURN_DEG) + 1
     if sharp.size == 0:
         return None
@@ -172,6 +227,8 @@ def _chamfer(line: np.ndarray, space: FreeSpace, zones: ZoneCheck) -> np.ndarray
         if k - 1 < last:                        # the previous cut used this corner's leg
             continue
         cut = _cut_corner(line[k - 1], line[k], line[k + 1], space, zones)
+        if cut is None and swing:
+            cut = _cut_corner(line[k - 1], line[k], line[k + 1], space, zones, swing=True)
         out.extend(line[last + 1:k])
         if cut is None:
             out.append(line[k])
@@ -183,17 +240,23 @@ def _chamfer(line: np.ndarray, space: FreeSpace, zones: ZoneCheck) -> np.ndarray
     return without_repeats(np.array(out)) if changed else None
 
 
-def _cut_corner(a: np.ndarray, corner: np.ndarray, b: np.ndarray, space: FreeSpace,
-                zones: ZoneCheck) -> list[np.ndarray] | None:
-    """Two points on the legs of ``a -> corner -> b`` whose segment replaces the corner."""
+def _cut_corner(a: np.ndarray, corner: np.ndarray, b: np.ndarray, space: Space,
+                zones: Zones, swing: bool = False) -> list[np.ndarray] | None:
+    """Two points on the legs of ``a -> corner -> b`` whose segment replaces the corner; with
+    ``swing``, on the legs extended past the corner (the turn split in two around its
+    outside)."""
     u, v = a - corner, b - corner
     shorter = min(float(np.linalg.norm(u)), float(np.linalg.norm(v)))
     if shorter <= 0:
         return None
     u, v = u / np.linalg.norm(u), v / np.linalg.norm(v)
+    if swing:
+        u, v = -u, -v
     for fraction in CHAMFER_FRACTIONS:
         p, q = corner + fraction * shorter * u, corner + fraction * shorter * v
-        if not space.segments_free(p[None], q[None])[0]:
+        # A cut lies on the legs, a swing leaves them: then all three segments are checked.
+        tails, heads = (np.array([a, p, q]), np.array([p, q, b])) if swing else (p[None], q[None])
+        if not space.segments_free(tails, heads).all():
             continue
         if zones.no_more_entries(np.array([a, corner, b]), np.array([a, p, q, b])):
             return [p, q]

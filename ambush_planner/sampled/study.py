@@ -139,9 +139,11 @@ class Study:
         radius = self.config.radius if run.part == 'example' else self.config.random_radius
         l_r = ambush_cut(env, radius).l_R
         c = self.config
+        # The LP's convergence: the continuous game's exact routes would need no LP.
         common = dict(ambush_radius=radius, robust=c.robust,
                       ambush_spacing=radius / c.ambush_divisor, gap_sites=c.gap_sites,
-                      offset_vertices=c.offset_vertices, site_rounds=c.site_rounds)
+                      offset_vertices=c.offset_vertices, site_rounds=c.site_rounds,
+                      exact_routes=False)
         if run.builder == 'grid':
             settings = SampledGameSettings(graph_spacing=radius / run.density, **common)
         else:
@@ -175,7 +177,7 @@ class Study:
 #: Columns of the exactness study (:func:`exactness_rows`).
 EXACTNESS_FIELDS = ('environment', 'radius', 'map', 'l_R', 'optimum', 'value', 'attained',
                     'lp_value', 'exposure_ratio', 'guarantee_ratio', 'settled', 'num_vertices',
-                    'site_rounds', 'robust', 'seconds', 'chain', 'bound_ratio')
+                    'site_rounds', 'robust', 'seconds', 'chain', 'bound_ratio', 'exact')
 #: The map kinds of the exactness study.
 EXACTNESS_MAPS = ('polygon', 'grid')
 
@@ -204,8 +206,9 @@ def exactness_rows(config: ExactnessConfig, progress: Callable[[str], None] = la
     value / attained``), with the plan's wall time. ``chain``: the number of discs of RED's
     blocking chain, ``l_R`` on a polygon map, :func:`chain_bound` with the grid's point
     start and goal (NaN unchecked); ``bound_ratio = attained * chain`` bounds the plan's
-    exposure over its own map's optimum from above. ``done`` keys ``(environment, radius,
-    map)`` are skipped."""
+    exposure over its own map's optimum from above; ``exact``: the plan handed out the
+    continuous game's routes (:mod:`~ambush_planner.sampled.exact`). ``done`` keys
+    ``(environment, radius, map)`` are skipped."""
     done = done or set()
     for e in range(config.num_environments):
         env = random_environment(np.random.default_rng([config.seed, e]))
@@ -232,7 +235,8 @@ def exactness_rows(config: ExactnessConfig, progress: Callable[[str], None] = la
                            'exposure_ratio': nan, 'guarantee_ratio': nan, 'settled': False,
                            'num_vertices': 0, 'site_rounds': 0, 'robust': None,
                            'seconds': time.perf_counter() - started,
-                           'chain': _chain(world, settings, where, l_r), 'bound_ratio': nan}
+                           'chain': _chain(world, settings, where, l_r), 'bound_ratio': nan,
+                           'exact': False}
                     continue
                 seconds = time.perf_counter() - started
                 g = result.guarantee
@@ -242,7 +246,8 @@ def exactness_rows(config: ExactnessConfig, progress: Callable[[str], None] = la
                        'guarantee_ratio': g.value / g.attained if g.attained > 0
                        else float('nan'), 'settled': g.settled,
                        'num_vertices': result.num_vertices, 'site_rounds': result.site_rounds,
-                       'robust': result.settings.robust, 'seconds': seconds}
+                       'robust': result.settings.robust, 'seconds': seconds,
+                       'exact': result.exact is not None}
                 row['chain'] = _chain(world, settings, where, l_r)
                 row['bound_ratio'] = g.attained * row['chain']
                 progress(f'env {e} R = {radius:g} {kind}: exposure x l_R = '

@@ -13,7 +13,7 @@ from ambush_planner.occupancy import OccupancyGrid
 from ambush_planner.sampled import SampledGameSettings, plan
 from ambush_planner.sampled.gaps import Gaps, gap_sites, grid_gaps, polygon_gaps
 
-PLAIN = dict(offset_vertices=False, site_rounds=0)
+PLAIN = dict(offset_vertices=False, site_rounds=0, exact_routes=False)   # the LP alone
 
 
 def covered(gaps: Gaps, sites: np.ndarray, radius: float) -> bool:

@@ -77,7 +77,8 @@ def test_offsets_reach_one_over_l_r_where_a_coarse_grid_cannot(seed):
     env = random_environment(np.random.default_rng([2024, seed]))
     radius = 0.8
     truth = 1 / ambush_cut(env, radius).l_R
-    common = dict(ambush_radius=radius, graph_spacing=radius / 3, site_rounds=0)
+    common = dict(ambush_radius=radius, graph_spacing=radius / 3, site_rounds=0,
+                  exact_routes=False)
     grid = plan(env, SampledGameSettings(offset_vertices=False, **common))
     offsets = plan(env, SampledGameSettings(**common))
     assert grid.lp_value > truth * 1.05
@@ -87,6 +88,7 @@ def test_offsets_reach_one_over_l_r_where_a_coarse_grid_cannot(seed):
 
 def test_corridor_routes_on_the_offsets_are_certified():
     env = corridor(10.0, 6.0)
-    result = plan(env, SampledGameSettings(ambush_radius=0.8, graph_spacing=0.8))
-    assert result.value == pytest.approx(0.25)
+    result = plan(env, SampledGameSettings(ambush_radius=0.8, graph_spacing=0.8,
+                                           exact_routes=False))
+    assert result.exact is None and result.value == pytest.approx(0.25)
     assert result.guaranteed_value == pytest.approx(0.25, abs=1e-3)

@@ -37,7 +37,8 @@ def test_guaranteed_value_never_below_the_continuous_value(graph_type, seed):
     # No site rounds (they only add sites; tests/sampled/test_rounds.py has them): PRM*'s long
     # edges with the offset vertices make each round's LP slow.
     result = plan(env, SampledGameSettings(ambush_radius=radius, graph_type=graph_type,
-                                           seed=seed, site_rounds=0, **SMALL[graph_type]))
+                                           seed=seed, site_rounds=0, exact_routes=False,
+                                           **SMALL[graph_type]))
     assert result.guaranteed_value >= truth - 1e-9
     assert result.lp_value >= truth - 1e-9          # gap sites: never below 1/l_R
     assert result.guarantee.attained <= result.guaranteed_value
@@ -50,7 +51,7 @@ def test_robust_plans_value_bounds_every_continuous_ambush(seed):
     env = random_environment(np.random.default_rng(seed), num_holes=3)
     radius = 0.8
     truth = 1 / ambush_cut(env, radius).l_R
-    lattice = dict(gap_sites=False, offset_vertices=False, site_rounds=0)
+    lattice = dict(gap_sites=False, offset_vertices=False, site_rounds=0, exact_routes=False)
     plain = plan(env, SampledGameSettings(ambush_radius=radius, graph_spacing=0.4, **lattice))
     robust = plan(env, SampledGameSettings(ambush_radius=radius, graph_spacing=0.4, robust=True,
                                            **lattice))
@@ -61,7 +62,8 @@ def test_robust_plans_value_bounds_every_continuous_ambush(seed):
     # ... and robust routes are no easier to ambush than plain ones (on the same graph).
     assert robust.guarantee.attained <= plain.guarantee.attained + 1e-9
     # With the polygon defaults (offsets, gap sites, site rounds) robust still bounds.
-    default = plan(env, SampledGameSettings(ambush_radius=radius, graph_spacing=0.4, robust=True))
+    default = plan(env, SampledGameSettings(ambush_radius=radius, graph_spacing=0.4, robust=True,
+                                            exact_routes=False))
     assert default.guarantee.attained <= default.guaranteed_value <= default.lp_value + 1e-9
     with pytest.raises(InvalidSettingsError, match='lattice'):
         SampledGameSettings(ambush_radius=1.0, robust=True, ambush_sampling='random')
@@ -171,8 +173,8 @@ def test_grid_needs_start_and_goal_and_time_limit_is_passed_on():
     with pytest.raises(InvalidSettingsError, match='start and goal'):
         plan(grid, SampledGameSettings(ambush_radius=0.6))
     with pytest.raises(SolverTimeout):
-        plan(corridor(), SampledGameSettings(ambush_radius=1.0, graph_spacing=0.3),
-             time_limit=1e-4)
+        plan(corridor(), SampledGameSettings(ambush_radius=1.0, graph_spacing=0.3,
+                                             exact_routes=False), time_limit=1e-4)
 
 
 def test_a_plan_the_time_limit_stops_hands_out_the_best_routes_with_their_guarantee():
@@ -244,7 +246,7 @@ def test_settings_defaults_derive_from_the_radius():
 def test_random_sites_and_seeded_plans_are_reproducible():
     env = corridor(6.0, 3.0)
     settings = SampledGameSettings(ambush_radius=0.7, graph_type='prm', num_samples=150,
-                                   ambush_sampling='random', seed=4)
+                                   ambush_sampling='random', seed=4, exact_routes=False)
     a, b = plan(env, settings), plan(env, settings)
     assert (a.value, a.lp_value, a.guaranteed_value) == (b.value, b.lp_value, b.guaranteed_value)
     assert np.array_equal(a.game.site_xy, b.game.site_xy)
@@ -269,7 +271,8 @@ def test_build_then_solve_elsewhere_equals_plan():
     from ambush_planner.sampled import build, finish_plan
     from ambush_planner.solvers import solve
     env = corridor(6.0, 3.0)
-    settings = SampledGameSettings(ambush_radius=0.7, graph_spacing=0.35, site_rounds=0)
+    settings = SampledGameSettings(ambush_radius=0.7, graph_spacing=0.35, site_rounds=0,
+                                   exact_routes=False)
     built = build(env, settings)
     assert built.game.num_arcs == built.game_graph.num_arcs and built.build_seconds >= 0
     split = finish_plan(built, solve(built.game, 'lp'))

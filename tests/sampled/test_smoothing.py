@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from shapely.geometry import Polygon
+from shapely.geometry import LineString, Polygon
 
 from ambush_planner.demo_map import demo_map
 from ambush_planner.environments import corridor_with_hole, random_environment
@@ -12,7 +12,8 @@ from ambush_planner.errors import InvalidSettingsError
 from ambush_planner.exposure import TOLERANCE as EXPOSURE_TOLERANCE
 from ambush_planner.free_space import PolygonFreeSpace
 from ambush_planner.sampled import SampledGameSettings, plan
-from ambush_planner.sampled.smoothing import MAX_TURN_DEG, ZoneCheck, smooth_route, turn_angles
+from ambush_planner.sampled.smoothing import (MAX_TURN_DEG, SeparationCheck, ZoneCheck,
+                                              smooth_route, turn_angles)
 
 from ..ros.maps import GOAL, START, corridor_map
 
@@ -40,6 +41,33 @@ def test_a_shortcut_never_enters_a_zone_the_route_kept_out_of():
     assert straight.tolist() == [[0, 0], [10, 0]]
 
 
+def test_a_separated_route_is_never_smoothed_within_the_separation_of_another():
+    # The other route peaks at (5, 2); ours passes over the peak 2.6 m above it. The straight
+    # line at y = 3 would pass 1 m from it.
+    other = np.array([[0, 0], [4, 0], [5, 2], [6, 0], [10, 0]], dtype=float)
+    ours = np.array([[0, 3], [2, 3], [3.5, 4.6], [6.5, 4.6], [8, 3], [10, 3]], dtype=float)
+    assert LineString(ours).distance(LineString(other)) > 2.0
+    for swing in (False, True):
+        smooth = smooth_route(ours, OPEN, SeparationCheck([other], 2.0), swing=swing)
+        assert LineString(smooth).distance(LineString(other)) > 2.0
+        assert np.allclose(smooth[[0, -1]], ours[[0, -1]]) and len(smooth) < len(ours) + 4
+    # Without the other route the detour becomes the straight line.
+    assert smooth_route(ours, OPEN, SeparationCheck([], 2.0)).tolist() == [[0, 3], [10, 3]]
+
+
+def test_a_corner_that_cannot_be_cut_is_swung_wide_when_asked():
+    # A right angle around the corner of a square obstacle: the chamfer would cross it.
+    space = PolygonFreeSpace(Polygon([(-1, -1), (11, -1), (11, 11), (-1, 11)],
+                                     [[(0, 0), (4, 0), (4, 4), (0, 4)]]))
+    corner = np.array([[2, 4.05], [4.05, 4.05], [4.05, 2]], dtype=float)
+    none = SeparationCheck([], 2.0)
+    assert turn_angles(smooth_route(corner, space, none)).max() == pytest.approx(90)
+    swung = smooth_route(corner, space, none, swing=True)
+    assert turn_angles(swung).max() <= MAX_TURN_DEG
+    assert np.allclose(swung[[0, -1]], corner[[0, -1]])
+    assert space.segments_free(swung[:-1], swung[1:]).all()
+
+
 def test_a_corner_is_chamfered_into_moderate_turns():
     corner = np.array([[0, 0], [4, 0], [4, 4]], dtype=float)
     # A site inside the corner's reach keeps the shortcut out, not the chamfer.
@@ -58,8 +86,11 @@ def _maps():
 
 @pytest.mark.parametrize('name, world, ends, radius', list(_maps()), ids=lambda v: str(v)[:20])
 def test_smoothed_routes_keep_the_value_and_turn_gently(name, world, ends, radius):
-    rough = plan(world, SampledGameSettings(ambush_radius=radius, smoothing=False, seed=0), **ends)
-    smooth = plan(world, SampledGameSettings(ambush_radius=radius, seed=0), **ends)
+    # The LP's routes (on polygon maps the exact routes are smoothed their own way).
+    rough = plan(world, SampledGameSettings(ambush_radius=radius, smoothing=False, seed=0,
+                                            exact_routes=False), **ends)
+    smooth = plan(world, SampledGameSettings(ambush_radius=radius, seed=0, exact_routes=False),
+                  **ends)
     assert smooth.settings.smoothing and smooth.smoothed
     assert smooth.lp_value == pytest.approx(rough.lp_value, abs=1e-9)
     assert smooth.value <= rough.value + EXPOSURE_TOLERANCE     # both are bounds within it

@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 14844456278
+    nanoseconds: 13959012787
   starting_time:
-    nanoseconds_since_epoch: 1797722581469223287
+    nanoseconds_since_epoch: 1797754825537737100
   message_count: 25
   topics_with_message_count:
   - topic_metadata:
@@ -143,149 +143,149 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-b1d0a9a7.mcap
+  - 000001_plan_0001-4e5aecd1.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-2c0880a5.mcap
+  - 000005_plan_0002-2afbc801.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
   - 000008_dispatch_000004.mcap
   - 000009_mission_mission-0001_000001.mcap
-  - 000010_plan_0003-fff4f399.mcap
+  - 000010_plan_0003-1b4ec341.mcap
   - 000011_dispatch_000005.mcap
   - 000012_mission_mission-0001_000002.mcap
-  - 000013_plan_0004-eb9eea65.mcap
+  - 000013_plan_0004-860a9abb.mcap
   - 000014_dispatch_000006.mcap
   - 000015_mission_mission-0001_000003.mcap
   - 000016_mission_mission-0001_000004.mcap
-  - 000017_plan_0005-06c704fe.mcap
+  - 000017_plan_0005-d20e29a8.mcap
   - 000018_plan_route_000003.mcap
   - 000019_dispatch_000007.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797722581288622074
+      nanoseconds_since_epoch: 1797754825303962663
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-b1d0a9a7.mcap
+  - path: 000001_plan_0001-4e5aecd1.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797722581469223287
+      nanoseconds_since_epoch: 1797754825537737100
     duration:
-      nanoseconds: 1106443960
+      nanoseconds: 1140947204
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797722582465517291
+      nanoseconds_since_epoch: 1797754826541882211
     duration:
-      nanoseconds: 120014820
+      nanoseconds: 151201739
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797722583598421752
+      nanoseconds_since_epoch: 1797754827714462100
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797722583608692387
+      nanoseconds_since_epoch: 1797754827737935881
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-2c0880a5.mcap
+  - path: 000005_plan_0002-2afbc801.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797722581469223287
+      nanoseconds_since_epoch: 1797754825537737100
     duration:
-      nanoseconds: 2246987757
+      nanoseconds: 2341562889
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797722583614991983
+      nanoseconds_since_epoch: 1797754827750378790
     duration:
-      nanoseconds: 107427833
+      nanoseconds: 136625098
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797722583729343504
+      nanoseconds_since_epoch: 1797754827900075657
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000008_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797722584741070479
+      nanoseconds_since_epoch: 1797754828915501654
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000009_mission_mission-0001_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797722585027511142
+      nanoseconds_since_epoch: 1797754829215485672
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000010_plan_0003-fff4f399.mcap
+  - path: 000010_plan_0003-1b4ec341.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797722581469223287
+      nanoseconds_since_epoch: 1797754825537737100
     duration:
-      nanoseconds: 3658487327
+      nanoseconds: 3787069908
     message_count: 2
   - path: 000011_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797722585132519318
+      nanoseconds_since_epoch: 1797754829333589256
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000012_mission_mission-0001_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797722585138359329
+      nanoseconds_since_epoch: 1797754829348847027
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000013_plan_0004-eb9eea65.mcap
+  - path: 000013_plan_0004-860a9abb.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797722581469223287
+      nanoseconds_since_epoch: 1797754825537737100
     duration:
-      nanoseconds: 5802372863
+      nanoseconds: 5960326887
     message_count: 3
   - path: 000014_dispatch_000006.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797722587273076732
+      nanoseconds_since_epoch: 1797754831500705695
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000015_mission_mission-0001_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797722587282594839
+      nanoseconds_since_epoch: 1797754831509937250
     duration:
       nanoseconds: 0
     message_count: 0
   - path: 000016_mission_mission-0001_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797722588286703203
+      nanoseconds_since_epoch: 1797754832517990541
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000017_plan_0005-06c704fe.mcap
+  - path: 000017_plan_0005-d20e29a8.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797722587209486636
+      nanoseconds_since_epoch: 1797754831448846155
     duration:
-      nanoseconds: 9078183961
+      nanoseconds: 8018242329
     message_count: 3
   - path: 000018_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797722588306454694
+      nanoseconds_since_epoch: 1797754832548567077
     duration:
-      nanoseconds: 7995199617
+      nanoseconds: 6931825575
     message_count: 2
   - path: 000019_dispatch_000007.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797722596313679565
+      nanoseconds_since_epoch: 1797754839496749887
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797722581288622074'
-    ambush_planner.ended_ns: '1797722596347757909'
+    ambush_planner.started_ns: '1797754825303962663'
+    ambush_planner.ended_ns: '1797754839536843355'
   ros_distro: ''
