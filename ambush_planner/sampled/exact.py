@@ -49,6 +49,10 @@ from .smoothing import SeparationCheck, smooth_route
 from .world import World
 
 
+#: Sweeps of smoothing over the routes, alternating in direction, the first from the last.
+SMOOTHING_SWEEPS = 3
+
+
 @dataclass(frozen=True, eq=False)
 class ExactRoutes:
     """The continuous game's BLUE routes (``(N, 2)`` polylines, metres, source -> sink, each
@@ -98,16 +102,21 @@ def exact_routes(world: World, settings: SampledGameSettings, rewards: RewardFie
 def _smoothed(polylines: tuple[np.ndarray, ...], world: World, radius: float,
               gaps: Sequence[Point]) -> tuple[np.ndarray, ...]:
     """Each route shortcut and chamfered in turn, every new segment farther than 2R from the
-    other routes (:class:`~.smoothing.SeparationCheck`); ``polylines`` as they are unless the
-    continuous game's route check passes on the result."""
+    other routes (:class:`~.smoothing.SeparationCheck`), in :data:`SMOOTHING_SWEEPS` sweeps
+    from the last route to the first and back (each route is pressed against the one before
+    it, the last one has room: smoothing it first makes room for the others); ``polylines``
+    as they are unless the continuous game's route check passes on the result."""
     env = world.map
     assert isinstance(env, PolygonEnvironment)
     space = _ClosedFreeSpace(env, gaps)
     lines = list(polylines)
-    for i in range(len(lines)):
-        lines[i] = smooth_route(lines[i], space,
-                                SeparationCheck(lines[:i] + lines[i + 1:], 2 * radius),
-                                swing=True)
+    order = list(range(len(lines)))[::-1]
+    for _ in range(SMOOTHING_SWEEPS):
+        for i in order:
+            lines[i] = smooth_route(lines[i], space,
+                                    SeparationCheck(lines[:i] + lines[i + 1:], 2 * radius),
+                                    swing=True)
+        order.reverse()
     check = check_routes(env, [LineString(line) for line in lines], radius, gaps)
     return tuple(lines) if check.ok else polylines
 
