@@ -17,12 +17,15 @@ STARTED = 'started'
 GRAPH_BUILT = 'graph_built'
 #: One master/oracle round of the fast solver: the bounds the oracles proved so far.
 SOLVER_ROUND = 'solver_round'
+#: The fast solver could not finish and hands the game to the one-shot LP, which reports
+#: nothing until it ends (``detail`` says why, and how long it may take).
+FALLBACK = 'fallback'
 #: A game (the first one, or a site round's) is solved: ``upper`` and ``lower`` are the
 #: certificate's bounds.
 SOLVED = 'solved'
 #: A site round added sites where the routes were exposed; its game is solved next.
 SITE_ROUND = 'site_round'
-STAGES = (STARTED, GRAPH_BUILT, SOLVER_ROUND, SOLVED, SITE_ROUND)
+STAGES = (STARTED, GRAPH_BUILT, SOLVER_ROUND, FALLBACK, SOLVED, SITE_ROUND)
 
 
 class Progress(NamedTuple):

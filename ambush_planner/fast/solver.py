@@ -32,7 +32,7 @@ from ..certificate import fits_budget
 from ..errors import InvalidGameError, NoPathError, SolverError, SolverTimeout
 from ..game import AmbushGame
 from ..lp import solve_lp
-from ..progress import SOLVER_ROUND, Progress, ProgressCallback
+from ..progress import FALLBACK, SOLVER_ROUND, Progress, ProgressCallback
 from ..result import CERTIFICATE_TOLERANCE, GameResult
 from ..solution import finish
 from .master import MasterSolution, RestrictedMaster
@@ -130,7 +130,8 @@ def solve_fast(game: AmbushGame, *, time_limit: float | None = None,
     :class:`~ambush_planner.errors.SolverTimeout` past ``time_limit`` seconds (or after
     ``options.stop_after`` rounds); its ``best`` is then the best flow the finished rounds
     found, with a certificate that brackets the optimum (None if no round finished).
-    ``progress`` gets a :data:`~ambush_planner.progress.SOLVER_ROUND` report after every round.
+    ``progress`` gets a :data:`~ambush_planner.progress.SOLVER_ROUND` report after every round,
+    and a :data:`~ambush_planner.progress.FALLBACK` one before the one-shot LP takes over.
     """
     started = time.perf_counter()
     opts = options or FastOptions()
@@ -151,8 +152,13 @@ def solve_fast(game: AmbushGame, *, time_limit: float | None = None,
     except _Fallback as reason:
         if not opts.fallback:
             raise SolverError(f'the fast solver could not finish: {reason}') from None
+        remaining = _remaining(deadline)
+        if progress is not None:
+            limit = 'no time limit' if remaining is None else f'at most {remaining:.3g} s'
+            progress(Progress(FALLBACK, detail=f'{reason}: the one-shot LP solves the game '
+                                               f'({limit})'))
         try:
-            result = solve_lp(game, time_limit=_remaining(deadline))
+            result = solve_lp(game, time_limit=remaining)
         except SolverTimeout as exc:
             best = None if reason.best is None else _stopped_result(game, reason.best, started,
                                                                   opts)

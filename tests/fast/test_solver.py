@@ -34,6 +34,7 @@ from ambush_planner.fast.master import (
     RestrictedMaster,
 )
 from ambush_planner.fast.oracles import ShortestPaths
+from ambush_planner.progress import FALLBACK
 from ambush_planner.sampled import SampledGameSettings
 from ambush_planner.sampled.planner import build
 from ambush_planner.solvers import METHODS
@@ -246,9 +247,13 @@ def test_fallback_and_its_absence():
     game = grid_game(30, 30, rewards='random', seed=9)
     reference = solve_lp(game)
     capped = FastOptions(max_rounds=1, seed_rounds=1, seed_sites=1)
-    result = solve_fast(game, options=capped)
+    reports = []
+    result = solve_fast(game, options=capped, time_limit=600.0, progress=reports.append)
     assert result.method.startswith('fast->lp')
     assert 'no convergence' in result.stats['fallback']
+    # The fallback is reported before the LP runs (it reports nothing until it ends).
+    assert [r.stage for r in reports][-1] == FALLBACK
+    assert 'no convergence' in reports[-1].detail and 'at most' in reports[-1].detail
     assert_same_optimum(result, reference)
     with pytest.raises(SolverError, match='could not finish'):
         solve_fast(game, options=dataclasses.replace(capped, fallback=False))
