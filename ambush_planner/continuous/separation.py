@@ -142,18 +142,41 @@ def min_separation(routes: Sequence[LineString]) -> float:
     return float(best)
 
 
+class RouteSpace:
+    """Where BLUE's routes may run: the closed free space of ``env`` (grown by ``tolerance``
+    m: routes run along walls and holes), farther than ``TOUCH_TOLERANCE / 2`` from the
+    closed touching gaps at ``gaps``."""
+
+    def __init__(self, env: PolygonEnvironment, gaps: Sequence[Point] = (),
+                 tolerance: float = ROUTE_TOLERANCE) -> None:
+        self._free = env.free_space.buffer(tolerance)
+        shapely.prepare(self._free)
+        self._gaps = shapely.multipoints([(g.x, g.y) for g in gaps]) if gaps else None
+
+    def holds(self, lines: np.ndarray) -> np.ndarray:
+        """Whether each of ``lines`` (shapely geometries) lies where a route may run."""
+        inside = shapely.covers(self._free, lines)
+        if self._gaps is not None:
+            inside &= ~shapely.dwithin(lines, self._gaps, TOUCH_TOLERANCE / 2)
+        return inside
+
+    def segments_free(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Whether each segment ``a[i] -> b[i]`` (m) lies where a route may run."""
+        a, b = np.reshape(a, (-1, 2)), np.reshape(b, (-1, 2))
+        return self.holds(shapely.linestrings(np.stack([a, b], axis=1)))
+
+
 def check_routes(env: PolygonEnvironment, routes: Sequence[LineString], radius: float,
                  gaps: Sequence[Point] = ()) -> RouteCheck:
     """Check BLUE's routes: each joins source to sink in free space without passing a closed
     gap (midpoints ``gaps``); pairwise more than ``2 radius`` apart."""
-    free = env.free_space.buffer(ROUTE_TOLERANCE)
+    inside = RouteSpace(env, gaps).holds(np.array(routes, dtype=object)) if routes else ()
     valid = tuple(
         len(r.coords) >= 2
         and env.source.distance(Point(r.coords[0])) <= ROUTE_TOLERANCE
         and env.sink.distance(Point(r.coords[-1])) <= ROUTE_TOLERANCE
-        and free.covers(r)
-        and all(r.distance(g) > TOUCH_TOLERANCE / 2 for g in gaps)
-        for r in routes)
+        and bool(held)
+        for r, held in zip(routes, inside))
     separation = min_separation(routes)
     return RouteCheck(valid=valid, min_separation=float(separation),
                       ok=all(valid) and separation > 2 * radius)

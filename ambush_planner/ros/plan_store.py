@@ -141,7 +141,7 @@ class StoredPlan:
 
     def sample_index(self, rng: np.random.Generator | None = None) -> int:
         """Index of a route drawn with its probability: for the same ``rng``, the same draw as
-        the solve result's ``result.routes.sample_index``."""
+        the plan's ``SampledPlan.sample``."""
         return sample_index(np.array([route.probability for route in self.routes]), rng)
 
     @property

@@ -295,7 +295,9 @@ class Recorder(NullRecorder):
 
     def _message(self, topic: str, type_name: str, msg: Any, stamp_ns: int,
                  qos: Qos = RELIABLE) -> LogMessage:
-        return LogMessage(topic=topic, type=type_name, qos=qos, data=serialize_message(msg),
+        """``msg`` (a message, or its CDR bytes) as a log message stamped ``stamp_ns``."""
+        data = msg if isinstance(msg, bytes) else serialize_message(msg)
+        return LogMessage(topic=topic, type=type_name, qos=qos, data=data,
                           log_time_ns=stamp_ns, publish_time_ns=stamp_ns)
 
     def _write_plan(self, stored: StoredPlan, parameters: dict[str, Any], now: int) -> None:
@@ -352,7 +354,6 @@ class Recorder(NullRecorder):
                            {layout.EXCHANGE_RECORD: records.encode(info)}, sent_ns)
 
     def _write_dispatch(self, info: records.DispatchInfo, path: bytes, now: int) -> None:
-        message = LogMessage(topic=self._topics.dispatched_path, type=layout.PATH, qos=RELIABLE,
-                             data=path, log_time_ns=now, publish_time_ns=now)
+        message = self._message(self._topics.dispatched_path, layout.PATH, path, now)
         self._writer.write(layout.DISPATCH, f'{info.draw:06d}', [message],
                            {layout.DISPATCH_RECORD: records.encode(info)}, now)

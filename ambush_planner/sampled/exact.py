@@ -34,13 +34,12 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
-import shapely
 from shapely.errors import GEOSException
 from shapely.geometry import LineString, Point
 
-from ..continuous.cut import TOUCH_TOLERANCE, closed_gaps, critical_graph
+from ..continuous.cut import closed_gaps, critical_graph
 from ..continuous.game import solve_continuous
-from ..continuous.separation import ROUTE_TOLERANCE, check_routes
+from ..continuous.separation import ROUTE_TOLERANCE, RouteSpace, check_routes
 from ..errors import AmbushPlannerError
 from ..polygon import PolygonEnvironment
 from .settings import SampledGameSettings
@@ -108,7 +107,8 @@ def _smoothed(polylines: tuple[np.ndarray, ...], world: World, radius: float,
     as they are unless the continuous game's route check passes on the result."""
     env = world.map
     assert isinstance(env, PolygonEnvironment)
-    space = _ClosedFreeSpace(env, gaps)
+    # Half the check's tolerance: the smoothed routes must pass check_routes again.
+    space = RouteSpace(env, gaps, ROUTE_TOLERANCE / 2)
     lines = list(polylines)
     order = list(range(len(lines)))[::-1]
     for _ in range(SMOOTHING_SWEEPS):
@@ -119,22 +119,3 @@ def _smoothed(polylines: tuple[np.ndarray, ...], world: World, radius: float,
         order.reverse()
     check = check_routes(env, [LineString(line) for line in lines], radius, gaps)
     return tuple(lines) if check.ok else polylines
-
-
-class _ClosedFreeSpace:
-    """The closed free space of ``env`` (the routes run along walls and holes), the touching
-    gaps at ``gaps`` closed: where :func:`~ambush_planner.continuous.separation.check_routes`
-    lets a route run."""
-
-    def __init__(self, env: PolygonEnvironment, gaps: Sequence[Point]) -> None:
-        self._free = env.free_space.buffer(ROUTE_TOLERANCE / 2)
-        shapely.prepare(self._free)
-        self._gaps = shapely.multipoints([(g.x, g.y) for g in gaps]) if gaps else None
-
-    def segments_free(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        lines = shapely.linestrings(np.stack([np.reshape(a, (-1, 2)), np.reshape(b, (-1, 2))],
-                                             axis=1))
-        free = shapely.covers(self._free, lines)
-        if self._gaps is not None:
-            free &= ~shapely.dwithin(lines, self._gaps, TOUCH_TOLERANCE / 2)
-        return free

@@ -190,7 +190,12 @@ class SampledGame:
     rewards: RewardField
     build_seconds: float
     shortest_length: float
-    at_segments: bool = False        # BLUE enters at the source segment, leaves at the sink's
+
+    @property
+    def at_segments(self) -> bool:
+        """Whether BLUE enters at the source segment and leaves at the sink's (no start or
+        goal pose)."""
+        return self.game_graph.start_vertex is None and self.game_graph.goal_vertex is None
 
 
 def build(world: Map, settings: SampledGameSettings, *,
@@ -246,8 +251,7 @@ def build(world: Map, settings: SampledGameSettings, *,
     if settings.max_length_ratio:
         game = dataclasses.replace(game, max_length=settings.max_length_ratio * shortest)
     return SampledGame(settings=settings, world=w, game_graph=gg, game=game, rewards=field,
-                       build_seconds=time.perf_counter() - started, shortest_length=shortest,
-                       at_segments=start_xy is None and goal_xy is None)
+                       build_seconds=time.perf_counter() - started, shortest_length=shortest)
 
 
 def _game_graph(world: World, settings: SampledGameSettings, rng: np.random.Generator,
@@ -326,8 +330,9 @@ def plan_built(built: SampledGame, *, method: str = 'auto',
     report(Progress(GRAPH_BUILT, detail=f'{built.game_graph.graph.num_vertices} vertices, '
                     f'{built.game_graph.graph.num_edges} edges, {built.game.num_sites} sites'))
     exact = exact_routes(built.world, settings, built.rewards, built.at_segments)
+    measured = None if exact is None else _measured(built, exact)
     if exact is not None and exact.proven:
-        proven = exact_plan(built, exact)
+        proven = exact_plan(built, exact, measured)
         if proven is not None:
             report(_solved(proven, 0))
             return proven
@@ -364,28 +369,37 @@ def plan_built(built: SampledGame, *, method: str = 'auto',
     if rounds:
         result = dataclasses.replace(result, site_rounds=rounds,
                                      rounds_seconds=time.perf_counter() - started)
-    return result if exact is None else prefer_exact(built, result, exact)
+    return result if exact is None else prefer_exact(result, exact, measured)
 
 
-def exact_plan(built: SampledGame, exact: ExactRoutes) -> SampledPlan | None:
-    """The plan of the continuous game's routes ``exact``, proven optimal, without an LP: its
-    routes each ``1 / l_R``, RED's points on the cut, the routes' guarantee; None if the exposure
-    evaluator measures them above ``k / l_R`` (beyond its tolerance)."""
+class MeasuredRoutes(NamedTuple):
+    """Routes with their guarantee and the seconds the evaluator took."""
+
+    routes: list[PlannedRoute]
+    guarantee: Guarantee
+    seconds: float
+
+
+def _measured(built: SampledGame, exact: ExactRoutes) -> MeasuredRoutes:
+    """The continuous game's routes (each ``1 / l_R``) and their guarantee on ``built``."""
     started = time.perf_counter()
-    routes = _exact_routes(exact)
-    guarantee = _guarantee(built, routes)
-    if guarantee.value > float(exact.value) + EXPOSURE_TOLERANCE:
+    routes = [PlannedRoute(1.0 / exact.l_R, points) for points in exact.polylines]
+    return MeasuredRoutes(routes, _guarantee(built, routes), time.perf_counter() - started)
+
+
+def exact_plan(built: SampledGame, exact: ExactRoutes,
+               measured: MeasuredRoutes) -> SampledPlan | None:
+    """The plan of the continuous game's routes ``exact``, proven optimal, without an LP: its
+    routes each ``1 / l_R`` as ``measured``, RED's points on the cut; None if the exposure
+    evaluator measured them above ``k / l_R`` (beyond its tolerance)."""
+    if measured.guarantee.value > float(exact.value) + EXPOSURE_TOLERANCE:
         return None
     return SampledPlan(settings=built.settings, result=None, game=built.game,
-                       game_graph=built.game_graph, routes=routes, red=_cut_sites(exact),
-                       guarantee=guarantee, frame_id=built.world.frame_id,
-                       build_seconds=built.build_seconds,
-                       guarantee_seconds=time.perf_counter() - started,
+                       game_graph=built.game_graph, routes=measured.routes,
+                       red=_cut_sites(exact), guarantee=measured.guarantee,
+                       frame_id=built.world.frame_id, build_seconds=built.build_seconds,
+                       guarantee_seconds=measured.seconds,
                        shortest_length=built.shortest_length, exact=exact)
-
-
-def _exact_routes(exact: ExactRoutes) -> list[PlannedRoute]:
-    return [PlannedRoute(1.0 / exact.l_R, points) for points in exact.polylines]
 
 
 def _cut_sites(exact: ExactRoutes) -> list[AmbushSite]:
@@ -394,20 +408,18 @@ def _cut_sites(exact: ExactRoutes) -> list[AmbushSite]:
             for (x, y), alpha in zip(exact.red_points, exact.red_rewards)]
 
 
-def prefer_exact(built: SampledGame, finished: SampledPlan, exact: ExactRoutes) -> SampledPlan:
-    """``finished`` with the continuous game's routes ``exact`` (each ``1 / l_R``) and RED's
-    points on the cut (each ``k / l_R``) if the routes' guarantee is no higher than
-    ``finished``'s (within the exposure evaluator's tolerance; RED's points only when the routes
-    are proven optimal), else ``finished`` as it is."""
-    started = time.perf_counter()
-    routes = _exact_routes(exact)
-    guarantee = _guarantee(built, routes)
-    seconds = finished.guarantee_seconds + time.perf_counter() - started
-    if guarantee.value > finished.guarantee.value + EXPOSURE_TOLERANCE:
+def prefer_exact(finished: SampledPlan, exact: ExactRoutes,
+                 measured: MeasuredRoutes) -> SampledPlan:
+    """``finished`` with the continuous game's routes ``exact`` (each ``1 / l_R``, as
+    ``measured``) and RED's points on the cut (each ``k / l_R``) if the routes' guarantee is no
+    higher than ``finished``'s (within the exposure evaluator's tolerance; RED's points only
+    when the routes are proven optimal), else ``finished`` as it is."""
+    seconds = finished.guarantee_seconds + measured.seconds
+    if measured.guarantee.value > finished.guarantee.value + EXPOSURE_TOLERANCE:
         return dataclasses.replace(finished, guarantee_seconds=seconds)
-    return dataclasses.replace(finished, routes=routes, guarantee=guarantee, smoothed=False,
-                               red=_cut_sites(exact) if exact.proven else finished.red,
-                               guarantee_seconds=seconds, exact=exact)
+    return dataclasses.replace(finished, routes=measured.routes, guarantee=measured.guarantee,
+                               smoothed=False, guarantee_seconds=seconds, exact=exact,
+                               red=_cut_sites(exact) if exact.proven else finished.red)
 
 
 def _solved(result: SampledPlan, site_round: int) -> Progress:

@@ -74,14 +74,13 @@ def exposed_points(routes: list[tuple[float, np.ndarray]], worst: tuple[float, f
     beats = exposure > value / num_ambushes * (1 + ROUND_TOLERANCE) + ROUND_TOLERANCE
     points, exposure = points[beats], exposure[beats]
     order = np.argsort(-exposure, kind='stable')
-    points = points[order]
-    _, first = np.unique(_cells(points, CANDIDATE_MERGE * radius), axis=0, return_index=True)
-    return points[np.sort(first)][:MAX_NEW_SITES]
+    return _first_per_cell(points[order], CANDIDATE_MERGE * radius)[:MAX_NEW_SITES]
 
 
-def _cells(points: np.ndarray, side: float) -> np.ndarray:
-    """The integer cell of side ``side`` (m) of each point."""
-    return np.floor(points / side).astype(np.int64)
+def _first_per_cell(points: np.ndarray, side: float) -> np.ndarray:
+    """The first of ``points`` in each cell of side ``side`` (m), in their order."""
+    _, first = np.unique(np.floor(points / side).astype(np.int64), axis=0, return_index=True)
+    return points[np.sort(first)]
 
 
 class _Candidates:
@@ -107,10 +106,8 @@ class _Candidates:
     def _merge(self) -> None:
         if not self._pending:
             return
-        points = np.concatenate([self._kept, *self._pending])
+        self._kept = _first_per_cell(np.concatenate([self._kept, *self._pending]), self._side)
         self._pending, self._num_pending = [], 0
-        _, first = np.unique(_cells(points, self._side), axis=0, return_index=True)
-        self._kept = points[np.sort(first)]
 
 
 def add_sites(game: AmbushGame, game_graph, points: np.ndarray, rewards: np.ndarray,
