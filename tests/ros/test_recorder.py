@@ -177,16 +177,16 @@ def test_a_lattice_plan_with_a_heading_is_logged_and_replays_with_zero_mismatche
 
 def test_a_plan_the_time_limit_stopped_is_handed_out_logged_and_replayed_exactly(
         start_node, client, tmp_path, capsys):
-    """Sites every R / 10 on a 0.25 m grid: the fast solver's first round ends after about
-    0.06 s on an idle core, its last (it then hands the game to the one-shot LP, 28 s in all)
-    after about 2 s. A limit of 1.5 s (the solve gets three quarters of it, 18 times the first
-    round) falls between them on a busy machine too: load delays the last round as much as
-    the first. The node
-    hands out the best routes found (the certificate open), the plan record holds the solver's
-    rounds, and replay stops there too: zero mismatches."""
+    """Sites every R / 5 on a 0.25 m grid: on an idle core the fast solver's first round ends
+    after 0.07 s and its 60th after 3.2 s (then the one-shot LP takes over, 13 s in all). A
+    2 s limit gives the solve 1.5 s, between the two on a busy machine too (load delays both),
+    and the whole plan (build, stopped solve, guarantee: 2.5 s idle, 3.1 s with three busy
+    loops on two cores) fits the 6 s the solver process has. The node hands out the best
+    routes found (the certificate open), the plan record holds the solver's rounds, and replay
+    stops there too: zero mismatches."""
     node = start_node(parameters={**LOGGED, 'log_dir': str(tmp_path / 'logs'),
-                                  'graph_spacing': 0.25, 'ambush_spacing': 0.1,
-                                  'capture': 'nodes', 'solver_time_limit': 1.5})
+                                  'graph_spacing': 0.25, 'ambush_spacing': 0.2,
+                                  'capture': 'nodes', 'solver_time_limit': 2.0})
     MapPublisher(client).publish(occupancy_grid_msg(corridor_map()))
     planned = plan_when_map_arrives(client, plan_request(), timeout=60)
     assert planned.error_code == PlanRoute.Response.NONE, planned.error_msg
