@@ -41,8 +41,8 @@ class PolygonEnvironment:
 
     boundary: Polygon                 # exterior only, counter-clockwise
     holes: tuple[Polygon, ...]        # each counter-clockwise, inside the boundary, disjoint
-    source: LineString                # a segment on the boundary
-    sink: LineString                  # a segment on the boundary, disjoint from the source
+    source: LineString                # a segment (or a polyline) along the boundary
+    sink: LineString                  # the same, disjoint from the source
 
     def __post_init__(self) -> None:
         object.__setattr__(self, 'boundary', orient(Polygon(self.boundary.exterior), 1.0))
@@ -116,9 +116,10 @@ class PolygonEnvironment:
         return LineString(self.boundary.exterior.coords)
 
     def _interval(self, segment: LineString) -> tuple[float, float]:
-        """Arc-length interval ``(start, end)`` the segment covers on the CCW ring."""
+        """Arc-length interval ``(start, end)`` the segment covers on the CCW ring (a polyline
+        along the ring: between its ends, the shorter way round)."""
         ring = self._ring_line()
-        a, b = (ring.project(Point(c)) for c in segment.coords)
+        a, b = (ring.project(Point(c)) for c in (segment.coords[0], segment.coords[-1]))
         length = ring.length
         if (b - a) % length > (a - b) % length:   # traversed CCW the segment runs b -> a
             a, b = b, a

@@ -31,8 +31,9 @@ def main() -> int:
     print(f'map {grid.width} x {grid.height} = {grid.data.size} cells, R = {RADIUS:g} cells; '
           f'|V| = {result.num_vertices}, sites = {result.num_ambush_sites}, robust '
           f'{result.settings.robust}')
-    print(f'value {result.value:.6f} (attained {g.attained:.6f}, settled {g.settled}), LP '
-          f'{result.lp_value:.6f}')
+    how = (f'exact routes, proven optimal: {result.proven_optimal}' if result.exact is not None
+           else f'LP {result.lp_value:.6f}')
+    print(f'value {result.value:.6f} (attained {g.attained:.6f}, settled {g.settled}); {how}')
     print(f'plan {total:.2f} s = {total / reference:.1f} x the build alone ({reference:.2f} s); '
           f'guarantee {result.guarantee_seconds:.2f} s; peak RSS {peak:.0f} MiB')
     return 0

@@ -1,7 +1,9 @@
 """The sampled game end to end on a 200 x 200-cell occupancy grid, R = 10 cells.
 
 The map is the seeded synthetic city :func:`~ambush_planner.environments.block_city`: 1 m
-cells, blocks of buildings of random size separated by streets 4-8 m wide, some unknown cells. Run: ``.venv/bin/python benchmarks/sampled_large_map.py``.
+cells, blocks of buildings of random size separated by streets 4-8 m wide, some unknown cells.
+The LP's plans (``exact_routes=False``: by default the start and goal, 3 m from the sides, get
+the routes between poses). Run: ``.venv/bin/python benchmarks/sampled_large_map.py``.
 """
 from __future__ import annotations
 
@@ -23,7 +25,8 @@ def main() -> int:
     cases = [('grid', {}), ('grid', {'graph_spacing': RADIUS / 2}),
              ('prm', {'num_samples': 2000}), ('rrg', {'num_samples': 2000})]
     for graph_type, extra in cases:
-        settings = SampledGameSettings(ambush_radius=RADIUS, graph_type=graph_type, seed=0, **extra)
+        settings = SampledGameSettings(ambush_radius=RADIUS, graph_type=graph_type, seed=0,
+                                       exact_routes=False, **extra)
         started = time.perf_counter()
         result = plan(grid, settings, start=start, goal=goal)
         total = time.perf_counter() - started

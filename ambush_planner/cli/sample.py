@@ -82,9 +82,9 @@ def add_game_arguments(p: argparse.ArgumentParser) -> None:
                         'ambush zone more often (default on)')
     p.add_argument('--exact-routes', action=argparse.BooleanOptionalAction,
                    default=default('exact_routes'),
-                   help="polygon maps entered and left at their segments: hand out the "
-                        "continuous game's l_R routes 2R apart when their guarantee is no "
-                        'higher (default on)')
+                   help="hand out the continuous game's routes where they apply (a polygon "
+                        "map entered and left at its segments; start and goal near the map's "
+                        'outer walls) when their guarantee is no higher (default on)')
     p.add_argument('--ambushes', type=int, default=default('num_ambushes'), metavar='K',
                    help='number of ambushes')
     p.add_argument('--start', metavar='X,Y', help='start position (m); default the source segment')
@@ -180,7 +180,7 @@ def summary(result: SampledPlan, polygon_map: bool = False) -> dict:
                      'min_turning_radius': s.min_turning_radius_m
                      if s.graph_type == 'lattice' else None},
         'smoothed': result.smoothed,
-        'exact': None if result.exact is None else {'l_R': result.exact.l_R,
+        'exact': None if result.exact is None else {'num_routes': result.exact.num_routes,
                                                     'proven_optimal': result.proven_optimal},
         'site_rounds': result.site_rounds,
         'rounds_seconds': result.rounds_seconds,
@@ -265,9 +265,9 @@ def run(args: argparse.Namespace) -> int:
     print(f'value against an ambush anywhere: {result.value:.6g} (attained '
           f'{result.guarantee.attained:.6g})   LP value on the sampled sites: {lp}')
     if result.exact is not None:
-        print(f"exact routes: the continuous game's {result.exact.l_R} routes, pairwise more "
-              'than 2R apart' + (f', proven optimal by RED\'s cut of {result.exact.l_R} discs'
-                                 if result.proven_optimal else ''))
+        n = result.exact.num_routes
+        print(f"exact routes: the continuous game's {n} routes, no two caught by one ambush"
+              + (f", proven optimal by RED's {n} discs" if result.proven_optimal else ''))
     if chain is not None:
         print(f'lower bound: {bound:.6g} (RED\'s blocking chain of {chain.length} discs'
               + (f'; value / bound = {result.value / bound:.4g})' if bound else
@@ -275,7 +275,7 @@ def run(args: argparse.Namespace) -> int:
     budget = f'; budget {s.max_length_ratio:g} x the shortest' if s.max_length_ratio else ''
     print(f'expected route length: {result.expected_length:.2f} m (shortest path '
           f'{result.shortest_length:.2f} m{budget})')
-    of = " of the continuous game (RED's cut, the routes' guarantee)" if result.proven_optimal \
+    of = " of the continuous game (RED's discs, the routes' guarantee)" if result.proven_optimal \
         else ' of the LP on the sampled sites' if result.exact is not None else ''
     print(f'certificate{of}: upper {result.certificate.upper:.9g}, lower '
           f'{result.certificate.lower:.9g}, gap {result.certificate.gap:.2e}')

@@ -93,11 +93,13 @@ class BlockingChain:
 
 def blocking_chain(free: Polygon | MultiPolygon, start: XY, goal: XY, radius: float,
                    safe_radius: float, red_region: Polygon | None = None,
-                   spacing: float | None = None) -> BlockingChain:
+                   spacing: float | None = None, max_discs: int | None = None) -> BlockingChain:
     """The cheapest chain of discs of radius ``radius`` found that separates ``start`` from
     ``goal`` in ``free``, with centres in ``red_region`` (default: ``free``'s outer ring and
     what it encloses) at least ``safe_radius`` from both. ``spacing``: the candidate lattice's
-    step (m, default ``SPACING * R``). :class:`NoPathError` when no free path joins them.
+    step (m, default ``SPACING * R``). ``max_discs``: only chains of at most that many discs
+    are searched (obstacles farther apart than that many diameters are not joined), an empty,
+    unseparated chain when there is none. :class:`NoPathError` when no free path joins them.
     """
     radius = check_radius(radius)
     s, t = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
@@ -112,9 +114,9 @@ def blocking_chain(free: Polygon | MultiPolygon, start: XY, goal: XY, radius: fl
         if near.size:
             return BlockingChain(points[near[:1]], radius, True)
     graph = _ChainGraph(obstacles, points, radius, gamma)
-    graph.add_straight_chains(lambda xy: _allowed(xy, region, s, t, safe))
+    graph.add_straight_chains(lambda xy: _allowed(xy, region, s, t, safe), max_discs)
     best = graph.cheapest_separating_walk(ring_floor(radius, safe),
-                                          _ring_sources(points, s, t, safe, radius))
+                                          _ring_sources(points, s, t, safe, radius), max_discs)
     if best is None:
         return BlockingChain(np.zeros((0, 2)), radius, False)
     centres = np.array(best, dtype=float).reshape(-1, 2)
@@ -221,17 +223,25 @@ class _ChainGraph:
         keys = np.unique(np.concatenate([keys.reshape(-1, 3)] + inside), axis=0)
         self._add(keys[:, 0] + self.m, keys[:, 1], np.zeros(len(keys)), keys[:, 2] == 1)
 
-    def add_straight_chains(self, allowed) -> None:
+    def add_straight_chains(self, allowed, max_discs: int | None = None) -> None:
         """Section III's straight chains between obstacles, along the shortest segment from
         each edge of one obstacle's ring to another obstacle (so every local gap is offered,
-        such as both sides of a hole): of those whose points are all ``allowed``, the cheapest
-        of each parity per pair."""
+        such as both sides of a hole): of those whose points are all ``allowed`` (and, given
+        ``max_discs``, no more than that many), the cheapest of each parity per pair."""
         best: dict[tuple[int, int, bool], tuple[int, float, np.ndarray]] = {}
+        shapes = np.array([o.exterior if k == 0 else o for k, o in enumerate(self.obstacles)],
+                          dtype=object)
+        near: np.ndarray | None = None
+        if max_discs is not None:
+            near = np.zeros((self.m, self.m), dtype=bool)
+            i, j = shapely.STRtree(shapes).query(shapes, predicate='dwithin',
+                                                 distance=2 * self.radius * max_discs)
+            near[i, j] = True
         for i, obstacle in enumerate(self.obstacles):
             ring = np.asarray(obstacle.exterior.coords)
             edges = shapely.linestrings(np.stack([ring[:-1], ring[1:]], axis=1))
             for j, other in enumerate(self.obstacles):
-                if j == i:
+                if j == i or (near is not None and not near[i, j]):
                     continue
                 target = other.exterior if j == 0 else other
                 ends = shapely.get_coordinates(shapely.shortest_line(edges, target))
@@ -241,6 +251,8 @@ class _ChainGraph:
                     length = float(np.linalg.norm(q - p))
                     # distinct obstacles of F leave a passage however narrow: one disc at least
                     count = max(1, ambush_count(length, self.radius))
+                    if max_discs is not None and count > max_discs:
+                        continue
                     key = (min(i, j), max(i, j), bool(flip))
                     if key in best and (best[key][0], best[key][1]) <= (count, length):
                         continue
@@ -275,10 +287,11 @@ class _ChainGraph:
             odd[idx] = counts.astype(np.int64) % 2 == 1
         return odd
 
-    def cheapest_separating_walk(self, ring_floor: int, ring_sources: np.ndarray) -> list | None:
+    def cheapest_separating_walk(self, ring_floor: int, ring_sources: np.ndarray,
+                                 max_discs: int | None = None) -> list | None:
         """The centres of the cheapest odd closed walk (module docstring), or None: from the
         obstacles, and also from the points ``ring_sources`` unless it costs ``ring_floor``
-        at most."""
+        at most; given ``max_discs``, of at most that many discs."""
         tails, heads = np.concatenate(self.tails), np.concatenate(self.heads)
         extra, odd = np.concatenate(self.costs), np.concatenate(self.odd)
         n = self.m + len(self.points)
@@ -293,9 +306,10 @@ class _ChainGraph:
         # no entry repeats (point pairs, point-obstacle-parity triples and obstacle pairs are
         # each listed once), so CSR adds nothing up
         graph = sp.csr_matrix((np.r_[weight, weight] + HOP, (rows, cols)), shape=(2 * n, 2 * n))
-        best = _best_return(graph, np.arange(self.m), n, None)
-        if best is None or round(best[0]) > ring_floor:
-            best = _best_return(graph, ring_sources + self.m, n, best)
+        limit = np.inf if max_discs is None else max_discs + 0.5
+        best = _best_return(graph, np.arange(self.m), n, None, limit)
+        if (best is None or round(best[0]) > ring_floor) and ring_floor <= limit:
+            best = _best_return(graph, ring_sources + self.m, n, best, limit)
         if best is None:
             return None
         _, first, pred = best
@@ -348,12 +362,12 @@ def _proper_crossings(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray
 
 
 def _best_return(graph: sp.csr_matrix, sources: np.ndarray, n: int,
-                 best: tuple | None) -> tuple | None:
+                 best: tuple | None, limit: float = np.inf) -> tuple | None:
     """``(cost, source, predecessors)`` of the cheapest walk from some ``(o, even)`` to
-    ``(o, odd)``, ``o`` in ``sources``, if cheaper than ``best``."""
+    ``(o, odd)``, ``o`` in ``sources``, costing at most ``limit``, if cheaper than ``best``."""
     if len(sources) == 0:
         return best
-    dist, pred = dijkstra(graph, indices=sources, return_predecessors=True)
+    dist, pred = dijkstra(graph, indices=sources, return_predecessors=True, limit=limit)
     for row, o in enumerate(sources):
         d = dist[row, o + n]
         if np.isfinite(d) and (best is None or d < best[0]):

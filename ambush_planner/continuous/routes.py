@@ -73,7 +73,7 @@ def upper_chain(env: PolygonEnvironment, region: Polygon) -> LineString | None:
     return LineString(best[1]) if best is not None else None
 
 
-def _uppermost(env: PolygonEnvironment, region: shapely.Geometry) -> LineString | None:
+def uppermost_route(env: PolygonEnvironment, region: shapely.Geometry) -> LineString | None:
     """Upper chain of the crossing component of ``region`` nearest to the source's Top end."""
     source_top = Point(env.top.coords[-1])
     chains = [c for c in (upper_chain(env, p) for p in crossing_components(env, region)) if c]
@@ -154,7 +154,7 @@ def separated_routes(env: PolygonEnvironment, radius: float, max_routes: int,
         if gaps else env.free_space
     routes: list[LineString] = []
     while len(routes) < max_routes:
-        route = _uppermost(env, region)
+        route = uppermost_route(env, region)
         if route is None:
             break
         routes.append(route)

@@ -79,6 +79,9 @@ SPECS: dict[str, Spec] = {
     'smoothing': Spec(True, 'shortcut and chamfer every route inside the free space without '
                             'entering any ambush zone more often; kept when the value against an '
                             'ambush anywhere does not rise'),
+    'exact_routes': Spec(True, "hand out the continuous game's routes where they apply (a polygon "
+                               "map at its segments; start and goal near the map's outer walls): "
+                               'no LP when they are proven optimal'),
     'vehicle_radius': Spec(0.0, 'obstacles are inflated by this radius (m)', 0.0, BIG),
     'occupied_threshold': Spec(65, 'occupancy value (0..100) from which a cell is an obstacle',
                                1, 100),
@@ -193,7 +196,8 @@ def settings_from(values: Any, *, ambush_radius: float, num_ambushes: int,
         safe_radius=None if values['safe_radius'] < 0 else values['safe_radius'],
         vehicle_radius=values['vehicle_radius'], occupied_threshold=values['occupied_threshold'],
         unknown_is_occupied=values['unknown_is_occupied'],
-        robust=SWITCH_SETTING[values['robust']], smoothing=values['smoothing'], seed=seed,
+        robust=SWITCH_SETTING[values['robust']], smoothing=values['smoothing'],
+        exact_routes=values['exact_routes'], seed=seed,
         max_length_ratio=values['max_length_ratio'] if max_length_ratio is None
         else max_length_ratio)
 

@@ -1,10 +1,11 @@
-"""BLUE's exact routes on a polygon map: the continuous game's answer, handed out as the plan.
+"""BLUE's exact routes: the continuous game's answer, handed out as the plan.
 
-On a polygon map entered at the source segment and left at the sink segment, Theorem III.2
-solves the continuous game (:func:`~ambush_planner.continuous.game.solve_continuous`): RED's
-``l_R`` points on an ambush-minimal cut, BLUE's ``l_R`` routes pairwise more than ``2R`` apart.
-With ``k <= l_R`` ambushes (the value is RED's expected reward: the sum of the ambushes'
-takes) both sides give ``k / l_R``:
+*At segments.* On a polygon map entered at the source segment and left at the sink segment,
+Theorem III.2 solves the continuous game
+(:func:`~ambush_planner.continuous.game.solve_continuous`): RED's ``l_R`` points on an
+ambush-minimal cut, BLUE's ``l_R`` routes pairwise more than ``2R`` apart. With ``k <= l_R``
+ambushes (the value is RED's expected reward: the sum of the ambushes' takes) both sides give
+``k / l_R``:
 
 - BLUE takes each route with probability ``1 / l_R``; a closed disc of radius R meets at most
   one of them, so each of ``k`` ambushes anywhere takes at most ``1 / l_R``: ``<= k / l_R``.
@@ -12,19 +13,28 @@ takes) both sides give ``k / l_R``:
   one of the ``l_R`` discs meets it, so the discs' takes sum to at least 1 against any routes,
   and ``k`` of them chosen uniformly take at least ``k / l_R`` on average.
 
-With ``k > l_R`` the routes still give ``k / l_R``, but nothing proves it optimal.
+*Between poses.* With a start and a goal pose, RED's blocking chain of ``n`` discs
+(:mod:`~ambush_planner.continuous.chains`) plays the cut's part, and BLUE's routes are
+Section III's greedy separated through RED's region
+(:mod:`~ambush_planner.continuous.point_routes`, where it applies: start and goal near the
+map's outer walls), ``n`` of them, no two caught by one ambush. Here the proof of BLUE's side
+is the exposure evaluator's measurement: ``1 / n`` measured against the chain's ``1 / n``.
+This works on any map, occupancy grids included (the free cells as a polygon, obstacles
+inflated by the vehicle radius), and the routes must pass the map's own segment test.
+
+With ``k`` above the discs the routes still give ``k / n``, but nothing proves it optimal.
 
 The sampled LP only approaches these routes (its graph and sites are finite), so where the
 continuous game is solved and its checks pass, :func:`exact_routes` returns its routes for
-the plan. The plan still measures them with the exposure evaluator, like every other plan.
-They are *proven* optimal when ``k <= l_R`` and RED's reward is 1 at every point of the cut
-(no reward layer or safe zone lowers it there): then nothing does better than ``k / l_R``,
-and the plan solves no LP; otherwise they are handed out when their guarantee is no higher
-than the LP's routes'.
+the plan. The plan measures them with the exposure evaluator, like every other plan. They
+are *proven* optimal when there are as many routes as RED's discs, ``k`` does not exceed
+them and RED's reward is 1 at every disc's centre (no reward layer or safe zone lowers it
+there): then, measured at ``k / n``, nothing does better and the plan solves no LP;
+otherwise they are handed out when their guarantee is no higher than the LP's routes'.
 
-They apply with the vehicle radius 0 (the continuous game is on the map as drawn), no length
-budget (the routes are not the shortest) and a road graph (the maneuver lattice bounds
-curvature, these routes do not).
+They apply with no length budget (the routes are not the shortest) and a road graph (the
+maneuver lattice bounds curvature, these routes do not); at segments, with the vehicle radius
+0 (the continuous game is on the map as drawn).
 """
 from __future__ import annotations
 
@@ -34,19 +44,34 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
+import shapely
 from shapely.errors import GEOSException
 from shapely.geometry import LineString, Point
 
+from ..continuous.chains import BlockingChain, blocking_chain
 from ..continuous.cut import closed_gaps, critical_graph
 from ..continuous.game import solve_continuous
+from ..continuous.point_routes import point_routes, reach, red_outside
 from ..continuous.separation import ROUTE_TOLERANCE, RouteSpace, check_routes
 from ..errors import AmbushPlannerError
 from ..polygon import PolygonEnvironment
+from .chain_bound import free_polygon
 from .settings import SampledGameSettings
 from .sites import RewardField
-from .smoothing import SeparationCheck, smooth_route
+from .smoothing import AreaCheck, SeparationCheck, smooth_route
 from .world import World
 
+
+#: Routes between poses keep this fraction of R off the free space's edge (a grid's free
+#: cells' outline is also its occupied cells'; the grid's own segment test must pass them).
+CLEARANCE = 1e-6
+
+#: Most routes built between poses (RED's chain is searched up to as many discs).
+MAX_POINT_ROUTES = 32
+
+#: RED's candidate lattice for the chain that proves the routes, coarse first (x R; None: the
+#: chain search's own): any chain of as many discs as routes is a proof, and coarse is fast.
+CHAIN_SPACINGS = (0.5, None)
 
 #: Sweeps of smoothing over the routes, alternating in direction, the first from the last.
 SMOOTHING_SWEEPS = 3
@@ -54,14 +79,14 @@ SMOOTHING_SWEEPS = 3
 
 @dataclass(frozen=True, eq=False)
 class ExactRoutes:
-    """The continuous game's BLUE routes (``(N, 2)`` polylines, metres, source -> sink, each
-    taken with probability ``1 / l_R``), their value ``k / l_R`` and whether it is ``proven``
-    optimal (``k <= l_R``, RED's reward 1 on the whole cut); RED's ``l_R`` points on the cut
-    (``(l_R, 2)``, m) with their rewards, each ambushed with probability ``value``; the
-    ``seconds`` they took."""
+    """The continuous game's BLUE routes (``(N, 2)`` polylines, metres, start -> goal, each
+    taken with probability ``1 / num_routes``), their value ``k / num_routes`` and whether it
+    is ``proven`` optimal (as many routes as RED's discs, ``k`` no more, RED's reward 1 at
+    each); RED's points (``(n, 2)``, m: on the cut, ``n = l_R``, or the blocking chain's) with
+    their rewards, each ambushed with probability ``value``; the ``seconds`` they took."""
 
     polylines: tuple[np.ndarray, ...]
-    l_R: int
+    num_routes: int
     value: Fraction
     proven: bool
     red_points: np.ndarray
@@ -70,14 +95,27 @@ class ExactRoutes:
 
 
 def exact_routes(world: World, settings: SampledGameSettings, rewards: RewardField,
-                 at_segments: bool) -> ExactRoutes | None:
+                 start: np.ndarray | None = None,
+                 goal: np.ndarray | None = None) -> ExactRoutes | None:
     """The continuous game's routes on ``world`` under ``settings``, or None where they do not
-    apply (see the module docstring; ``at_segments``: BLUE enters and leaves at the source and
-    sink segments, no start or goal pose) or the continuous game's checks fail."""
-    env = world.map
-    if not (settings.exact_routes and at_segments and isinstance(env, PolygonEnvironment)
-            and settings.vehicle_radius == 0 and not settings.max_length_ratio
+    apply (see the module docstring) or the continuous game's checks fail. ``start`` and
+    ``goal`` (m): BLUE's start and goal poses, both None where it enters and leaves at the
+    source and sink segments."""
+    if not (settings.exact_routes and not settings.max_length_ratio
             and settings.graph_type != 'lattice'):
+        return None
+    if start is None and goal is None:
+        return _segment_routes(world, settings, rewards)
+    if start is not None and goal is not None:
+        return _point_routes(world, settings, rewards, start, goal)
+    return None
+
+
+def _segment_routes(world: World, settings: SampledGameSettings,
+                    rewards: RewardField) -> ExactRoutes | None:
+    """Theorem III.2's routes on a polygon map entered at its source and left at its sink."""
+    env = world.map
+    if not (isinstance(env, PolygonEnvironment) and settings.vehicle_radius == 0):
         return None
     started = time.perf_counter()
     try:
@@ -91,11 +129,83 @@ def exact_routes(world: World, settings: SampledGameSettings, rewards: RewardFie
     if settings.smoothing:
         polylines = _smoothed(polylines, world, solved.radius, closed_gaps(graph))
     cut = np.array(solved.ambush_points, dtype=float).reshape(-1, 2)
-    alpha = rewards.at(cut)
-    return ExactRoutes(polylines=polylines, l_R=solved.l_R,
-                       value=Fraction(settings.num_ambushes, solved.l_R),
-                       proven=settings.num_ambushes <= solved.l_R and bool(np.all(alpha >= 1.0)),
-                       red_points=cut, red_rewards=alpha, seconds=time.perf_counter() - started)
+    return _exact(polylines, cut, solved.l_R, settings, rewards, started)
+
+
+def _point_routes(world: World, settings: SampledGameSettings, rewards: RewardField,
+                  start: np.ndarray, goal: np.ndarray) -> ExactRoutes | None:
+    """Routes between a start and a goal pose (:mod:`~ambush_planner.continuous.point_routes`)
+    on the map as the planner sees it, as many as fit; RED's points are those of a blocking
+    chain of as many discs, where one is found (the search goes no further)."""
+    radius, safe = settings.ambush_radius, settings.safe_radius_m(at_pose=True)
+    started = time.perf_counter()
+    free = free_polygon(world.space)
+    try:
+        inner = shapely.buffer(free, -CLEARANCE * radius, join_style='mitre')
+        chain, lines = None, []
+        for mirrored in (False, True):       # from Top; from Bottom when unproven
+            more = point_routes(inner, start, goal, radius, safe, world.region,
+                                MAX_POINT_ROUTES, mirrored)
+            if len(more) <= len(lines) or not all(
+                    world.space.segments_free(p[:-1], p[1:]).all() for p in more):
+                continue
+            lines, chain = more, _chain(free, start, goal, radius, safe, world, len(more))
+            if chain.separated:
+                break
+    except (AmbushPlannerError, GEOSException):
+        return None
+    if not lines:
+        return None
+    if settings.smoothing:
+        lines = _smoothed_between_poses(lines, world, radius,
+                                        red_outside(world.region, start, goal, safe))
+    red = chain.centres if chain is not None and chain.separated else np.zeros((0, 2))
+    return _exact(tuple(lines), red, len(red), settings, rewards, started)
+
+
+def _chain(free: shapely.Geometry, start: np.ndarray, goal: np.ndarray, radius: float,
+           safe: float, world: World, discs: int) -> BlockingChain:
+    """RED's blocking chain of at most ``discs`` discs, the coarse lattice first (see
+    :data:`CHAIN_SPACINGS`); unseparated if there is none."""
+    for spacing in CHAIN_SPACINGS:
+        chain = blocking_chain(free, tuple(start), tuple(goal), radius, safe,
+                               red_region=world.region, max_discs=discs,
+                               spacing=None if spacing is None else spacing * radius)
+        if chain.separated:
+            break
+    return chain
+
+
+def _smoothed_between_poses(lines: list[np.ndarray], world: World, radius: float,
+                            red: shapely.Geometry) -> tuple[np.ndarray, ...]:
+    """Each route between poses shortcut and chamfered in turn inside the map's free space,
+    every new segment outside the other routes' reaches (:class:`~.smoothing.AreaCheck`), in
+    :data:`SMOOTHING_SWEEPS` sweeps from the last route to the first and back, as
+    :func:`_smoothed` does."""
+    reaches = [reach(line, radius, red) for line in lines]
+    order = list(range(len(lines)))[::-1]
+    for _ in range(SMOOTHING_SWEEPS):
+        for i in order:
+            others = shapely.union_all(reaches[:i] + reaches[i + 1:])
+            smoother = smooth_route(lines[i], world.space, AreaCheck(others), swing=True)
+            if not np.array_equal(smoother, lines[i]):
+                lines[i], reaches[i] = smoother, reach(smoother, radius, red)
+        order.reverse()
+    return tuple(lines)
+
+
+def _exact(polylines: tuple[np.ndarray, ...], red: np.ndarray, discs: int,
+           settings: SampledGameSettings, rewards: RewardField, started: float) -> ExactRoutes:
+    """The routes, each ``1 / len(polylines)``, against RED's ``discs`` points ``red`` that
+    meet every route: proven optimal when there are as many routes as discs, ``k`` does not
+    exceed them and RED's reward is 1 at each."""
+    alpha = rewards.at(red)
+    count = len(polylines)
+    return ExactRoutes(polylines=polylines, num_routes=count,
+                       value=Fraction(settings.num_ambushes, count),
+                       proven=(count == discs and settings.num_ambushes <= discs
+                               and bool(np.all(alpha >= 1.0))),
+                       red_points=red, red_rewards=alpha, seconds=time.perf_counter() - started)
 
 
 def _smoothed(polylines: tuple[np.ndarray, ...], world: World, radius: float,

@@ -84,10 +84,11 @@ class SampledPlan:
     of ``result.routes``), or the continuous game's routes when ``exact`` is set
     (:mod:`~ambush_planner.sampled.exact`; ``proven_optimal``: ``value`` is the optimum, and
     no LP was solved: ``result`` is None, ``method`` :data:`EXACT_METHOD`).
-    ``red``: RED's sites with positive probability, most probable first (the cut's points
-    when the exact routes are proven optimal). ``graph``: the road graph, start and
-    goal included; ``game_graph`` the LP's directed graph; ``game`` the LP data (with the
-    sites the site rounds added; ``site_rounds`` of them ran, taking ``rounds_seconds``).
+    ``red``: RED's sites with positive probability, most probable first (the cut's or the
+    blocking chain's points when the exact routes are proven optimal). ``graph``: the road
+    graph, start and goal included; ``game_graph`` the LP's directed graph; ``game`` the LP
+    data (with the sites the site rounds added; ``site_rounds`` of them ran, taking
+    ``rounds_seconds``).
     ``stopped_after``: set when the time limit stopped the fast solver after that many rounds:
     the routes are then the best flow found (``lp_value`` its worst site, above the optimum;
     the certificate brackets the optimum, not closed) and ``value`` their guarantee, sound as
@@ -143,8 +144,8 @@ class SampledPlan:
     @property
     def certificate(self) -> Certificate:
         """Bounds on the optimum: the LP's on the sampled sites, or, when the exact routes are
-        proven optimal, the continuous game's: RED's cut (``k / l_R``) below, the routes'
-        guarantee above."""
+        proven optimal, the continuous game's: RED's cut or blocking chain (``k / n``) below,
+        the routes' guarantee above."""
         if self.exact is not None and self.exact.proven:
             return Certificate(upper=self.guarantee.value, lower=float(self.exact.value))
         assert self.result is not None
@@ -192,10 +193,13 @@ class SampledGame:
     shortest_length: float
 
     @property
-    def at_segments(self) -> bool:
-        """Whether BLUE enters at the source segment and leaves at the sink's (no start or
-        goal pose)."""
-        return self.game_graph.start_vertex is None and self.game_graph.goal_vertex is None
+    def terminals(self) -> tuple[np.ndarray | None, np.ndarray | None]:
+        """The start and goal poses' positions (m), None where BLUE enters at the source
+        segment or leaves at the sink's."""
+        xy = self.game_graph.graph.xy
+        gg = self.game_graph
+        return (None if gg.start_vertex is None else xy[gg.start_vertex],
+                None if gg.goal_vertex is None else xy[gg.goal_vertex])
 
 
 def build(world: Map, settings: SampledGameSettings, *,
@@ -329,7 +333,7 @@ def plan_built(built: SampledGame, *, method: str = 'auto',
     report = progress or (lambda _: None)
     report(Progress(GRAPH_BUILT, detail=f'{built.game_graph.graph.num_vertices} vertices, '
                     f'{built.game_graph.graph.num_edges} edges, {built.game.num_sites} sites'))
-    exact = exact_routes(built.world, settings, built.rewards, built.at_segments)
+    exact = exact_routes(built.world, settings, built.rewards, *built.terminals)
     measured = None if exact is None else _measured(built, exact)
     if exact is not None and exact.proven:
         proven = exact_plan(built, exact, measured)
@@ -381,45 +385,49 @@ class MeasuredRoutes(NamedTuple):
 
 
 def _measured(built: SampledGame, exact: ExactRoutes) -> MeasuredRoutes:
-    """The continuous game's routes (each ``1 / l_R``) and their guarantee on ``built``."""
+    """The continuous game's routes (each ``1 / n``) and their guarantee on ``built``."""
     started = time.perf_counter()
-    routes = [PlannedRoute(1.0 / exact.l_R, points) for points in exact.polylines]
+    routes = [PlannedRoute(1.0 / exact.num_routes, points) for points in exact.polylines]
     return MeasuredRoutes(routes, _guarantee(built, routes), time.perf_counter() - started)
 
 
 def exact_plan(built: SampledGame, exact: ExactRoutes,
                measured: MeasuredRoutes) -> SampledPlan | None:
     """The plan of the continuous game's routes ``exact``, proven optimal, without an LP: its
-    routes each ``1 / l_R`` as ``measured``, RED's points on the cut; None if the exposure
-    evaluator measured them above ``k / l_R`` (beyond its tolerance)."""
+    routes each ``1 / n`` as ``measured``, RED's points (the cut's or the chain's); None if
+    the exposure evaluator measured them above ``k / n`` (beyond its tolerance)."""
     if measured.guarantee.value > float(exact.value) + EXPOSURE_TOLERANCE:
         return None
     return SampledPlan(settings=built.settings, result=None, game=built.game,
                        game_graph=built.game_graph, routes=measured.routes,
-                       red=_cut_sites(exact), guarantee=measured.guarantee,
+                       red=_red_sites(exact), guarantee=measured.guarantee,
                        frame_id=built.world.frame_id, build_seconds=built.build_seconds,
                        guarantee_seconds=measured.seconds,
                        shortest_length=built.shortest_length, exact=exact)
 
 
-def _cut_sites(exact: ExactRoutes) -> list[AmbushSite]:
-    """RED's points on the cut, each ambushed with probability ``k / l_R``."""
+def _red_sites(exact: ExactRoutes) -> list[AmbushSite]:
+    """RED's points (the cut's or the blocking chain's), each ambushed with probability
+    ``k / n``."""
     return [AmbushSite(float(x), float(y), float(exact.value), float(alpha))
             for (x, y), alpha in zip(exact.red_points, exact.red_rewards)]
 
 
 def prefer_exact(finished: SampledPlan, exact: ExactRoutes,
                  measured: MeasuredRoutes) -> SampledPlan:
-    """``finished`` with the continuous game's routes ``exact`` (each ``1 / l_R``, as
-    ``measured``) and RED's points on the cut (each ``k / l_R``) if the routes' guarantee is no
+    """``finished`` with the continuous game's routes ``exact`` (each ``1 / n``, as
+    ``measured``) and RED's points (each ``k / n``) if the routes' guarantee is no
     higher than ``finished``'s (within the exposure evaluator's tolerance; RED's points only
-    when the routes are proven optimal), else ``finished`` as it is."""
+    when the routes are proven optimal and measured at ``k / n``), else ``finished`` as it
+    is."""
     seconds = finished.guarantee_seconds + measured.seconds
     if measured.guarantee.value > finished.guarantee.value + EXPOSURE_TOLERANCE:
         return dataclasses.replace(finished, guarantee_seconds=seconds)
+    if measured.guarantee.value > float(exact.value) + EXPOSURE_TOLERANCE:
+        exact = dataclasses.replace(exact, proven=False)     # measured above RED's bound
     return dataclasses.replace(finished, routes=measured.routes, guarantee=measured.guarantee,
                                smoothed=False, guarantee_seconds=seconds, exact=exact,
-                               red=_cut_sites(exact) if exact.proven else finished.red)
+                               red=_red_sites(exact) if exact.proven else finished.red)
 
 
 def _solved(result: SampledPlan, site_round: int) -> Progress:

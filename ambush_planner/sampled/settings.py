@@ -85,10 +85,12 @@ class SampledGameSettings:
     - ``smoothing``: shortcut and chamfer every route inside the free space without entering
       any reach zone more often (:mod:`~ambush_planner.sampled.smoothing`); the smoothed routes
       are handed out when their guarantee is no higher than the graph routes'. Default on.
-    - ``exact_routes``: on a polygon map entered and left at its segments (vehicle radius 0, no
-      length budget, a road graph), hand out the continuous game's ``l_R`` routes pairwise
-      more than 2R apart (:mod:`~ambush_planner.sampled.exact`) when their guarantee is no
-      higher than the LP's routes'; when they are proven optimal no LP is solved. Default on.
+    - ``exact_routes``: hand out the continuous game's routes (:mod:`~ambush_planner.sampled.exact`)
+      when their guarantee is no higher than the LP's routes': on a polygon map entered and
+      left at its segments (vehicle radius 0) its ``l_R`` routes pairwise more than 2R apart;
+      between a start and a goal pose near the map's outer walls (any map) as many routes as
+      RED's blocking chain has discs, no two caught by one ambush. No length budget, a road
+      graph. When they are proven optimal no LP is solved. Default on.
     - ``guarantee_spacing``: the smallest cell side delta (m) down to which the continuous
       guarantee is refined (see :mod:`~ambush_planner.exposure`); default R / 1024.
     - ``seed``: seeds PRM*/RRG and random sites (``None``: fresh OS entropy).

@@ -25,7 +25,9 @@ Two passes, on each route's polyline (metres, map frame), ends kept:
    past it and joined.
 
 The continuous game's separated routes are smoothed the same way under a
-:class:`SeparationCheck` (no new segment within 2R of another route) instead of the zones.
+:class:`SeparationCheck` (no new segment within 2R of another route) instead of the zones,
+and routes between poses under an :class:`AreaCheck` (no new segment in another route's
+reach).
 """
 from __future__ import annotations
 
@@ -62,6 +64,9 @@ class ZoneCheck:
     pass both.
     """
 
+    #: A replacement may enter a zone as often as the part it replaces (see :class:`AreaCheck`).
+    strict = False
+
     def __init__(self, sites: np.ndarray, radius: float, rule: str = 'segment') -> None:
         self._sites = np.asarray(sites, dtype=float).reshape(-1, 2)
         self._radius = radius * (1 + TIE_TOLERANCE)
@@ -97,7 +102,23 @@ class ZoneCheck:
         return bool(np.all(counts[1] <= counts[0]))
 
 
-class SeparationCheck:
+class _OneZone:
+    """A check with one zone (code 0): a replacement may enter it no more often than the old
+    line did."""
+
+    num_codes = 1
+    strict = False
+
+    def entries(self, tails: np.ndarray, heads: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        raise NotImplementedError
+
+    def no_more_entries(self, old: np.ndarray, new: np.ndarray) -> bool:
+        """Whether polyline ``new`` enters the zone no more often (by segment) than ``old``."""
+        return bool(self.entries(new[:-1], new[1:])[0].size
+                    <= self.entries(old[:-1], old[1:])[0].size)
+
+
+class SeparationCheck(_OneZone):
     """What smoothing one of BLUE's separated routes must keep: every segment farther than
     ``separation`` (m) from the ``others`` (polylines, m). The same interface as
     :class:`ZoneCheck`, with one zone: within ``separation`` of another route; a route that is
@@ -120,15 +141,35 @@ class SeparationCheck:
         near = np.flatnonzero(shapely.dwithin(segments, self._others, self._separation))
         return near.astype(np.int64), np.zeros(near.size, dtype=np.int64)
 
+
+class AreaCheck(_OneZone):
+    """What smoothing one of BLUE's routes between poses must keep: every new segment outside
+    ``area`` (the other routes' reaches, :func:`~ambush_planner.continuous.point_routes.reach`).
+    The same interface as :class:`ZoneCheck`, with one zone, ``area``, and ``strict``: no new
+    segment may enter it, even where the old ones did (a route may touch another's reach as
+    drawn, which is a little larger than the true one; a replacement must not go deeper)."""
+
+    strict = True
+
+    def __init__(self, area: shapely.Geometry) -> None:
+        self._area = area
+        shapely.prepare(self._area)
+
+    def entries(self, tails: np.ndarray, heads: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The segments ``tails[i] -> heads[i]`` meeting the area, code 0."""
+        if tails.shape[0] == 0 or self._area.is_empty:
+            return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+        segments = shapely.linestrings(np.stack([tails, heads], axis=1))
+        near = np.flatnonzero(shapely.intersects(self._area, segments))
+        return near.astype(np.int64), np.zeros(near.size, dtype=np.int64)
+
     def no_more_entries(self, old: np.ndarray, new: np.ndarray) -> bool:
-        """Whether polyline ``new`` comes within the separation of another route no more often
-        (by segment) than ``old``."""
-        return bool(self.entries(new[:-1], new[1:])[0].size
-                    <= self.entries(old[:-1], old[1:])[0].size)
+        """Whether polyline ``new`` stays outside the area."""
+        return self.entries(new[:-1], new[1:])[0].size == 0
 
 
-#: What a smoothed route must keep: the game's zones, or the other routes' separation.
-Zones = ZoneCheck | SeparationCheck
+#: What a smoothed route must keep: the game's zones, or the other routes' separation or reach.
+Zones = ZoneCheck | SeparationCheck | AreaCheck
 
 
 class Space(Protocol):
@@ -209,6 +250,9 @@ class _EntryIndex:
             return ok
         tails = np.repeat(self._line[i:i + 1], ends.size, axis=0)
         jump, code = self._zones.entries(tails, self._line[ends])
+        if self._zones.strict:
+            ok[jump] = False
+            return ok
         before = (np.searchsorted(self._keys, code * self._width + ends[jump])
                   - np.searchsorted(self._keys, code * self._width + i))
         ok[jump[before < 1]] = False

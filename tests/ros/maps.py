@@ -1,8 +1,10 @@
-"""Test maps for the node: three corridors between a depot (west) and a bank (east)."""
+"""Test maps for the node: three corridors between a depot (west) and a bank (east), and one
+corridor entered at its ends."""
 from __future__ import annotations
 
 import numpy as np
 
+from ambush_planner.environments import corridor, rasterize
 from ambush_planner.occupancy import OccupancyGrid
 
 RESOLUTION = 0.25          # m/cell
@@ -22,6 +24,18 @@ def corridor_map(closed: bool = False, scale: int = 1) -> OccupancyGrid:
     for x0, x1, y0, y1 in BUILDINGS + ([ROADBLOCK] if closed else []):
         data[int(round(y0 / res)):int(round(y1 / res)), int(round(x0 / res)):int(round(x1 / res))] = 100
     return OccupancyGrid(data=data, resolution=res, origin=(0.0, 0.0, 0.0), frame_id='map')
+
+
+#: An empty corridor 5R high for R = 0.5 m, entered 0.05 m from its ends: RED's three discs
+#: across it meet every path and three routes 2.5 R apart fit, so its optimum is exactly 1/3
+#: (tests/continuous/test_point_routes.py), reached by the exact routes between poses.
+CORRIDOR_RADIUS = 0.5
+CORRIDOR_START, CORRIDOR_GOAL = (0.05, 1.25), (9.95, 1.25)
+
+
+def end_corridor_map() -> OccupancyGrid:
+    """The 10 x 2.5 m corridor of :data:`CORRIDOR_START` at 0.05 m per cell."""
+    return rasterize(corridor(10.0, 2.5), 0.05).grid
 
 
 def densify(points: np.ndarray, step: float) -> np.ndarray:

@@ -23,7 +23,8 @@ from ambush_planner.ros.conversions import (occupancy_grid_msg, path_points, pol
 from ambush_planner.sampled.maneuvers import ARC_STEP
 
 from .harness import LATCHED, DiagnosticsListener, RosClient
-from .maps import GOAL, RADIUS, ROADBLOCK, START, corridor_map, crosses, in_free_space
+from .maps import (CORRIDOR_GOAL, CORRIDOR_RADIUS, CORRIDOR_START, GOAL, RADIUS, ROADBLOCK,
+                   START, corridor_map, crosses, end_corridor_map, in_free_space)
 
 NODE = '/ambush_planner'
 #: A coarse graph keeps these solves well under a second: three corridors, three routes.
@@ -86,6 +87,26 @@ def test_plan_route_returns_a_certified_distribution(planner):
     for route in d.routes:
         points = path_points(route.path)
         assert np.allclose(points[0], START) and np.allclose(points[-1], GOAL)
+
+
+def test_poses_at_a_corridor_s_ends_get_the_exact_routes_proven_by_red_s_chain(start_node,
+                                                                               client):
+    """Start and goal 0.05 m from the ends of a corridor 5R high: the plan is the three routes
+    between poses at exactly 1/3 (the corridor's optimum, derived in tests/ros/maps.py), the
+    certificate closed by RED's chain of three discs, which is RED's strategy."""
+    start_node(parameters={'ambush_radius': CORRIDOR_RADIUS, 'seed': 12345, 'log_dir': ''})
+    grid = end_corridor_map()
+    MapPublisher(client).publish(occupancy_grid_msg(grid))
+    response = plan_when_map_arrives(client, plan_request(CORRIDOR_START, CORRIDOR_GOAL))
+    assert response.error_code == PlanRoute.Response.NONE, response.error_msg
+    d = response.distribution
+    assert d.game_value == pytest.approx(1 / 3, abs=1e-9) and d.certificate_gap <= 1e-9
+    assert [r.probability for r in d.routes] == pytest.approx([1 / 3] * 3)
+    assert [s.probability for s in d.ambush_strategy] == pytest.approx([1 / 3] * 3)
+    for route in d.routes:
+        points = path_points(route.path)
+        assert np.allclose(points[0], CORRIDOR_START) and np.allclose(points[-1], CORRIDOR_GOAL)
+        assert in_free_space(grid, points)
 
 
 def test_dispatches_follow_the_distribution_and_stay_in_free_space(planner):

@@ -105,6 +105,7 @@ PLANNING = {
     'robust': ('on', 'robust', True),
     'max_length_ratio': (1.2, 'max_length_ratio', 1.2),
     'smoothing': (False, 'smoothing', False),
+    'exact_routes': (False, 'exact_routes', False),
     'vehicle_radius': (0.4, 'vehicle_radius', 0.4),
     'occupied_threshold': (50, 'occupied_threshold', 50),
     'unknown_is_occupied': (False, 'unknown_is_occupied', False),

@@ -21,7 +21,7 @@ from ambush_planner.runlog.layout import (BAG_METADATA, OCCUPANCY_GRID, PATH, PL
                                           POLYGON_MAP, ROUTE_DISTRIBUTION)
 
 from .harness import NodeProcess, RosClient
-from .maps import corridor_map
+from .maps import CORRIDOR_GOAL, CORRIDOR_RADIUS, CORRIDOR_START, corridor_map, end_corridor_map
 from .scenario import LOGGED, run_scenario
 from .test_node import NODE, MapPublisher, plan_request, plan_when_map_arrives
 
@@ -50,6 +50,26 @@ def logged_node(start_node, tmp_path):
 def session_of(tmp_path):
     (session,) = (tmp_path / 'logs').iterdir()
     return session
+
+
+def plan_dispatch_and_stop(node, client, grid, request, tmp_path):
+    """One plan of ``request`` on ``grid`` and one dispatch of it, then SIGINT: (the answer,
+    the plan's log entry, the session directory)."""
+    MapPublisher(client).publish(occupancy_grid_msg(grid))
+    planned = plan_when_map_arrives(client, request, timeout=60)
+    assert planned.error_code == PlanRoute.Response.NONE, planned.error_msg
+    client.call(DispatchRoute, f'{NODE}/dispatch',
+                DispatchRoute.Request(plan_id=planned.distribution.plan_id))
+    assert node.stop(signal.SIGINT) == 0, node.output()
+    session = session_of(tmp_path)
+    (logged,) = read_log(session).plans
+    return planned, logged, session
+
+
+def assert_replays_with_its_dispatch(session, capsys):
+    assert main(['replay', str(session), '--json']) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc['mismatches'] == 0 and len(doc['dispatches']) == 1
 
 
 def test_a_recorded_run_replays_with_zero_mismatches(recorded, capsys):
@@ -158,21 +178,24 @@ def test_a_lattice_plan_with_a_heading_is_logged_and_replays_with_zero_mismatche
     re-solves on the lattice from that heading, reproducing the plan and its dispatch."""
     node = start_node(parameters={**LOGGED, 'log_dir': str(tmp_path / 'logs'),
                                   'graph_type': 'lattice', 'min_turning_radius': 1.0})
-    MapPublisher(client).publish(occupancy_grid_msg(corridor_map()))
     request = plan_request()
     request.start.pose.orientation = quaternion_from_yaw(np.pi / 2)
-    planned = plan_when_map_arrives(client, request, timeout=60)
-    assert planned.error_code == PlanRoute.Response.NONE, planned.error_msg
-    client.call(DispatchRoute, f'{NODE}/dispatch',
-                DispatchRoute.Request(plan_id=planned.distribution.plan_id))
-    assert node.stop(signal.SIGINT) == 0, node.output()
-    session = session_of(tmp_path)
-    (logged,) = read_log(session).plans
+    _, logged, session = plan_dispatch_and_stop(node, client, corridor_map(), request, tmp_path)
     assert logged.info.settings['graph_type'] == 'lattice'
     assert logged.info.start_heading == pytest.approx(np.pi / 2)
-    assert main(['replay', str(session), '--json']) == 0
-    doc = json.loads(capsys.readouterr().out)
-    assert doc['mismatches'] == 0 and len(doc['dispatches']) == 1
+    assert_replays_with_its_dispatch(session, capsys)
+
+
+def test_an_exact_plan_between_poses_is_logged_and_replays_with_zero_mismatches(
+        start_node, client, tmp_path, capsys):
+    """The exact routes between poses (no LP: solver ``continuous``) are logged like every plan
+    and replay to the same routes, RED's chain and dispatch."""
+    node = start_node(parameters={**LOGGED, 'log_dir': str(tmp_path / 'logs'),
+                                  'ambush_radius': CORRIDOR_RADIUS})
+    _, logged, session = plan_dispatch_and_stop(
+        node, client, end_corridor_map(), plan_request(CORRIDOR_START, CORRIDOR_GOAL), tmp_path)
+    assert logged.info.solver == 'continuous'
+    assert_replays_with_its_dispatch(session, capsys)
 
 
 def test_a_plan_the_time_limit_stopped_is_handed_out_logged_and_replayed_exactly(
@@ -187,22 +210,14 @@ def test_a_plan_the_time_limit_stopped_is_handed_out_logged_and_replayed_exactly
     node = start_node(parameters={**LOGGED, 'log_dir': str(tmp_path / 'logs'),
                                   'graph_spacing': 0.25, 'ambush_spacing': 0.2,
                                   'capture': 'nodes', 'solver_time_limit': 2.0})
-    MapPublisher(client).publish(occupancy_grid_msg(corridor_map()))
-    planned = plan_when_map_arrives(client, plan_request(), timeout=60)
-    assert planned.error_code == PlanRoute.Response.NONE, planned.error_msg
+    planned, logged, session = plan_dispatch_and_stop(node, client, corridor_map(),
+                                                      plan_request(), tmp_path)
     distribution = planned.distribution
     assert distribution.certificate_gap > 1e-7
     assert distribution.game_value == distribution.guaranteed_value
-    client.call(DispatchRoute, f'{NODE}/dispatch',
-                DispatchRoute.Request(plan_id=distribution.plan_id))
-    assert node.stop(signal.SIGINT) == 0, node.output()
     assert 'stopped the solver after' in node.output()
-    session = session_of(tmp_path)
-    (logged,) = read_log(session).plans
     assert logged.info.stopped_after >= 1
-    assert main(['replay', str(session), '--json']) == 0
-    doc = json.loads(capsys.readouterr().out)
-    assert doc['mismatches'] == 0 and len(doc['dispatches']) == 1
+    assert_replays_with_its_dispatch(session, capsys)
 
 
 def test_sigkill_keeps_every_answered_plan_and_dispatch(start_node, client, tmp_path):

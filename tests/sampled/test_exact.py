@@ -1,6 +1,9 @@
-"""The continuous game's routes handed out on polygon maps: exactly 1/l_R against an ambush
-anywhere, measured by the exposure evaluator, with RED's cut as the proof."""
+"""The continuous game's routes handed out on polygon maps (exactly 1/l_R against an ambush
+anywhere, measured by the exposure evaluator, with RED's cut as the proof) and between poses
+on grids (1/n, with RED's blocking chain of n discs as the proof)."""
 from __future__ import annotations
+
+import dataclasses
 
 import numpy as np
 import pytest
@@ -8,10 +11,12 @@ from shapely.geometry import LineString
 
 from ambush_planner.continuous.cut import ambush_cut
 from ambush_planner.continuous.separation import check_routes
-from ambush_planner.environments import corridor, random_environment
+from ambush_planner.environments import corridor, random_environment, rasterize
 from ambush_planner.occupancy import OccupancyGrid
-from ambush_planner.sampled import SampledGameSettings, plan
+from ambush_planner.sampled import SampledGameSettings, build, finish_plan, plan
 from ambush_planner.sampled.exact import exact_routes
+from ambush_planner.sampled.planner import MeasuredRoutes, PlannedRoute, prefer_exact
+from ambush_planner.solvers import solve
 from ambush_planner.sampled.sites import RewardField
 from ambush_planner.sampled.smoothing import turn_angles
 from ambush_planner.sampled.world import make_world
@@ -47,6 +52,7 @@ def test_k_ambushes_get_k_over_l_r_proven_up_to_l_r():
     (dict(exact_routes=False), {}),
     (dict(vehicle_radius=0.1), {}),
     (dict(max_length_ratio=1.2), {}),
+    # Poses 0.5 m from the end walls: the terminal discs ((1.6 - 0.8) / 2 = 0.4 m) are inside.
     ({}, dict(start=(0.5, 3.0), goal=(9.5, 3.0))),
 ])
 def test_the_lp_plans_where_the_exact_routes_do_not_apply(changes, ends):
@@ -74,11 +80,51 @@ def test_smoothing_keeps_the_exact_routes_separated_and_only_softens_their_turns
     rough_settings = SampledGameSettings(ambush_radius=0.8, smoothing=False)
     settings = SampledGameSettings(ambush_radius=0.8)
     world = make_world(env, settings)
-    rough = exact_routes(world, rough_settings, RewardField(None), at_segments=True)
-    smooth = exact_routes(world, settings, RewardField(None), at_segments=True)
+    rough = exact_routes(world, rough_settings, RewardField(None))
+    smooth = exact_routes(world, settings, RewardField(None))
     assert rough is not None and smooth is not None
     assert check_routes(env, [LineString(p) for p in smooth.polylines], 0.8).ok
     for r, s in zip(rough.polylines, smooth.polylines):
         assert np.allclose(s[[0, -1]], r[[0, -1]])
         assert turn_angles(s).max(initial=0) <= turn_angles(r).max(initial=0) + 1e-9
     assert sum(len(p) for p in smooth.polylines) < sum(len(p) for p in rough.polylines)
+
+
+@pytest.mark.parametrize('radius, discs', [
+    # Start and goal 0.075 m off the end walls of a 10 x 6 m corridor, safe discs of 2R.
+    # R = 0.5: around a safe disc a disc of R covers at most 60 degrees of the turn and the
+    # free turn is 180 + 2 asin(0.075) = 188.6 degrees: 4 discs (across the corridor, 6).
+    # R = 1.2: across the corridor ceil(6 / 2.4) = 3 (around the start, 4).
+    (0.5, 4), (1.2, 3),
+])
+def test_grid_defaults_between_poses_meet_red_s_chain_with_no_lp(radius, discs):
+    grid = rasterize(corridor(10.0, 6.0), 0.05).grid
+    start, goal = (0.075, 3.0), (9.925, 3.0)
+    settings = SampledGameSettings(ambush_radius=radius, seed=0)
+    result = plan(grid, settings, start=start, goal=goal)
+    assert result.exact is not None and result.proven_optimal and result.result is None
+    assert [r.probability for r in result.routes] == [1 / discs] * discs
+    assert result.value == pytest.approx(1 / discs, abs=1e-9)
+    assert result.guarantee.attained == pytest.approx(1 / discs, abs=1e-12)
+    assert result.certificate.lower == pytest.approx(1 / discs)
+    assert len(result.red) == discs
+    world = make_world(grid, settings)
+    for route in result.routes:               # drivable on the grid, start to goal
+        assert np.allclose(route.points[[0, -1]], [start, goal])
+        assert world.space.segments_free(route.points[:-1], route.points[1:]).all()
+
+
+def test_routes_measured_above_red_s_bound_may_be_handed_out_but_are_not_proven():
+    env = corridor(10.0, 6.0)                      # l_R = 4
+    settings = SampledGameSettings(ambush_radius=0.8, site_rounds=0)
+    built = build(env, settings)
+    exact = exact_routes(built.world, settings, built.rewards)
+    assert exact is not None and exact.proven
+    lp = finish_plan(built, solve(built.game, 'lp'))
+    # Pretend the evaluator measured the routes at 0.3, between RED's 1/4 and an LP plan's 0.4.
+    measured = MeasuredRoutes([PlannedRoute(0.25, p) for p in exact.polylines],
+                              dataclasses.replace(lp.guarantee, value=0.3), 0.0)
+    handed = prefer_exact(dataclasses.replace(lp, guarantee=dataclasses.replace(
+        lp.guarantee, value=0.4)), exact, measured)
+    assert handed.exact is not None and handed.value == 0.3
+    assert not handed.proven_optimal and handed.red == lp.red

@@ -280,15 +280,22 @@ def test_build_then_solve_elsewhere_equals_plan():
     assert split.guaranteed_value >= 1 / ambush_cut(env, 0.7).l_R - 1e-9
 
 
-def test_a_200_by_200_cell_map_with_r_10_cells_plans_end_to_end():
-    """The large-map timing case of docs/sampled.md (benchmarks/sampled_large_map.py)."""
+@pytest.mark.parametrize('exact', [True, False])
+def test_a_200_by_200_cell_map_with_r_10_cells_plans_end_to_end(exact):
+    """The large-map timing case of docs/sampled.md (benchmarks/sampled_large_map.py): by
+    default the routes between poses, proven by RED's chain; with the LP, robust."""
     grid, start, goal = block_city(200, 200)
     radius = 10 * grid.resolution
-    result = plan(grid, SampledGameSettings(ambush_radius=radius, seed=0), start=start, goal=goal)
+    settings = SampledGameSettings(ambush_radius=radius, seed=0, exact_routes=exact)
+    result = plan(grid, settings, start=start, goal=goal)
     assert result.num_vertices > 1000 and result.certificate.gap <= 1e-7
-    # robust on grids: no ambush point anywhere beats the LP value
-    assert result.settings.robust and result.guarantee.attained <= result.value
-    assert result.value <= result.lp_value + 1e-9
+    assert result.guarantee.attained <= result.value
+    if exact:
+        assert result.proven_optimal and result.result is None
+        assert result.value == pytest.approx(result.certificate.lower, abs=1e-9)
+    else:
+        # robust on grids: no ambush point anywhere beats the LP value
+        assert result.settings.robust and result.value <= result.lp_value + 1e-9
     free = grid.free_mask(65, True, 0.0)
     for _, points in result.routes:
         assert np.allclose(points[0], start) and np.allclose(points[-1], goal)
