@@ -80,6 +80,8 @@ from .solve_worker import SolveLane
 POLL_PERIOD = 0.05
 #: Threads of the node's executor.
 EXECUTOR_THREADS = 8
+#: Longest wait (s) of the main thread in the executor: a signal is acted on within it.
+SPIN_PERIOD = 0.2
 #: Extra seconds a request waits beyond ``solver_time_limit`` (queueing, building the game,
 #: finishing the routes of a solve the limit stopped: the solver process has
 #: :data:`~ambush_planner.ros.plan_store.FINISH_SLACK` of them, returning the result).
@@ -682,9 +684,12 @@ class _Yield:
 
 
 def main(args: list[str] | None = None) -> None:
-    # SIGINT and SIGTERM both shut the context down: spin() ends, and the finally block closes
-    # the run log (queued files written, then metadata.yaml).
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.ALL)
+    # SIGINT and SIGTERM raise KeyboardInterrupt in this thread (ambush_planner.ros.start
+    # installs the handlers; rclpy's, which shut the context down from a thread of their own
+    # while this one would be tearing the node down, are off): spinning stops within
+    # SPIN_PERIOD, the finally block tears the node down with the context still up (the run
+    # log closed: queued files written, then metadata.yaml), then shuts the context down.
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     try:
         node = AmbushPlannerNode()
     except KeyboardInterrupt:
@@ -697,7 +702,8 @@ def main(args: list[str] | None = None) -> None:
         if node.params['autostart'] and not autostart(node):
             code = 1
         else:
-            executor.spin()
+            while node.context.ok():
+                executor.spin_once(timeout_sec=SPIN_PERIOD)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except RCLError:

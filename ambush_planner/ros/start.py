@@ -1,6 +1,7 @@
 """``ambush_planner_node``'s entry point: a SIGINT or SIGTERM while the node's modules are
-still loading ends the process at once with status 0 (nothing is open yet); from
-``rclpy.init`` on, the node's own handlers take over (:func:`ambush_planner.ros.node.main`).
+still loading ends the process at once with status 0 (nothing is open yet); once they have
+loaded, either signal raises :class:`KeyboardInterrupt` in the main thread, which
+:func:`ambush_planner.ros.node.main` turns into a clean shutdown.
 
 This module imports nothing heavy, so its handlers are in place before numpy, scipy or rclpy
 load (seconds on a busy computer). A crash in native code (a fatal signal) prints every
@@ -16,14 +17,18 @@ def _exit_now(signum: int, frame: object) -> None:
     os._exit(0)
 
 
+def _interrupt(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt
+
+
 def main(args: list[str] | None = None) -> None:
     faulthandler.enable()
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, _exit_now)
     from .node import main as node_main        # noqa: PLC0415 - after the handlers, on purpose
-    # rclpy's handlers chain to the ones they replace: give them Python's defaults.
-    signal.signal(signal.SIGINT, signal.default_int_handler)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    # From here both signals stop the node as an interrupt does (node.main shuts down cleanly).
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, _interrupt)
     node_main(args)
 
 
