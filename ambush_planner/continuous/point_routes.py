@@ -142,9 +142,9 @@ def leg(free: Polygon, a: np.ndarray, b: np.ndarray) -> np.ndarray | None:
     shortest path over the free space's reflex corners there."""
     if free.covers(LineString([a, b])):
         return np.array([a, b])
-    reach = float(np.linalg.norm(b - a))
-    local = shapely.intersection(free, shapely.union_all([Point(a).buffer(reach, quad_segs=8),
-                                                          Point(b).buffer(reach, quad_segs=8)]))
+    span = float(np.linalg.norm(b - a))
+    local = shapely.intersection(free, shapely.union_all([Point(a).buffer(span, quad_segs=8),
+                                                          Point(b).buffer(span, quad_segs=8)]))
     corners = _reflex_corners(local)
     if len(corners) > MAX_LEG_CORNERS:
         return None
@@ -176,6 +176,19 @@ def _reflex_corners(region: shapely.Geometry) -> np.ndarray:
     return np.vstack(corners)
 
 
+def terminal_radius(radius: float, safe_radius: float) -> float:
+    """``(rho - R) / 2`` (m): the terminal discs' radius, where no reach comes."""
+    return (safe_radius - radius) / 2
+
+
+def terminal_circle(centre: np.ndarray, radius: float) -> np.ndarray:
+    """The vertices (``(4 QUAD_SEGS, 2)``, m) of the terminal disc's polygon around ``centre``:
+    where its circle may meet an obstacle. A circle wholly in free space is a hole's boundary,
+    never the outer ring's, so no environment is made there."""
+    angle = np.arange(4 * QUAD_SEGS) * (np.pi / (2 * QUAD_SEGS))
+    return np.asarray(centre, dtype=float) + radius * np.stack([np.cos(angle), np.sin(angle)], 1)
+
+
 def terminal_environment(free: Polygon | MultiPolygon, start: np.ndarray, goal: np.ndarray,
                          radius: float, safe_radius: float) -> PolygonEnvironment | None:
     """The environment ``E`` of the module docstring: the piece of ``free`` minus the terminal
@@ -183,7 +196,7 @@ def terminal_environment(free: Polygon | MultiPolygon, start: np.ndarray, goal: 
     source (start side) and sink; None if no piece does, or the safe radius is not larger
     than ``radius``, or the terminal discs overlap."""
     s, t = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
-    terminal = (safe_radius - radius) / 2
+    terminal = terminal_radius(radius, safe_radius)
     if terminal <= 0 or np.linalg.norm(s - t) <= 2 * terminal:
         return None
     holes = np.array([ring for part in components(free) for ring in part.interiors],

@@ -51,7 +51,8 @@ from shapely.geometry import LineString, Point
 from ..continuous.chains import BlockingChain, blocking_chain
 from ..continuous.cut import closed_gaps, critical_graph
 from ..continuous.game import solve_continuous
-from ..continuous.point_routes import point_routes, reach, red_outside
+from ..continuous.point_routes import (point_routes, reach, red_outside, terminal_circle,
+                                       terminal_radius)
 from ..continuous.separation import ROUTE_TOLERANCE, RouteSpace, check_routes
 from ..errors import AmbushPlannerError
 from ..polygon import PolygonEnvironment
@@ -138,6 +139,12 @@ def _point_routes(world: World, settings: SampledGameSettings, rewards: RewardFi
     on the map as the planner sees it, as many as fit; RED's points are those of a blocking
     chain of as many discs, where one is found (the search goes no further)."""
     radius, safe = settings.ambush_radius, settings.safe_radius_m(at_pose=True)
+    terminal = terminal_radius(radius, safe)
+    # A terminal circle wholly in free space leaves no environment: the map need not be
+    # made a polygon (on a large grid that takes seconds) to find that out.
+    if terminal <= 0 or any(world.space.contains(terminal_circle(p, terminal)).all()
+                            for p in (start, goal)):
+        return None
     started = time.perf_counter()
     free = free_polygon(world.space)
     try:
