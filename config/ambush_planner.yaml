@@ -34,7 +34,7 @@
     max_length_ratio: 0.0
     # shortcut and chamfer every route inside the free space without entering any ambush zone more often; kept when the value against an ambush anywhere does not rise
     smoothing: true
-    # hand out the continuous game's routes where they apply (a polygon map at its segments; start and goal near the map's outer walls): no LP when they are proven optimal
+    # hand out the continuous game's routes where they apply (a polygon map at its segments; between poses, grids up to 4M cells) and their guarantee is no higher than the LP's: no LP when they are proven optimal
     exact_routes: true
     # obstacles are inflated by this radius (m)
     vehicle_radius: 0.0

@@ -266,8 +266,11 @@ def run(args: argparse.Namespace) -> int:
           f'{result.guarantee.attained:.6g})   LP value on the sampled sites: {lp}')
     if result.exact is not None:
         n = result.exact.num_routes
+        discs = len(result.exact.red_points)
         print(f"exact routes: the continuous game's {n} routes, no two caught by one ambush"
-              + (f", proven optimal by RED's {n} discs" if result.proven_optimal else ''))
+              + (f", proven optimal by RED's {n} discs" if result.proven_optimal else
+                 f"; RED's best chain found has {discs} discs" if discs else
+                 '; no chain of RED was found'))
     if chain is not None:
         print(f'lower bound: {bound:.6g} (RED\'s blocking chain of {chain.length} discs'
               + (f'; value / bound = {result.value / bound:.4g})' if bound else
@@ -275,8 +278,8 @@ def run(args: argparse.Namespace) -> int:
     budget = f'; budget {s.max_length_ratio:g} x the shortest' if s.max_length_ratio else ''
     print(f'expected route length: {result.expected_length:.2f} m (shortest path '
           f'{result.shortest_length:.2f} m{budget})')
-    of = " of the continuous game (RED's discs, the routes' guarantee)" if result.proven_optimal \
-        else ' of the LP on the sampled sites' if result.exact is not None else ''
+    of = " of the continuous game (RED's discs, the routes' guarantee)" \
+        if result.exact is not None else ''
     print(f'certificate{of}: upper {result.certificate.upper:.9g}, lower '
           f'{result.certificate.lower:.9g}, gap {result.certificate.gap:.2e}')
     if result.stopped_after is not None and result.exact is not None:

@@ -40,7 +40,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument('--radii', metavar='R,R,...',
                    help='--exactness: the radii R (m; default 0.5,0.8,1.2)')
     p.add_argument('--maps', metavar='KIND,...',
-                   help='--exactness: polygon, grid or both (default polygon,grid)')
+                   help='--exactness: polygon, grid, inside (default all three)')
     p.add_argument('--skip-example', action='store_true', help='only the random environments')
     p.add_argument('--resume', action='store_true',
                    help='keep the rows already in DIR/study.csv and run only the missing ones')

@@ -16,12 +16,14 @@ there must stay out of the earlier routes' reaches too); its reach (grown by
 :data:`BUILD_MARGIN` against the buffers' chords) is removed, and the next route hugs the upper
 side of what is left, until nothing joins the terminal discs. So no ambush catches two routes.
 
-It applies where ``E``'s piece holding the routes meets each terminal disc in one stretch of
-its outer ring (a start and goal near the map's outer walls, a corridor entered at its ends);
-where a terminal disc lies inside the free space there is no such environment
-(:func:`terminal_environment` returns None). The plan measures the routes with the exposure
-evaluator, and they are optimal when that exposure meets RED's blocking chain (:mod:`.chains`).
-Metres, map frame.
+The greedy needs each terminal disc on ``E``'s outer ring. A disc that does not meet the
+map's outer walls (a start in the middle of a street, in a square) is joined to them by a
+:func:`slit`: a thin strip cut from the free space along the ray from its terminal directly
+away from the other one, through obstacles and across whatever free space lies behind. Routes
+cannot cross the slit, so fewer may fit where the best routes would (they rarely leave a
+terminal backwards); the routes found are valid either way. The plan measures them with the
+exposure evaluator, and they are optimal when that exposure meets RED's blocking chain
+(:mod:`.chains`). Metres, map frame.
 """
 from __future__ import annotations
 
@@ -53,12 +55,20 @@ REACH_MARGIN = CHORD_ERROR + 1e-3
 #: 1e-3)``, beyond everything :func:`reach` draws: each route stays clear of the others'
 #: reaches as drawn, which smoothing keeps so.
 BUILD_MARGIN = REACH_MARGIN + CHORD_ERROR + 1e-3
+#: Tolerance (x R) to which RED's part of a route's buffer is simplified before it is buffered
+#: again, that buffer grown by as much: a simplified outline lies within it of the original,
+#: so the reach drawn still holds the true one; GEOS buffers outlines with many short,
+#: nearly collinear edges (arcs of earlier reaches that a route follows) slowly, up to
+#: seconds, and fast once they are simplified.
+REACH_SIMPLIFY = 1e-3
 #: Distance (m) within which an edge of ``E``'s outer ring counts as lying on a terminal disc.
 ON_CIRCLE_TOLERANCE = 1e-7
 #: A terminal disc keeps to this fraction of its centre's distance from the nearest hole: a
 #: hole crossing it would put part of the source or sink on the hole, where no straight leg
 #: reaches.
 TERMINAL_SHRINK = 0.9
+#: Width (x R) of the slit that joins a terminal disc inside the free space to its outer ring.
+SLIT_WIDTH = 1e-3
 #: Most reflex corners a leg's shortest path is searched over (the search is quadratic).
 MAX_LEG_CORNERS = 400
 
@@ -130,9 +140,9 @@ def reach(line: np.ndarray, radius: float, red: shapely.Geometry,
     """A polygon holding the reach of route ``line`` (``(N, 2)``, m) with RED in ``red``: the
     points an ambush that catches the route also catches (the module docstring), its buffers
     grown by the relative ``margin``."""
-    grow = radius * (1.0 + margin)
+    grow, simplify = radius * (1.0 + margin), radius * REACH_SIMPLIFY
     caught = shapely.intersection(LineString(line).buffer(grow, quad_segs=REACH_QUAD_SEGS), red)
-    return caught.buffer(grow, quad_segs=REACH_QUAD_SEGS)
+    return shapely.simplify(caught, simplify).buffer(grow + simplify, quad_segs=REACH_QUAD_SEGS)
 
 
 def leg(free: Polygon, a: np.ndarray, b: np.ndarray) -> np.ndarray | None:
@@ -181,20 +191,13 @@ def terminal_radius(radius: float, safe_radius: float) -> float:
     return (safe_radius - radius) / 2
 
 
-def terminal_circle(centre: np.ndarray, radius: float) -> np.ndarray:
-    """The vertices (``(4 QUAD_SEGS, 2)``, m) of the terminal disc's polygon around ``centre``:
-    where its circle may meet an obstacle. A circle wholly in free space is a hole's boundary,
-    never the outer ring's, so no environment is made there."""
-    angle = np.arange(4 * QUAD_SEGS) * (np.pi / (2 * QUAD_SEGS))
-    return np.asarray(centre, dtype=float) + radius * np.stack([np.cos(angle), np.sin(angle)], 1)
-
-
 def terminal_environment(free: Polygon | MultiPolygon, start: np.ndarray, goal: np.ndarray,
                          radius: float, safe_radius: float) -> PolygonEnvironment | None:
     """The environment ``E`` of the module docstring: the piece of ``free`` minus the terminal
-    discs whose outer ring runs along one stretch of each disc's circle, those stretches its
-    source (start side) and sink; None if no piece does, or the safe radius is not larger
-    than ``radius``, or the terminal discs overlap."""
+    discs (and the slits of those that do not meet its outer ring) whose outer ring runs along
+    one stretch of each disc's circle, those stretches its source (start side) and sink; None
+    if no piece does, or the safe radius is not larger than ``radius``, or the terminal discs
+    overlap."""
     s, t = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
     terminal = terminal_radius(radius, safe_radius)
     if terminal <= 0 or np.linalg.norm(s - t) <= 2 * terminal:
@@ -206,7 +209,11 @@ def terminal_environment(free: Polygon | MultiPolygon, start: np.ndarray, goal: 
         clear = float(shapely.distance(holes, Point(p)).min()) if holes.size else np.inf
         discs.append(Point(p).buffer(min(terminal, TERMINAL_SHRINK * clear),
                                      quad_segs=QUAD_SEGS))
-    rest = shapely.difference(free, shapely.union_all(discs))
+    outer = shapely.union_all([part.exterior for part in components(free)])
+    cuts = discs + [slit(free, p, q, SLIT_WIDTH * radius)
+                    for p, q, disc in ((s, t, discs[0]), (t, s, discs[1]))
+                    if not disc.intersects(outer)]
+    rest = shapely.difference(free, shapely.union_all(cuts))
     for piece in components(rest):
         arcs = [_arc(piece, d) for d in discs]
         if arcs[0] is not None and arcs[1] is not None:
@@ -217,6 +224,18 @@ def terminal_environment(free: Polygon | MultiPolygon, start: np.ndarray, goal: 
             except (AmbushPlannerError, GEOSException):
                 return None
     return None
+
+
+def slit(free: shapely.Geometry, centre: np.ndarray, away_from: np.ndarray,
+         width: float) -> Polygon:
+    """A strip ``width`` (m) wide along the ray from ``centre`` directly away from
+    ``away_from``, beyond ``free``'s bounds: cut from the free space, it joins a terminal disc
+    inside it to the outer ring. Routes cannot cross it; leaving the disc away from the other
+    terminal, few need to."""
+    minx, miny, maxx, maxy = free.bounds
+    direction = (centre - away_from) / np.linalg.norm(centre - away_from)
+    end = centre + 2.0 * math.hypot(maxx - minx, maxy - miny) * direction
+    return LineString([centre, end]).buffer(width / 2, cap_style='flat')
 
 
 def _arc(piece: Polygon, disc: Polygon) -> LineString | None:

@@ -226,7 +226,8 @@ def save_exactness_figure(rows: list[dict], path: str | Path, dpi: int = 100) ->
     """The exactness study (:func:`~ambush_planner.sampled.study.exactness_rows`): per plan,
     exposure / the polygon's optimum (top), exposure x RED's chain (the ratio to a proven
     bound of the plan's own map, middle) and guarantee / exposure (bottom), polygon maps and
-    their rasterized grids, one colour per R; the goals (1.02 and 1.05) dashed."""
+    their rasterized grids (poses near the sides, and inside), one colour per R; the goals
+    (1.02 and 1.05) dashed."""
     path = Path(path)
     fig = Figure(figsize=(8, 8.5))
     FigureCanvasAgg(fig)
@@ -237,11 +238,11 @@ def save_exactness_figure(rows: list[dict], path: str | Path, dpi: int = 100) ->
               ('guarantee_ratio', 1.05, 'guarantee / exposure'))
     for i, (column, goal, ylabel) in enumerate(panels):
         ax = fig.add_subplot(len(panels), 1, i + 1)
-        for j, (kind, marker) in enumerate((('polygon', 'o'), ('grid', 's'))):
+        for j, (kind, marker) in enumerate((('polygon', 'o'), ('grid', 's'), ('inside', '^'))):
             for k, radius in enumerate(radii):
                 group = [r for r in rows if r['map'] == kind and float(r['radius']) == radius
                          and r.get(column) not in (None, '', 'nan')]
-                x = [int(r['environment']) + 0.15 * (3 * j + k - 2) for r in group]
+                x = [int(r['environment']) + 0.1 * (3 * j + k - 4) for r in group]
                 ax.scatter(x, [float(r[column]) for r in group], s=12, marker=marker,
                            facecolors=colours[k % len(colours)] if kind == 'polygon' else 'none',
                            edgecolors=colours[k % len(colours)],

@@ -80,8 +80,9 @@ SPECS: dict[str, Spec] = {
                             'entering any ambush zone more often; kept when the value against an '
                             'ambush anywhere does not rise'),
     'exact_routes': Spec(True, "hand out the continuous game's routes where they apply (a polygon "
-                               "map at its segments; start and goal near the map's outer walls): "
-                               'no LP when they are proven optimal'),
+                               'map at its segments; between poses, grids up to 4M cells) and '
+                               "their guarantee is no higher than the LP's: no LP when they are "
+                               'proven optimal'),
     'vehicle_radius': Spec(0.0, 'obstacles are inflated by this radius (m)', 0.0, BIG),
     'occupied_threshold': Spec(65, 'occupancy value (0..100) from which a cell is an obstacle',
                                1, 100),

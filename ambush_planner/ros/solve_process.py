@@ -17,10 +17,12 @@ and the callback gets them in the caller's thread before the result.
 The child's thread name (``/proc/PID/comm``) is the process's ``name``.
 
 Memory: a child imports the planner before its first call and reports ready; its resident size
-then is its baseline. A call that leaves the child more than :data:`RECYCLE_FACTOR` times its
-baseline (Python keeps a large solve's heap) replaces the child with a fresh one, started at
-once. One owner for the pipe: only the thread running a call touches it; :meth:`close` from
-another thread kills the child and leaves closing the pipe to that thread.
+then is its baseline. After each call the child hands the heap the call freed back to the
+system (glibc's ``malloc_trim``), and a call that still leaves it more than
+:data:`RECYCLE_FACTOR` times its baseline (Python keeps what it holds, and fragments) replaces
+the child with a fresh one, started at once. One owner for the pipe: only the thread running a
+call touches it; :meth:`close` from another thread kills the child and leaves closing the pipe
+to that thread.
 
 Pure Python, no rclpy: the node's :class:`~ambush_planner.ros.solve_worker.SolveWorker`
 thread calls :meth:`SolverProcess.call` and waits on the pipe without the GIL.
@@ -56,15 +58,22 @@ PRELOAD = 'ambush_planner.sampled'
 SOLVER_NICENESS = 5
 
 
+def _no_trim(pad: int) -> int:
+    """Where there is no glibc: nothing to hand back."""
+    return 0
+
+
 def _serve(connection: Connection, name: str) -> None:
     """The child's loop: import :data:`PRELOAD` and send ``(READY, None)``; then receive
     ``(function, args, kwargs, with_progress)``, send
     ``(PROGRESS, report)`` messages while it runs and then ``(RETURNED | RAISED, value)``."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)          # the parent decides when to stop
+    trim: Callable[[int], int] = _no_trim
     try:                                                  # die with the parent (Linux)
         libc = ctypes.CDLL('libc.so.6', use_errno=True)
         libc.prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
         libc.prctl(PR_SET_NAME, ctypes.c_char_p(name.encode()[:15]))
+        trim = libc.malloc_trim
     except (OSError, AttributeError):
         pass
     try:
@@ -87,6 +96,7 @@ def _serve(connection: Connection, name: str) -> None:
             reply = (RETURNED, function(*args, **kwargs))
         except BaseException as exc:  # noqa: BLE001 - handed back to the caller
             reply = (RAISED, exc)
+        trim(0)        # freed heap back to the system before the parent measures the child
         try:
             connection.send(reply)
         except (BrokenPipeError, OSError):

@@ -16,9 +16,10 @@ That is the ``exact`` check, which holds on the same sources, versions and CPU k
 ``equivalent`` check asks what a safety reviewer asks of a log recorded by another version:
 each plan re-solved by the current planner has the same value (relative
 :data:`EQUIVALENT_TOLERANCE`), or a lower one (better: reported with the difference); its
-certificate closes; its guaranteed value is no higher; and every logged dispatch was a valid
-draw of its logged plan (routes and draw order are not compared: another decomposition of an
-optimal flow is as good). ``Report.info['verdict']`` says ``same``, ``better`` or ``worse``.
+certificate's gap is no wider than the logged one's unless its value is better (a plan no
+better must be proven as far); its guaranteed value is no higher; and every logged dispatch
+was a valid draw of its logged plan (routes and draw order are not compared: another
+decomposition of an optimal flow is as good). ``Report.info['verdict']`` says ``same``, ``better`` or ``worse``.
 """
 from __future__ import annotations
 
@@ -204,13 +205,15 @@ def resolve(entry: PlanEntry, world: Any, rewards: Any) -> SampledPlan:
 @dataclass(frozen=True)
 class Outcome:
     """What a plan published, in comparable form: values, routes (probability, ``(N, 2)``
-    points), ambush sites (x, y, probability), the number of sites in the game."""
+    points), ambush sites (x, y, probability), the number of sites in the game, the
+    certificate's gap."""
 
     value: float
     guaranteed_value: float
     routes: list[tuple[float, np.ndarray]]
     sites: list[tuple[float, float, float]]
     game_sites: int
+    certificate_gap: float
 
     @classmethod
     def of_message(cls, d: Any) -> Outcome:
@@ -218,13 +221,14 @@ class Outcome:
         return cls(d.game_value, d.guaranteed_value,
                    [(w.probability, messages.path_points(w.path)) for w in d.routes],
                    [(s.position.x, s.position.y, s.probability) for s in d.ambush_strategy],
-                   int(d.num_ambush_sites))
+                   int(d.num_ambush_sites), d.certificate_gap)
 
     @classmethod
     def of_plan(cls, p: SampledPlan) -> Outcome:
         return cls(p.value, p.guaranteed_value,
                    [(r.probability, np.asarray(r.points, dtype=float)) for r in p.routes],
-                   [(s.x, s.y, s.probability) for s in p.red], p.num_ambush_sites)
+                   [(s.x, s.y, s.probability) for s in p.red], p.num_ambush_sites,
+                   p.certificate.gap)
 
 
 def compare(report: Report, logged: Outcome, other: Outcome, label: str = 'replayed') -> None:
@@ -259,8 +263,9 @@ def equivalent(report: Report, logged: Outcome, replayed: SampledPlan) -> None:
         verdicts.append(verdict)
         report.check(f'{name} no worse', verdict != 'worse',
                      f'logged {a!r}, now {b!r}' + ('' if same else f' ({verdict} by {a - b:+.3g})'))
-    gap = replayed.certificate.gap
-    report.check('certificate closes', gap <= CERTIFICATE_TOLERANCE, f'gap {gap:.3g}')
+    gap, logged_gap = replayed.certificate.gap, logged.certificate_gap
+    report.check('certificate no looser', gap <= logged_gap + CERTIFICATE_TOLERANCE
+                 or 'better' in verdicts, f'gap {gap:.3g}, logged {logged_gap:.3g}')
     report.info['verdict'] = 'worse' if 'worse' in verdicts else \
         'better' if 'better' in verdicts else 'same'
 

@@ -16,11 +16,12 @@ ambushes (the value is RED's expected reward: the sum of the ambushes' takes) bo
 *Between poses.* With a start and a goal pose, RED's blocking chain of ``n`` discs
 (:mod:`~ambush_planner.continuous.chains`) plays the cut's part, and BLUE's routes are
 Section III's greedy separated through RED's region
-(:mod:`~ambush_planner.continuous.point_routes`, where it applies: start and goal near the
-map's outer walls), ``n`` of them, no two caught by one ambush. Here the proof of BLUE's side
-is the exposure evaluator's measurement: ``1 / n`` measured against the chain's ``1 / n``.
-This works on any map, occupancy grids included (the free cells as a polygon, obstacles
-inflated by the vehicle radius), and the routes must pass the map's own segment test.
+(:mod:`~ambush_planner.continuous.point_routes`; a terminal inside the free space is joined
+to the outer walls by a slit), ``n`` of them, no two caught by one ambush. Here the proof of
+BLUE's side is the exposure evaluator's measurement: ``1 / n`` measured against the chain's
+``1 / n``. This works on any map, occupancy grids included (the free cells as a polygon,
+obstacles inflated by the vehicle radius; grids up to :data:`MAX_GRID_CELLS`), and the routes
+must pass the map's own segment test.
 
 With ``k`` above the discs the routes still give ``k / n``, but nothing proves it optimal.
 
@@ -51,10 +52,10 @@ from shapely.geometry import LineString, Point
 from ..continuous.chains import BlockingChain, blocking_chain
 from ..continuous.cut import closed_gaps, critical_graph
 from ..continuous.game import solve_continuous
-from ..continuous.point_routes import (point_routes, reach, red_outside, terminal_circle,
-                                       terminal_radius)
+from ..continuous.point_routes import point_routes, reach, red_outside, terminal_radius
 from ..continuous.separation import ROUTE_TOLERANCE, RouteSpace, check_routes
 from ..errors import AmbushPlannerError
+from ..free_space import GridFreeSpace
 from ..polygon import PolygonEnvironment
 from .chain_bound import free_polygon
 from .settings import SampledGameSettings
@@ -66,6 +67,10 @@ from .world import World
 #: Routes between poses keep this fraction of R off the free space's edge (a grid's free
 #: cells' outline is also its occupied cells'; the grid's own segment test must pass them).
 CLEARANCE = 1e-6
+
+#: Grids of more cells are planned by the LP alone: making one a polygon, and the greedy on
+#: it, take seconds (a 2 x 2 km district at 0.5 m: 16M cells, about 5 s).
+MAX_GRID_CELLS = 4_000_000
 
 #: Most routes built between poses (RED's chain is searched up to as many discs).
 MAX_POINT_ROUTES = 32
@@ -83,8 +88,9 @@ class ExactRoutes:
     """The continuous game's BLUE routes (``(N, 2)`` polylines, metres, start -> goal, each
     taken with probability ``1 / num_routes``), their value ``k / num_routes`` and whether it
     is ``proven`` optimal (as many routes as RED's discs, ``k`` no more, RED's reward 1 at
-    each); RED's points (``(n, 2)``, m: on the cut, ``n = l_R``, or the blocking chain's) with
-    their rewards, each ambushed with probability ``value``; the ``seconds`` they took."""
+    each); RED's points (``(n, 2)``, m: on the cut, ``n = l_R``, or the blocking chain's,
+    none where no chain was found) with their rewards, each ambushed with probability
+    ``min(1, k / n)``; the ``seconds`` they took."""
 
     polylines: tuple[np.ndarray, ...]
     num_routes: int
@@ -93,6 +99,22 @@ class ExactRoutes:
     red_points: np.ndarray
     red_rewards: np.ndarray
     seconds: float = 0.0             # solving the continuous game and smoothing its routes
+
+    @property
+    def red_probability(self) -> float:
+        """RED's probability at each of its ``n`` points: ``k`` of them uniformly, ``k / n``
+        (at most 1; 0 with no points)."""
+        n = len(self.red_points)
+        return 0.0 if n == 0 else min(1.0, float(self.value * self.num_routes) / n)
+
+    @property
+    def lower_bound(self) -> float:
+        """What RED's points guarantee against any routes: each route meets one of the ``n``
+        discs, so ``min(1, k / n)`` times the least reward among them (0 with no points);
+        ``value`` when proven."""
+        if len(self.red_points) == 0:
+            return 0.0
+        return self.red_probability * float(np.min(self.red_rewards))
 
 
 def exact_routes(world: World, settings: SampledGameSettings, rewards: RewardField,
@@ -137,13 +159,12 @@ def _point_routes(world: World, settings: SampledGameSettings, rewards: RewardFi
                   start: np.ndarray, goal: np.ndarray) -> ExactRoutes | None:
     """Routes between a start and a goal pose (:mod:`~ambush_planner.continuous.point_routes`)
     on the map as the planner sees it, as many as fit; RED's points are those of a blocking
-    chain of as many discs, where one is found (the search goes no further)."""
+    chain of as many discs where one is found, else of the best chain found of any size
+    (the routes' lower bound), else none."""
     radius, safe = settings.ambush_radius, settings.safe_radius_m(at_pose=True)
-    terminal = terminal_radius(radius, safe)
-    # A terminal circle wholly in free space leaves no environment: the map need not be
-    # made a polygon (on a large grid that takes seconds) to find that out.
-    if terminal <= 0 or any(world.space.contains(terminal_circle(p, terminal)).all()
-                            for p in (start, goal)):
+    space = world.space
+    if terminal_radius(radius, safe) <= 0 or not _safe_discs_at(rewards, (start, goal), safe) \
+            or (isinstance(space, GridFreeSpace) and space.free.size > MAX_GRID_CELLS):
         return None
     started = time.perf_counter()
     free = free_polygon(world.space)
@@ -163,17 +184,27 @@ def _point_routes(world: World, settings: SampledGameSettings, rewards: RewardFi
         return None
     if not lines:
         return None
+    if not chain.separated:                  # no proof: RED's best chain found bounds the gap
+        chain = _chain(free, start, goal, radius, safe, world, None)
     if settings.smoothing:
         lines = _smoothed_between_poses(lines, world, radius,
                                         red_outside(world.region, start, goal, safe))
-    red = chain.centres if chain is not None and chain.separated else np.zeros((0, 2))
+    red = chain.centres if chain.separated else np.zeros((0, 2))
     return _exact(tuple(lines), red, len(red), settings, rewards, started)
 
 
+def _safe_discs_at(rewards: RewardField, poses: Sequence[np.ndarray], radius: float) -> bool:
+    """Whether RED's safe zones include the discs of ``radius`` (m) around each pose, as the
+    routes between poses assume (a replan from mid-route has its driven path instead)."""
+    discs = {(tuple(geometry.coords[0]), r) for geometry, r in rewards.safe
+             if isinstance(geometry, Point)}
+    return all((tuple(np.asarray(p, dtype=float)), radius) in discs for p in poses)
+
+
 def _chain(free: shapely.Geometry, start: np.ndarray, goal: np.ndarray, radius: float,
-           safe: float, world: World, discs: int) -> BlockingChain:
-    """RED's blocking chain of at most ``discs`` discs, the coarse lattice first (see
-    :data:`CHAIN_SPACINGS`); unseparated if there is none."""
+           safe: float, world: World, discs: int | None) -> BlockingChain:
+    """RED's blocking chain of at most ``discs`` discs (None: any), the coarse lattice first
+    (see :data:`CHAIN_SPACINGS`); unseparated if there is none."""
     for spacing in CHAIN_SPACINGS:
         chain = blocking_chain(free, tuple(start), tuple(goal), radius, safe,
                                red_region=world.region, max_discs=discs,

@@ -143,11 +143,12 @@ class SampledPlan:
 
     @property
     def certificate(self) -> Certificate:
-        """Bounds on the optimum: the LP's on the sampled sites, or, when the exact routes are
-        proven optimal, the continuous game's: RED's cut or blocking chain (``k / n``) below,
-        the routes' guarantee above."""
-        if self.exact is not None and self.exact.proven:
-            return Certificate(upper=self.guarantee.value, lower=float(self.exact.value))
+        """Bounds on the optimum: the LP's on the sampled sites, or, when the routes are the
+        continuous game's, the game against an ambush anywhere: the routes' guarantee above,
+        what RED's cut or blocking chain guarantees below (``k / n``; 0 where no chain was
+        found)."""
+        if self.exact is not None:
+            return Certificate(upper=self.guarantee.value, lower=self.exact.lower_bound)
         assert self.result is not None
         return self.result.certificate
 
@@ -373,7 +374,12 @@ def plan_built(built: SampledGame, *, method: str = 'auto',
     if rounds:
         result = dataclasses.replace(result, site_rounds=rounds,
                                      rounds_seconds=time.perf_counter() - started)
-    return result if exact is None else prefer_exact(result, exact, measured)
+    if exact is None:
+        return result
+    handed = prefer_exact(result, exact, measured)
+    if handed.exact is not None:
+        report(_solved(handed, rounds))
+    return handed
 
 
 class MeasuredRoutes(NamedTuple):
@@ -409,17 +415,17 @@ def exact_plan(built: SampledGame, exact: ExactRoutes,
 def _red_sites(exact: ExactRoutes) -> list[AmbushSite]:
     """RED's points (the cut's or the blocking chain's), each ambushed with probability
     ``k / n``."""
-    return [AmbushSite(float(x), float(y), float(exact.value), float(alpha))
+    return [AmbushSite(float(x), float(y), exact.red_probability, float(alpha))
             for (x, y), alpha in zip(exact.red_points, exact.red_rewards)]
 
 
 def prefer_exact(finished: SampledPlan, exact: ExactRoutes,
                  measured: MeasuredRoutes) -> SampledPlan:
     """``finished`` with the continuous game's routes ``exact`` (each ``1 / n``, as
-    ``measured``) and RED's points (each ``k / n``) if the routes' guarantee is no
-    higher than ``finished``'s (within the exposure evaluator's tolerance; RED's points only
-    when the routes are proven optimal and measured at ``k / n``), else ``finished`` as it
-    is."""
+    ``measured``) and RED's points (each ``k / n'`` on a chain of ``n'`` discs: what holds
+    against these routes) if the routes' guarantee is no higher than ``finished``'s (within
+    the exposure evaluator's tolerance; RED's points where a chain was found; proven only when
+    measured at ``k / n``), else ``finished`` as it is."""
     seconds = finished.guarantee_seconds + measured.seconds
     if measured.guarantee.value > finished.guarantee.value + EXPOSURE_TOLERANCE:
         return dataclasses.replace(finished, guarantee_seconds=seconds)
@@ -427,7 +433,7 @@ def prefer_exact(finished: SampledPlan, exact: ExactRoutes,
         exact = dataclasses.replace(exact, proven=False)     # measured above RED's bound
     return dataclasses.replace(finished, routes=measured.routes, guarantee=measured.guarantee,
                                smoothed=False, guarantee_seconds=seconds, exact=exact,
-                               red=_red_sites(exact) if exact.proven else finished.red)
+                               red=_red_sites(exact) if len(exact.red_points) else finished.red)
 
 
 def _solved(result: SampledPlan, site_round: int) -> Progress:

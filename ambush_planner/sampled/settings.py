@@ -88,9 +88,9 @@ class SampledGameSettings:
     - ``exact_routes``: hand out the continuous game's routes (:mod:`~ambush_planner.sampled.exact`)
       when their guarantee is no higher than the LP's routes': on a polygon map entered and
       left at its segments (vehicle radius 0) its ``l_R`` routes pairwise more than 2R apart;
-      between a start and a goal pose near the map's outer walls (any map) as many routes as
-      RED's blocking chain has discs, no two caught by one ambush. No length budget, a road
-      graph. When they are proven optimal no LP is solved. Default on.
+      between a start and a goal pose (any map; grids up to 4M cells) as many routes as fit,
+      no two caught by one ambush, proven when RED's blocking chain has as many discs. No
+      length budget, a road graph. When they are proven optimal no LP is solved. Default on.
     - ``guarantee_spacing``: the smallest cell side delta (m) down to which the continuous
       guarantee is refined (see :mod:`~ambush_planner.exposure`); default R / 1024.
     - ``seed``: seeds PRM*/RRG and random sites (``None``: fresh OS entropy).

@@ -20,7 +20,7 @@ import numpy as np
 
 from ..continuous.cut import ambush_cut
 from ..environments import paper_example, random_environment, rasterize
-from ..errors import NoPathError, SolverTimeout
+from ..errors import GoalOccupiedError, NoPathError, SolverTimeout, StartOccupiedError
 from ..polygon import PolygonEnvironment
 from .chain_bound import chain_bound
 from .planner import plan
@@ -178,22 +178,24 @@ class Study:
 EXACTNESS_FIELDS = ('environment', 'radius', 'map', 'l_R', 'optimum', 'value', 'attained',
                     'lp_value', 'exposure_ratio', 'guarantee_ratio', 'settled', 'num_vertices',
                     'site_rounds', 'robust', 'seconds', 'chain', 'bound_ratio', 'exact')
-#: The map kinds of the exactness study.
-EXACTNESS_MAPS = ('polygon', 'grid')
+#: The map kinds of the exactness study: the polygon map at its segments, its grid between
+#: poses near the sides, and the grid between poses inside the map.
+EXACTNESS_MAPS = ('polygon', 'grid', 'inside')
 
 
 @dataclass(frozen=True)
 class ExactnessConfig:
     """The exactness study: ``num_environments`` random 10 x 6 m polygon maps (seeded by
     ``seed``), each planned with the default settings as a polygon map (source and sink
-    segments) and rasterized at ``resolution`` (m) as an occupancy grid (start and goal at
-    mid-left and mid-right, ``margin`` m from the sides; safe discs 2R), for each R of
-    ``radii``; ``maps``: which of the two."""
+    segments) and rasterized at ``resolution`` (m) as an occupancy grid (``grid``: start and
+    goal at mid-left and mid-right, ``margin`` m from the sides; ``inside``: ``inside`` m from
+    them; safe discs 2R), for each R of ``radii``; ``maps``: which of the three."""
 
     num_environments: int = 50
     radii: tuple[float, ...] = (0.5, 0.8, 1.2)
     resolution: float = 0.05
     margin: float = 0.075
+    inside: float = 1.5
     seed: int = 2024
     maps: tuple[str, ...] = EXACTNESS_MAPS
 
@@ -215,18 +217,20 @@ def exactness_rows(config: ExactnessConfig, progress: Callable[[str], None] = la
         grid = rasterize(env, config.resolution).grid
         x0, y0, x1, y1 = env.free_space.bounds
         middle = 0.5 * (y0 + y1)
-        terminals = {'start': (x0 + config.margin, middle), 'goal': (x1 - config.margin, middle)}
+        poses = {kind: {'start': (x0 + off, middle), 'goal': (x1 - off, middle)}
+                 for kind, off in (('grid', config.margin), ('inside', config.inside))}
         for radius in config.radii:
             l_r = ambush_cut(env, radius).l_R
-            for kind, world, where in (('polygon', env, {}), ('grid', grid, terminals)):
+            for kind, world, where in (('polygon', env, {}), ('grid', grid, poses['grid']),
+                                       ('inside', grid, poses['inside'])):
                 if kind not in config.maps or (e, float(radius), kind) in done:
                     continue
                 settings = SampledGameSettings(ambush_radius=radius, seed=0)
                 started = time.perf_counter()
                 try:
                     result = plan(world, settings, **where)
-                except NoPathError:
-                    continue
+                except (NoPathError, StartOccupiedError, GoalOccupiedError):
+                    continue                 # an obstacle on a pose, or none between them
                 except SolverTimeout:        # the first solve did not end: no plan, say so
                     nan = float('nan')
                     progress(f'env {e} R = {radius:g} {kind}: timed out')
@@ -309,7 +313,7 @@ class ExactnessSummary:
 def summarise_exactness(rows: list[dict]) -> list[ExactnessSummary]:
     """Per map kind and R (in that order)."""
     out = []
-    for kind in ('polygon', 'grid'):
+    for kind in EXACTNESS_MAPS:
         for radius in sorted({float(r['radius']) for r in rows}):
             group = [r for r in rows if r['map'] == kind and float(r['radius']) == radius]
             if not group:

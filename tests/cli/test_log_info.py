@@ -6,6 +6,7 @@ import json
 import pytest
 import yaml
 
+from ..ros.maps import OPTIMUM
 from ..runlog.helpers import SHIPPED, copy_session, run_cli
 
 
@@ -22,13 +23,14 @@ def test_the_summary_counts_plans_values_and_dispatches(capsys):
     assert doc['dispatches_by_service'] == {'dispatch': 4, 'get_plan': 1, 'mission': 2}
     assert sum(p['dispatches'] for p in doc['plans']) == 7
     assert list(doc['missions'].values()) == [['PLANNING', 'DRIVING', 'DRIVING', 'CANCELED']]
-    # Values, in file order: the corridor map's three corridors are more than 2R apart, so one
-    # ambush gets 1/3 and two get 2/3 (the first two plans, and the mission's first plan from
-    # the same start); the polygon plan's routes hold against an ambush anywhere, so they cannot
-    # beat the continuous optimum 1/l_R = 1/5 (the paper's example, R = 1.3 m, l_R = 5). The
-    # replan from mid-route (its safe zone is the driven track) has no closed form.
+    # Values, in file order: from the corridor map's start one ambush gets the optimum 1/4
+    # and two get 2/4 (tests/ros/maps.py; the first two plans, and the mission's first plan
+    # from the same start); the polygon plan's routes hold against an ambush anywhere, so they
+    # cannot beat the continuous optimum 1/l_R = 1/5 (the paper's example, R = 1.3 m,
+    # l_R = 5). The replan from mid-route (its safe zone is the driven track) has no closed
+    # form.
     values = [p['value'] for p in doc['plans']]
-    assert values[:3] == pytest.approx([1 / 3, 2 / 3, 1 / 3], abs=1e-9)
+    assert values[:3] == pytest.approx([OPTIMUM, 2 * OPTIMUM, OPTIMUM], abs=1e-9)
     assert 1 / 5 - 1e-9 <= values[4] <= 1
     assert all(p['guaranteed_value'] == p['value'] for p in doc['plans'])
     assert doc['dispatch_seed'] == 12345 and doc['parameters']['graph_spacing'] == 0.5

@@ -10,7 +10,7 @@ from rclpy.serialization import serialize_message
 
 from ambush_planner.ros.conversions import occupancy_grid_msg
 
-from ..ros.maps import corridor_map
+from ..ros.maps import TOP_ROADBLOCK, corridor_map
 from ..runlog.helpers import (SHIPPED, SHIPPED_CHECK, copy_session, exact_on_shipped_cpu,
                               rewrite, run_cli)
 
@@ -47,12 +47,14 @@ def test_a_single_plan_file_replays_on_its_own(capsys):
 
 def test_a_log_whose_map_was_altered_exits_1(capsys, tmp_path):
     session = copy_session(tmp_path / 'log')
-    closed = serialize_message(occupancy_grid_msg(corridor_map(closed=True)))
+    # Only the bottom corridor left: 1/2 where the log says 1/4 (tests/runlog/test_replay.py).
+    closed = serialize_message(occupancy_grid_msg(corridor_map(closed=True,
+                                                               blocks=(TOP_ROADBLOCK,))))
     plan_file = next(session.glob('*_plan_0001-*.mcap'))
     rewrite(plan_file, lambda topic, data: closed if topic == '/map' else data)
     code, out, _ = run_cli(capsys, 'replay', str(session))
     assert code == 1
-    assert 'MISMATCH map digest' in out and 'MISMATCH value: logged 0.333' in out
+    assert 'MISMATCH map digest' in out and 'MISMATCH value: logged 0.25' in out
     assert 'mismatch(es)' in out.splitlines()[-1]
 
 

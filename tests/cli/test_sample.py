@@ -173,7 +173,7 @@ def test_the_cli_plans_what_the_core_plans_with_its_defaults(capsys, tmp_path, k
     assert doc['value'] == pytest.approx(core.value, abs=1e-12)
     assert (doc['exact'] is None) == (core.exact is None)
     if core.result is None:                       # the exact routes: no LP solved
-        assert doc['lp_value'] is None and kind == 'polygon'
+        assert doc['lp_value'] is None
     else:
         assert doc['lp_value'] == pytest.approx(core.lp_value, abs=1e-12)
     assert doc['settings']['robust'] == core.settings.robust

@@ -43,18 +43,18 @@ def test_study_options_are_validated(tmp_path, capsys):
 
 
 def test_the_exactness_study_writes_rows_a_figure_and_a_table(capsys, tmp_path):
-    """One environment at R = 1.2 m: a polygon plan and its rasterized grid's, each with its
-    value bracketed (guarantee / exposure within 5 %) and the polygon's exposure exactly
-    1/l_R."""
+    """One environment at R = 1.2 m: a polygon plan and its rasterized grid's (between poses
+    near the sides, and inside), each with its value bracketed (guarantee / exposure within
+    5 %) and the polygon's exposure exactly 1/l_R."""
     import csv
     from ambush_planner.cli import main
     assert main(['study', '--exactness', '--environments', '1', '--radii', '1.2',
                  '--out', str(tmp_path)]) == 0
     out = capsys.readouterr().out
-    assert 'polygon' in out and 'grid' in out
+    assert 'polygon' in out and 'grid' in out and 'inside' in out
     with open(tmp_path / 'exactness.csv', newline='') as f:
         rows = {r['map']: r for r in csv.DictReader(f)}
-    assert set(rows) == {'polygon', 'grid'}
+    assert set(rows) == {'polygon', 'grid', 'inside'}
     assert float(rows['polygon']['exposure_ratio']) == pytest.approx(1.0, abs=1e-9)
     for row in rows.values():
         assert 1.0 - 1e-12 <= float(row['guarantee_ratio']) <= 1.05

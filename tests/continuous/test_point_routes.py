@@ -7,7 +7,8 @@ import pytest
 from shapely.geometry import LineString, Point, Polygon, box
 
 from ambush_planner.continuous.chains import blocking_chain
-from ambush_planner.continuous.point_routes import leg, point_routes, terminal_environment
+from ambush_planner.continuous.point_routes import (SLIT_WIDTH, leg, point_routes,
+                                                     terminal_environment)
 from ambush_planner.environments import corridor
 from ambush_planner.exposure import exposure
 
@@ -23,19 +24,26 @@ def _worst(lines, region, start, goal, safe):
     return exposure(routes, R, red)
 
 
-@pytest.mark.parametrize('height, discs', [
+@pytest.mark.parametrize('height, start, goal, discs', [
     # 5R high: three routes fit (y = 0, 2.5 R, 5R are 2.5 R apart) and RED's three discs
     # across the corridor meet every path (tests/continuous/test_chains.py derives the 3).
-    (2.5, 3),
+    (2.5, (0.05, 1.25), (9.95, 1.25), 3),
     # 12R high, start and goal 0.1 R off the end walls: around a safe disc of 2R a disc of R
     # covers at most 60 degrees of the turn, and the free half-turn about the start is
     # 180 + 2 asin(0.05) = 185.7 degrees, so RED needs 4 discs there (a chain across the
     # corridor needs 6); four routes leaving the start 61.9 degrees apart fit in it.
-    (6.0, 4),
+    (6.0, (0.05, 3.0), (9.95, 3.0), 4),
+    # The 5R corridor with start and goal inside it (their terminal discs meet no wall: each
+    # is slit to the end wall behind it). RED's three discs across it, between the safe
+    # discs, still meet every path; three routes still fit: the outer two leave the start
+    # more than 60 degrees from the middle one (a point 2R from the start then lies more
+    # than R from both) and run along the walls.
+    (2.5, (3.0, 1.25), (7.0, 1.25), 3),
+    (2.5, (3.0, 0.6), (7.0, 1.9), 3),
 ])
-def test_as_many_routes_as_red_needs_discs_and_no_ambush_catches_two(height, discs):
+def test_as_many_routes_as_red_needs_discs_and_no_ambush_catches_two(height, start, goal,
+                                                                     discs):
     env = corridor(10.0, height)
-    start, goal = (0.05, height / 2), (9.95, height / 2)
     chain = blocking_chain(env.free_space, start, goal, R, 2 * R)
     assert chain.separated and chain.length == discs
     lines = point_routes(env.free_space, start, goal, R, 2 * R, env.boundary, 10)
@@ -55,17 +63,25 @@ def test_routes_stop_at_max_routes_top_first():
     assert lines[0][:, 1].max() > lines[1][:, 1].max()      # the first hugs the top wall
 
 
-def test_a_start_inside_the_free_space_has_no_terminal_environment():
-    # The terminal discs ((2R - R) / 2 = R/2 around the terminals) lie inside the free space:
-    # no stretch of the outer ring to enter by.
+def test_a_terminal_inside_the_free_space_is_slit_to_the_wall_behind_it():
     env = corridor(10.0, 6.0)
     start, goal = np.array([3.0, 3.0]), np.array([7.0, 3.0])
-    assert terminal_environment(env.free_space, start, goal, R, 2 * R) is None
-    assert point_routes(env.free_space, start, goal, R, 2 * R, env.boundary, 5) == []
-    # Near the end walls there is one.
-    near = terminal_environment(env.free_space, np.array([0.1, 3.0]), np.array([9.9, 3.0]),
-                                R, 2 * R)
-    assert near is not None and near.source.length > 0 and near.sink.length > 0
+    inside = terminal_environment(env.free_space, start, goal, R, 2 * R)
+    # The terminal discs ((2R - R) / 2 = R/2) meet no wall: a strip SLIT_WIDTH R wide runs
+    # from each terminal away from the other, to the end wall, and the source and sink are
+    # the rest of their circles.
+    full, gap = 2 * np.pi * R / 2, SLIT_WIDTH * R
+    for arc, centre in ((inside.source, start), (inside.sink, goal)):
+        assert arc.length == pytest.approx(full - gap, rel=1e-3)
+        assert np.allclose(np.linalg.norm(np.asarray(arc.coords) - centre, axis=1), R / 2, atol=1e-5)
+    assert not inside.free_space.intersects(LineString([(0.0, 3.0), (2.75, 3.0)]))
+    assert not inside.free_space.intersects(LineString([(7.25, 3.0), (10.0, 3.0)]))
+    # A terminal near a wall is not slit: its disc already meets the outer ring.
+    ends = [(0.1, 3.0), (9.9, 3.0)]
+    near = terminal_environment(env.free_space, *map(np.array, ends), R, 2 * R)
+    discs = sum(env.free_space.intersection(Point(p).buffer(R / 2, quad_segs=64)).area
+                for p in ends)
+    assert near.free_space.area == pytest.approx(env.free_space.area - discs, rel=1e-6)
 
 
 def test_safe_discs_no_larger_than_r_leave_no_room_for_legs():

@@ -15,13 +15,26 @@ RADIUS = 1.0               # ambush reach R (m)
 BUILDINGS = [(6.0, 10.0, 2.5, 4.0), (6.0, 10.0, 6.0, 7.5)]
 #: Closing the middle corridor.
 ROADBLOCK = (7.0, 9.0, 4.0, 6.0)
+#: Closing the top corridor.
+TOP_ROADBLOCK = (7.0, 9.0, 7.5, 10.0)
+#: The optimum from START to GOAL with R = RADIUS, safe discs of 2R and one ambush: exactly
+#: 1/4, open or with the middle corridor closed. RED: four closed discs of R centred 2R from
+#: START at 90, 30, -30 and -90 degrees meet one another (their centres are 2R apart) and,
+#: the first and last, the west wall (R away): with the wall they enclose START, so every
+#: route meets one of them. BLUE: four routes, no two caught by one ambush outside the safe
+#: discs (the exact routes between poses, which the node's plan hands out), measured by the
+#: exposure evaluator. ``k`` ambushes (k <= 4): k/4. The LP alone, on the node's sites, gets
+#: 1/3 (one route per corridor).
+OPTIMUM = 1 / 4
 
 
-def corridor_map(closed: bool = False, scale: int = 1) -> OccupancyGrid:
-    """The three-corridor map; ``closed`` blocks the middle corridor; ``scale`` refines cells."""
+def corridor_map(closed: bool = False, scale: int = 1,
+                 blocks: tuple[tuple[float, float, float, float], ...] = ()) -> OccupancyGrid:
+    """The three-corridor map; ``closed`` blocks the middle corridor; ``scale`` refines cells;
+    ``blocks``: more boxes (x0, x1, y0, y1) occupied."""
     res = RESOLUTION / scale
     data = np.zeros((int(round(HEIGHT / res)), int(round(WIDTH / res))), dtype=np.int8)
-    for x0, x1, y0, y1 in BUILDINGS + ([ROADBLOCK] if closed else []):
+    for x0, x1, y0, y1 in BUILDINGS + ([ROADBLOCK] if closed else []) + list(blocks):
         data[int(round(y0 / res)):int(round(y1 / res)), int(round(x0 / res)):int(round(x1 / res))] = 100
     return OccupancyGrid(data=data, resolution=res, origin=(0.0, 0.0, 0.0), frame_id='map')
 

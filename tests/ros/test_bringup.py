@@ -13,7 +13,7 @@ from ambush_planner.ros.conversions import occupancy_grid_msg
 from ambush_planner.ros.parameters import PARAMETER_FILE
 
 from ..disk import fill
-from .maps import corridor_map
+from .maps import OPTIMUM, corridor_map
 from .harness import DiagnosticsListener, level
 from .test_node import NODE, PARAMETERS, MapPublisher, plan_request, plan_when_map_arrives
 
@@ -41,7 +41,7 @@ def test_the_node_starts_from_the_parameter_file_with_an_integer_for_a_float(sta
     assert response.error_code == PlanRoute.Response.NONE, response.error_msg
     d = response.distribution
     assert d.ambush_radius == 1.0
-    assert d.game_value == pytest.approx(1 / 3, abs=1e-7)     # three corridors, as in test_node
+    assert d.game_value == pytest.approx(OPTIMUM, abs=1e-7)   # derived in maps.py
 
 
 # --- the lifecycle, driven as a lifecycle manager drives it -----------------------------------

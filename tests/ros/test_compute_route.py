@@ -15,7 +15,7 @@ from ambush_planner.progress import GRAPH_BUILT, SOLVED, SOLVER_ROUND, STARTED
 from ambush_planner.routes import with_point_count
 from ambush_planner.ros.conversions import occupancy_grid_msg, path_points
 
-from .maps import GOAL, START, corridor_map
+from .maps import GOAL, OPTIMUM, START, corridor_map
 from .missions import NODE, PARAMETERS, Vehicle
 from .test_node import MapPublisher, pose
 
@@ -86,14 +86,17 @@ def test_feedback_arrives_and_the_result_carries_a_path(planner):
     assert np.allclose(points[0], START) and np.allclose(points[-1], GOAL)
     assert any(np.allclose(with_point_count(path_points(r.path), len(points)), points)
                for r in result.distribution.routes)
-    assert result.distribution.game_value == pytest.approx(1 / 3, abs=1e-7)
+    assert result.distribution.game_value == pytest.approx(OPTIMUM, abs=1e-7)
     stages = [f.stage for f in feedback]
     assert stages[:2] == [STARTED, GRAPH_BUILT] and 'vertices' in feedback[1].detail
     rounds = [f for f in feedback if f.stage == SOLVER_ROUND]
     assert rounds and all(f.lower_bound <= f.upper_bound + 1e-7 for f in rounds)
-    # the last round's bounds bracket the value (the solver stops when they meet)
-    assert rounds[-1].lower_bound - 1e-7 <= result.distribution.game_value \
-        <= rounds[-1].upper_bound + 1e-7
+    # the last solved stage is the plan handed out: its bounds bracket the value (the LP's
+    # rounds bound the LP on its sites; the exact routes between poses do better here)
+    solved = [f for f in feedback if f.stage == SOLVED]
+    assert solved and solved[-1].upper_bound == pytest.approx(result.distribution.game_value)
+    assert solved[-1].lower_bound <= result.distribution.game_value \
+        <= rounds[-1].lower_bound + 1e-7
     # a query: the plan is kept for dispatch by id
     drawn = client.call(DispatchRoute, f'{NODE}/dispatch',
                         DispatchRoute.Request(plan_id=result.distribution.plan_id))

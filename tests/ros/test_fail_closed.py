@@ -27,7 +27,7 @@ from ambush_planner.runlog.reader import read_log
 from ..disk import fill, make_room
 from ..test_sros2_policy import rules
 from .harness import DiagnosticsListener, level
-from .maps import corridor_map
+from .maps import OPTIMUM, corridor_map
 from .test_compute_route import children
 from .test_node import (NODE, PARAMETERS, MapPublisher, plan_request, plan_when_map_arrives,
                         pose)
@@ -115,7 +115,7 @@ def test_solves_whose_callers_were_answered_stop_and_free_the_queue(start_node, 
         set_parameter(client, name, value)
     light = client.call(PlanRoute, f'{NODE}/plan_route', plan_request())
     assert light.error_code == E.NONE, light.error_msg
-    assert light.distribution.game_value == pytest.approx(1 / 3, abs=1e-7)   # three corridors
+    assert light.distribution.game_value == pytest.approx(OPTIMUM, abs=1e-7)
 
 
 # --- side channels -------------------------------------------------------------------------------

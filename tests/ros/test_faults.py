@@ -22,7 +22,7 @@ from ambush_planner.ros.conversions import occupancy_grid_msg
 from ambush_planner.ros.domain import local_ros_env
 
 from .harness import wait_for_map
-from .maps import GOAL, START, corridor_map
+from .maps import GOAL, OPTIMUM, START, corridor_map
 from .missions import Vehicle
 from .test_compute_route import SLOW, Goals
 from .test_node import (NODE, PARAMETERS, MapPublisher, plan_request, plan_when_map_arrives,
@@ -68,7 +68,7 @@ def test_a_rejected_map_keeps_the_last_good_one(planner):
         assert words in node.output().splitlines()[-1] or words in node.output()
     response = client.call(PlanRoute, f'{NODE}/plan_route', plan_request())
     assert response.error_code == E.NONE
-    assert response.distribution.game_value == pytest.approx(1 / 3, abs=1e-7)   # old map
+    assert response.distribution.game_value == pytest.approx(OPTIMUM, abs=1e-7)   # old map
     assert node.process.poll() is None
 
 

@@ -20,7 +20,7 @@ from ambush_planner.runlog.reader import read_log
 from ambush_planner.sampled.maneuvers import ARC_STEP
 
 from .harness import LATCHED, wait_for_map
-from .maps import GOAL, RESOLUTION, START, corridor_map, crosses, in_free_space
+from .maps import GOAL, OPTIMUM, RESOLUTION, START, corridor_map, crosses, in_free_space
 from .missions import NODE, PARAMETERS, MapStream, Vehicle
 from .test_node import MapPublisher, plan_request, pose
 
@@ -73,7 +73,7 @@ def test_a_goal_starts_a_mission_from_the_vehicle_pose_and_arrival_ends_it(missi
                for r in d.routes)
     # Dense enough for a controller: poses about a graph spacing (0.5 m) apart, or closer.
     assert np.hypot(*np.diff(path, axis=0).T).max() <= 0.5 * 1.5
-    assert d.game_value == pytest.approx(1 / 3, abs=1e-7)       # three corridors, from START
+    assert d.game_value == pytest.approx(OPTIMUM, abs=1e-7)     # from START (maps.py)
     # ~/markers (latched) draws that plan: a line per route, as wide as its probability times
     # R, a disc of radius R per RED site, and the safe zones at its ends.
     markers = []

@@ -40,7 +40,8 @@ def test_a_stored_plan_keeps_the_routes_but_not_the_graph_and_lp():
     data = np.zeros((40, 40), dtype=np.int8)
     data[10:30, 18:22] = 100                               # a wall in the middle: two ways round
     grid = OccupancyGrid(data=data, resolution=0.25)
-    sampled = plan(grid, SampledGameSettings(ambush_radius=1.5, graph_spacing=0.5, seed=0),
+    sampled = plan(grid, SampledGameSettings(ambush_radius=1.5, graph_spacing=0.5, seed=0,
+                                             exact_routes=False),     # a plan with an LP
                    start=(1.0, 5.0), goal=(9.0, 5.0))
     message = SimpleNamespace(plan_id='0001')              # the node's RouteDistribution
     stored = StoredPlan.of('0001', SimpleNamespace(), message, sampled)

@@ -134,6 +134,23 @@ def test_a_call_that_leaves_the_child_large_replaces_it_with_a_fresh_one(solver)
     assert solver.pid == small and solver.recycled == 1
 
 
+def churn(size: int) -> int:
+    """In the child: touch ``size`` bytes in 64 kB blocks (below glibc's mmap threshold: they
+    come from the heap), keep a 100 kB block allocated above them (too large for the holes
+    the blocks' temporaries left) and free the rest, as a solve's temporary arrays leave the
+    heap: free, but not at its top, where glibc would give it back by itself."""
+    blocks = [bytearray(b'\1' * 65_536) for _ in range(size // 65_536)]
+    _held.append(bytearray(b'\1' * 100_000))
+    del blocks
+    return os.getpid()
+
+
+def test_a_call_s_freed_heap_goes_back_to_the_system_and_the_child_is_kept(solver):
+    first = solver.call(os.getpid)
+    assert solver.call(churn, 2 * solver.baseline) == first
+    assert solver.recycled == 0 and solver.resident_bytes() <= RECYCLE_FACTOR * solver.baseline
+
+
 def test_close_during_a_call_cancels_it_and_leaves_the_pipe_to_its_thread(solver):
     solver.call(os.getpid)
     outcome = []

@@ -13,7 +13,7 @@ from ambush_planner.runlog import read_log
 from ambush_planner.runlog.replay import Outcome, Report, compare, replay
 from ambush_planner.sampled import SampledGameSettings
 
-from ..ros.maps import corridor_map
+from ..ros.maps import TOP_ROADBLOCK, corridor_map
 from .helpers import SHIPPED, SHIPPED_CHECK, copy_session, exact_on_shipped_cpu, rewrite
 
 
@@ -42,12 +42,15 @@ def first_plan_file(session):
 
 def test_a_changed_map_fails_its_digest_and_its_replay(tmp_path):
     session = copy_session(tmp_path / 'log')
-    closed = serialize_message(occupancy_grid_msg(corridor_map(closed=True)))
+    # Only the bottom corridor left (2.5 m = 2.5 R wide): RED's two discs across it meet every
+    # route and two routes more than 2R apart fit in it, so 1/2 where the log says 1/4.
+    closed = serialize_message(occupancy_grid_msg(corridor_map(closed=True,
+                                                               blocks=(TOP_ROADBLOCK,))))
     rewrite(first_plan_file(session), lambda topic, data: closed if topic == '/map' else data)
     report = replay(read_log(session))
     plan_id = report.plans[0].ident
     assert {('plan', plan_id, 'map digest'), ('plan', plan_id, 'value')} <= failed(report)
-    assert report.plans[0].info['replayed_value'] == pytest.approx(0.5)   # two corridors left
+    assert report.plans[0].info['replayed_value'] == pytest.approx(0.5)
 
 
 def test_a_changed_map_cell_that_does_not_change_the_plan_still_fails_the_digest(tmp_path):
@@ -272,3 +275,26 @@ def test_the_pytest_helper_works_from_a_plain_test_file(tmp_path):
                           str(test)], cwd=tmp_path, capture_output=True, text=True)
     assert run.returncode == 0, run.stdout + run.stderr
     assert '1 passed' in run.stdout
+
+
+def test_a_replayed_plan_no_better_than_logged_must_be_proven_as_far(tmp_path):
+    # The shipped first plan's certificate is open (its four routes are the optimum, but RED's
+    # ring only touches: tests/ros/maps.py). Logged as closed, a replay at the same value
+    # would prove less than the log claims: it fails; logged at a higher value it is better,
+    # and the open gap is no loss.
+    from ambush_planner_msgs.msg import RouteDistribution
+
+    def closed(topic: str, data: bytes) -> bytes:
+        if not topic.endswith('route_distribution'):
+            return data
+        msg = deserialize_message(data, RouteDistribution)
+        msg.certificate_gap = 0.0
+        return serialize_message(msg)
+
+    session = copy_session(tmp_path / 'log')
+    rewrite(first_plan_file(session), closed)
+    report = replay(read_log(session), check='equivalent')
+    assert ('plan', report.plans[0].ident, 'certificate no looser') in failed(report)
+    assert report.plans[0].info['verdict'] == 'same'
+    better = replay(read_log(tampered_value(session, 1.5)), check='equivalent')
+    assert better.plans[0].info['verdict'] == 'better' and better.plans[0].ok

@@ -13,13 +13,16 @@ from ambush_planner.continuous.cut import ambush_cut
 from ambush_planner.continuous.separation import check_routes
 from ambush_planner.environments import corridor, random_environment, rasterize
 from ambush_planner.occupancy import OccupancyGrid
-from ambush_planner.sampled import SampledGameSettings, build, finish_plan, plan
+from ambush_planner.sampled import SafeZone, SampledGameSettings, build, finish_plan, plan
+from ambush_planner.sampled import exact as exact_module
 from ambush_planner.sampled.exact import exact_routes
 from ambush_planner.sampled.planner import MeasuredRoutes, PlannedRoute, prefer_exact
 from ambush_planner.solvers import solve
 from ambush_planner.sampled.sites import RewardField
 from ambush_planner.sampled.smoothing import turn_angles
 from ambush_planner.sampled.world import make_world
+
+from ..ros.maps import GOAL, OPTIMUM, RADIUS, START, corridor_map
 
 
 @pytest.mark.parametrize('seed, radius', [(3, 0.5), (4, 0.8), (4, 1.2)])
@@ -52,13 +55,23 @@ def test_k_ambushes_get_k_over_l_r_proven_up_to_l_r():
     (dict(exact_routes=False), {}),
     (dict(vehicle_radius=0.1), {}),
     (dict(max_length_ratio=1.2), {}),
-    # Poses 0.5 m from the end walls: the terminal discs ((1.6 - 0.8) / 2 = 0.4 m) are inside.
-    ({}, dict(start=(0.5, 3.0), goal=(9.5, 3.0))),
+    # No safe discs at the poses: no terminal discs for the routes to meet in.
+    (dict(safe_radius=0.0), dict(start=(0.5, 3.0), goal=(9.5, 3.0))),
 ])
 def test_the_lp_plans_where_the_exact_routes_do_not_apply(changes, ends):
     env = corridor(10.0, 6.0)
     result = plan(env, SampledGameSettings(ambush_radius=0.8, site_rounds=0, **changes), **ends)
     assert result.exact is None and not result.proven_optimal
+
+
+def test_a_grid_of_more_than_max_grid_cells_is_planned_by_the_lp(monkeypatch):
+    grid = rasterize(corridor(10.0, 6.0), 0.05).grid             # 200 x 120 cells
+    ends = dict(start=(0.075, 3.0), goal=(9.925, 3.0))
+    settings = SampledGameSettings(ambush_radius=1.2, site_rounds=0)
+    monkeypatch.setattr(exact_module, 'MAX_GRID_CELLS', 200 * 120)
+    assert plan(grid, settings, **ends).exact is not None
+    monkeypatch.setattr(exact_module, 'MAX_GRID_CELLS', 200 * 120 - 1)
+    assert plan(grid, settings, **ends).exact is None
 
 
 def test_a_reward_below_one_on_the_cut_leaves_them_unproven_and_the_lower_guarantee_wins():
@@ -71,7 +84,10 @@ def test_a_reward_below_one_on_the_cut_leaves_them_unproven_and_the_lower_guaran
     assert not result.proven_optimal
     assert result.value <= lp.value + 1e-9
     assert result.value == pytest.approx(0.5 / 4, abs=1e-9)     # half of 1/l_R, by the routes
-    assert all(s.reward == pytest.approx(0.5) for s in result.red)   # the LP's sites, not the cut
+    # RED's cut, each point at reward 0.5, still takes 1/4 x 0.5 from any routes: the
+    # certificate closes at 1/8, though the routes are not counted as proven.
+    assert len(result.red) == 4 and all(s.reward == pytest.approx(0.5) for s in result.red)
+    assert result.certificate.lower == pytest.approx(0.5 / 4) and result.certificate.closes()
 
 
 @pytest.mark.parametrize('seed', [3, 4])
@@ -90,16 +106,19 @@ def test_smoothing_keeps_the_exact_routes_separated_and_only_softens_their_turns
     assert sum(len(p) for p in smooth.polylines) < sum(len(p) for p in rough.polylines)
 
 
-@pytest.mark.parametrize('radius, discs', [
+@pytest.mark.parametrize('radius, start, goal, discs', [
     # Start and goal 0.075 m off the end walls of a 10 x 6 m corridor, safe discs of 2R.
     # R = 0.5: around a safe disc a disc of R covers at most 60 degrees of the turn and the
     # free turn is 180 + 2 asin(0.075) = 188.6 degrees: 4 discs (across the corridor, 6).
     # R = 1.2: across the corridor ceil(6 / 2.4) = 3 (around the start, 4).
-    (0.5, 4), (1.2, 3),
+    (0.5, (0.075, 3.0), (9.925, 3.0), 4), (1.2, (0.075, 3.0), (9.925, 3.0), 3),
+    # Start and goal inside the corridor, 2.5 m from its ends (their terminal discs slit to
+    # the end walls). R = 0.8: across it ceil(6 / 1.6) = 4 discs between the safe discs
+    # (around a safe disc, more than 6); four routes 2 m apart fit.
+    (0.8, (2.5, 3.0), (7.5, 3.0), 4),
 ])
-def test_grid_defaults_between_poses_meet_red_s_chain_with_no_lp(radius, discs):
+def test_grid_defaults_between_poses_meet_red_s_chain_with_no_lp(radius, start, goal, discs):
     grid = rasterize(corridor(10.0, 6.0), 0.05).grid
-    start, goal = (0.075, 3.0), (9.925, 3.0)
     settings = SampledGameSettings(ambush_radius=radius, seed=0)
     result = plan(grid, settings, start=start, goal=goal)
     assert result.exact is not None and result.proven_optimal and result.result is None
@@ -127,4 +146,33 @@ def test_routes_measured_above_red_s_bound_may_be_handed_out_but_are_not_proven(
     handed = prefer_exact(dataclasses.replace(lp, guarantee=dataclasses.replace(
         lp.guarantee, value=0.4)), exact, measured)
     assert handed.exact is not None and handed.value == 0.3
-    assert not handed.proven_optimal and handed.red == lp.red
+    # Not proven, but RED's cut of four discs still bounds any routes at 1/4: it is RED's
+    # strategy, and the certificate's lower bound.
+    assert not handed.proven_optimal and len(handed.red) == 4
+    assert [s.probability for s in handed.red] == [0.25] * 4
+    assert handed.certificate.lower == 0.25 and handed.certificate.upper == 0.3
+
+
+def test_a_plan_from_mid_route_has_no_exact_routes_between_poses():
+    # The routes between poses need RED kept out of the disc of 2R around the start; a plan
+    # from mid-route keeps RED off the driven path instead, so the LP plans it.
+    grid = rasterize(corridor(10.0, 6.0), 0.05).grid
+    settings = SampledGameSettings(ambush_radius=1.2, site_rounds=0)
+    start, goal = (2.5, 3.0), (9.925, 3.0)
+    assert plan(grid, settings, start=start, goal=goal).exact is not None
+    driven = (SafeZone.along([(0.075, 3.0), start], 1.2),)
+    assert plan(grid, settings, start=start, goal=goal, start_zones=driven).exact is None
+
+
+def test_unproven_routes_between_poses_carry_red_s_best_chain_as_their_lower_bound():
+    # The three-corridor map from its start: four routes at the optimum 1/4, whose proof (a
+    # ring of four discs that only touch, tests/ros/maps.py) the chain search does not count;
+    # the best chain it finds crosses the corridors, at most two discs each.
+    settings = SampledGameSettings(ambush_radius=RADIUS, seed=0)
+    result = plan(corridor_map(), settings, start=START, goal=GOAL)
+    assert result.exact is not None and not result.proven_optimal
+    assert result.value == pytest.approx(OPTIMUM, abs=1e-9) and len(result.routes) == 4
+    n = len(result.red)
+    assert 4 < n <= 6 and [s.probability for s in result.red] == pytest.approx([1 / n] * n)
+    assert result.certificate.lower == pytest.approx(1 / n)
+    assert result.certificate.upper == result.value

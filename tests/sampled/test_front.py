@@ -36,9 +36,10 @@ def test_the_demo_city_front_has_the_three_streets_breakpoints(front, city):
     assert budgets == sorted(budgets)
     # The routes handed out (smoothed) drive no more than their budget.
     assert all(p.expected_length <= b * (1 + 1e-9) for p, b in zip(front.plans, budgets))
-    # The right end is the unbudgeted optimum, at no more driving than the unbudgeted plan's
-    # graph routes.
-    unbudgeted = plan(grid, SampledGameSettings(ambush_radius=radius), **ends)
+    # The right end is the unbudgeted optimum, at no more driving than the unbudgeted LP
+    # plan's graph routes.
+    unbudgeted = plan(grid, SampledGameSettings(ambush_radius=radius, exact_routes=False),
+                      **ends)
     assert front.plans[-1].value == pytest.approx(unbudgeted.value, abs=1e-9)
     assert budgets[-1] <= unbudgeted.game.expected_length(unbudgeted.result.flow) + 1e-9
     assert unbudgeted.shortest_length == pytest.approx(front.shortest_length)

@@ -93,7 +93,7 @@ def test_grids_get_gap_sites_only_when_asked():
     data[10:20, 15:25] = 100
     grid = OccupancyGrid(data, 0.25)
     kwargs = dict(start=(1.0, 3.5), goal=(9.0, 3.5))
-    common = dict(ambush_radius=0.8, graph_spacing=0.4)
+    common = dict(ambush_radius=0.8, graph_spacing=0.4, exact_routes=False)    # the LP's sites
     default = plan(grid, SampledGameSettings(**common), **kwargs)
     asked = plan(grid, SampledGameSettings(gap_sites=True, **common), **kwargs)
     assert asked.game.site_xy.shape[0] > default.game.site_xy.shape[0]

@@ -133,7 +133,8 @@ def test_grid_with_start_and_goal_and_node_rule():
     data[5:25, 18:22] = 100                    # a wall in the middle, open above and below
     grid = OccupancyGrid(data, 0.25, (0.0, 0.0, 0.0), frame_id='odom')
     for rule in ('segment', 'nodes'):
-        result = plan(grid, SampledGameSettings(ambush_radius=1.0, capture=rule, safe_radius=1.5),
+        result = plan(grid, SampledGameSettings(ambush_radius=1.0, capture=rule, safe_radius=1.5,
+                                                exact_routes=False),       # the LP's rules
                       start=(1.0, 3.75), goal=(9.0, 3.75))
         assert result.frame_id == 'odom'
         assert result.value == pytest.approx(0.5, abs=1e-9) and result.certificate.closes()
@@ -181,7 +182,7 @@ def test_a_plan_the_time_limit_stops_hands_out_the_best_routes_with_their_guaran
     # Sites every R / 10 on a 0.25 m grid: the first solve needs far more than 0.5 s.
     grid = corridor_map()
     settings = SampledGameSettings(ambush_radius=1.0, graph_spacing=0.25, ambush_spacing=0.1,
-                                   capture='nodes', seed=0)
+                                   capture='nodes', seed=0, exact_routes=False)
     stopped = plan(grid, settings, start=START, goal=GOAL, time_limit=0.5)
     assert stopped.stopped_after >= 1 and not stopped.certificate.closes()
     assert not stopped.smoothed and stopped.site_rounds == 0

@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 13959012787
+    nanoseconds: 17056477527
   starting_time:
-    nanoseconds_since_epoch: 1797754825537737100
+    nanoseconds_since_epoch: 1798189314680325101
   message_count: 25
   topics_with_message_count:
   - topic_metadata:
@@ -143,149 +143,149 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-4e5aecd1.mcap
+  - 000001_plan_0001-fca00994.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-2afbc801.mcap
+  - 000005_plan_0002-5e285dfe.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
   - 000008_dispatch_000004.mcap
   - 000009_mission_mission-0001_000001.mcap
-  - 000010_plan_0003-1b4ec341.mcap
+  - 000010_plan_0003-df97a1b2.mcap
   - 000011_dispatch_000005.mcap
   - 000012_mission_mission-0001_000002.mcap
-  - 000013_plan_0004-860a9abb.mcap
+  - 000013_plan_0004-e17d2f2c.mcap
   - 000014_dispatch_000006.mcap
   - 000015_mission_mission-0001_000003.mcap
   - 000016_mission_mission-0001_000004.mcap
-  - 000017_plan_0005-d20e29a8.mcap
+  - 000017_plan_0005-fe9b8a16.mcap
   - 000018_plan_route_000003.mcap
   - 000019_dispatch_000007.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797754825303962663
+      nanoseconds_since_epoch: 1798189312148976922
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-4e5aecd1.mcap
+  - path: 000001_plan_0001-fca00994.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797754825537737100
+      nanoseconds_since_epoch: 1798189314680325101
     duration:
-      nanoseconds: 1140947204
+      nanoseconds: 2281561516
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797754826541882211
+      nanoseconds_since_epoch: 1798189315605000670
     duration:
-      nanoseconds: 151201739
+      nanoseconds: 1379759102
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797754827714462100
+      nanoseconds_since_epoch: 1798189318001040754
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797754827737935881
+      nanoseconds_since_epoch: 1798189318012612219
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-2afbc801.mcap
+  - path: 000005_plan_0002-5e285dfe.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797754825537737100
+      nanoseconds_since_epoch: 1798189314680325101
     duration:
-      nanoseconds: 2341562889
+      nanoseconds: 4529671394
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797754827750378790
+      nanoseconds_since_epoch: 1798189318019948685
     duration:
-      nanoseconds: 136625098
+      nanoseconds: 1197087575
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797754827900075657
+      nanoseconds_since_epoch: 1798189319226247776
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000008_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797754828915501654
+      nanoseconds_since_epoch: 1798189320238196239
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000009_mission_mission-0001_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797754829215485672
+      nanoseconds_since_epoch: 1798189320676216710
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000010_plan_0003-1b4ec341.mcap
+  - path: 000010_plan_0003-df97a1b2.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797754825537737100
+      nanoseconds_since_epoch: 1798189314680325101
     duration:
-      nanoseconds: 3787069908
+      nanoseconds: 7063585856
     message_count: 2
   - path: 000011_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797754829333589256
+      nanoseconds_since_epoch: 1798189321747942080
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000012_mission_mission-0001_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797754829348847027
+      nanoseconds_since_epoch: 1798189321755168470
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000013_plan_0004-860a9abb.mcap
+  - path: 000013_plan_0004-e17d2f2c.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797754825537737100
+      nanoseconds_since_epoch: 1798189314680325101
     duration:
-      nanoseconds: 5960326887
+      nanoseconds: 11123482529
     message_count: 3
   - path: 000014_dispatch_000006.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797754831500705695
+      nanoseconds_since_epoch: 1798189325805234693
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000015_mission_mission-0001_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797754831509937250
+      nanoseconds_since_epoch: 1798189325812320417
     duration:
       nanoseconds: 0
     message_count: 0
   - path: 000016_mission_mission-0001_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797754832517990541
+      nanoseconds_since_epoch: 1798189326817344156
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000017_plan_0005-d20e29a8.mcap
+  - path: 000017_plan_0005-fe9b8a16.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797754831448846155
+      nanoseconds_since_epoch: 1798189325754974876
     duration:
-      nanoseconds: 8018242329
+      nanoseconds: 5961535472
     message_count: 3
   - path: 000018_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797754832548567077
+      nanoseconds_since_epoch: 1798189326891770340
     duration:
-      nanoseconds: 6931825575
+      nanoseconds: 4832231757
     message_count: 2
   - path: 000019_dispatch_000007.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797754839496749887
+      nanoseconds_since_epoch: 1798189331736802628
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1797754825303962663'
-    ambush_planner.ended_ns: '1797754839536843355'
+    ambush_planner.started_ns: '1798189312148976922'
+    ambush_planner.ended_ns: '1798189331814904060'
   ros_distro: ''
