@@ -21,7 +21,8 @@ map's outer walls (a start in the middle of a street, in a square) is joined to 
 :func:`slit`: a thin strip cut from the free space along the ray from its terminal directly
 away from the other one, through obstacles and across whatever free space lies behind. Routes
 cannot cross the slit, so fewer may fit where the best routes would (they rarely leave a
-terminal backwards); the routes found are valid either way. The plan measures them with the
+terminal backwards; the plan tries slits turned off that ray too); the routes found are valid
+either way. The plan measures them with the
 exposure evaluator, and they are optimal when that exposure meets RED's blocking chain
 (:mod:`.chains`). Metres, map frame.
 """
@@ -75,22 +76,23 @@ MAX_LEG_CORNERS = 400
 
 def point_routes(free: Polygon | MultiPolygon, start: tuple[float, float],
                  goal: tuple[float, float], radius: float, safe_radius: float,
-                 red_region: Polygon, max_routes: int, mirrored: bool = False
-                 ) -> list[np.ndarray]:
+                 red_region: Polygon, max_routes: int, mirrored: bool = False,
+                 turn: float = 0.0) -> list[np.ndarray]:
     """Up to ``max_routes`` routes (``(N, 2)`` polylines, ``start`` -> ``goal``, Top first)
     built as the module docstring says inside ``free``, RED standing in ``red_region`` outside
     the safe discs of ``safe_radius``; ``[]`` where the construction does not apply.
     ``mirrored``: the greedy runs from Bottom instead (on the map mirrored in ``y = 0``, the
     routes mirrored back), which may fit more routes where obstacles make the two sides
-    differ."""
+    differ. ``turn`` (rad, counter-clockwise, in the frame the greedy runs in): the slits'
+    turn from directly away from the other terminal."""
     if mirrored:
         flip = np.array([1.0, -1.0])
         lines = point_routes(_mirror(free), tuple(np.asarray(start) * flip),
                              tuple(np.asarray(goal) * flip), radius, safe_radius,
-                             _mirror(red_region), max_routes)
+                             _mirror(red_region), max_routes, turn=turn)
         return [line * flip for line in lines]
     s, t = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
-    env = terminal_environment(free, s, t, radius, safe_radius)
+    env = terminal_environment(free, s, t, radius, safe_radius, turn)
     if env is None:
         return []
     holder = shapely.buffer(free, ON_CIRCLE_TOLERANCE)
@@ -192,27 +194,20 @@ def terminal_radius(radius: float, safe_radius: float) -> float:
 
 
 def terminal_environment(free: Polygon | MultiPolygon, start: np.ndarray, goal: np.ndarray,
-                         radius: float, safe_radius: float) -> PolygonEnvironment | None:
+                         radius: float, safe_radius: float, turn: float = 0.0
+                         ) -> PolygonEnvironment | None:
     """The environment ``E`` of the module docstring: the piece of ``free`` minus the terminal
-    discs (and the slits of those that do not meet its outer ring) whose outer ring runs along
-    one stretch of each disc's circle, those stretches its source (start side) and sink; None
-    if no piece does, or the safe radius is not larger than ``radius``, or the terminal discs
-    overlap."""
+    discs (and the slits of those that do not meet its outer ring, turned by ``turn`` rad)
+    whose outer ring runs along one stretch of each disc's circle, those stretches its source
+    (start side) and sink; None if no piece does, or the safe radius is not larger than
+    ``radius``, or the terminal discs overlap."""
     s, t = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
-    terminal = terminal_radius(radius, safe_radius)
-    if terminal <= 0 or np.linalg.norm(s - t) <= 2 * terminal:
+    terminals = _terminal_discs(free, s, t, radius, safe_radius)
+    if terminals is None:
         return None
-    holes = np.array([ring for part in components(free) for ring in part.interiors],
-                     dtype=object)
-    discs = []
-    for p in (s, t):
-        clear = float(shapely.distance(holes, Point(p)).min()) if holes.size else np.inf
-        discs.append(Point(p).buffer(min(terminal, TERMINAL_SHRINK * clear),
-                                     quad_segs=QUAD_SEGS))
-    outer = shapely.union_all([part.exterior for part in components(free)])
-    cuts = discs + [slit(free, p, q, SLIT_WIDTH * radius)
-                    for p, q, disc in ((s, t, discs[0]), (t, s, discs[1]))
-                    if not disc.intersects(outer)]
+    discs, inside = terminals
+    cuts = discs + [slit(free, p, q, SLIT_WIDTH * radius, turn)
+                    for p, q, cut in ((s, t, inside[0]), (t, s, inside[1])) if cut]
     rest = shapely.difference(free, shapely.union_all(cuts))
     for piece in components(rest):
         arcs = [_arc(piece, d) for d in discs]
@@ -226,14 +221,43 @@ def terminal_environment(free: Polygon | MultiPolygon, start: np.ndarray, goal: 
     return None
 
 
+def slit_terminals(free: Polygon | MultiPolygon, start: np.ndarray, goal: np.ndarray,
+                   radius: float, safe_radius: float) -> bool:
+    """Whether :func:`terminal_environment` slits a terminal disc (one meets no outer wall)."""
+    terminals = _terminal_discs(free, np.asarray(start, dtype=float),
+                                np.asarray(goal, dtype=float), radius, safe_radius)
+    return terminals is not None and any(terminals[1])
+
+
+def _terminal_discs(free: Polygon | MultiPolygon, s: np.ndarray, t: np.ndarray, radius: float,
+                    safe_radius: float) -> tuple[list[Polygon], list[bool]] | None:
+    """The terminal discs around ``s`` and ``t`` (shrunk near holes) and whether each lies
+    inside ``free`` (meets no outer ring); None where there are none (the safe radius no
+    larger than ``radius``) or they overlap."""
+    terminal = terminal_radius(radius, safe_radius)
+    if terminal <= 0 or np.linalg.norm(s - t) <= 2 * terminal:
+        return None
+    holes = np.array([ring for part in components(free) for ring in part.interiors],
+                     dtype=object)
+    discs = []
+    for p in (s, t):
+        clear = float(shapely.distance(holes, Point(p)).min()) if holes.size else np.inf
+        discs.append(Point(p).buffer(min(terminal, TERMINAL_SHRINK * clear),
+                                     quad_segs=QUAD_SEGS))
+    outer = shapely.union_all([part.exterior for part in components(free)])
+    return discs, [not disc.intersects(outer) for disc in discs]
+
+
 def slit(free: shapely.Geometry, centre: np.ndarray, away_from: np.ndarray,
-         width: float) -> Polygon:
+         width: float, turn: float = 0.0) -> Polygon:
     """A strip ``width`` (m) wide along the ray from ``centre`` directly away from
-    ``away_from``, beyond ``free``'s bounds: cut from the free space, it joins a terminal disc
-    inside it to the outer ring. Routes cannot cross it; leaving the disc away from the other
-    terminal, few need to."""
+    ``away_from`` (turned ``turn`` rad counter-clockwise), beyond ``free``'s bounds: cut from
+    the free space, it joins a terminal disc inside it to the outer ring. Routes cannot cross
+    it; leaving the disc away from the other terminal, few need to."""
     minx, miny, maxx, maxy = free.bounds
-    direction = (centre - away_from) / np.linalg.norm(centre - away_from)
+    away = (centre - away_from) / np.linalg.norm(centre - away_from)
+    c, s = math.cos(turn), math.sin(turn)
+    direction = np.array([c * away[0] - s * away[1], s * away[0] + c * away[1]])
     end = centre + 2.0 * math.hypot(maxx - minx, maxy - miny) * direction
     return LineString([centre, end]).buffer(width / 2, cap_style='flat')
 

@@ -39,6 +39,7 @@ maneuver lattice bounds curvature, these routes do not); at segments, with the v
 """
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -52,7 +53,8 @@ from shapely.geometry import LineString, Point
 from ..continuous.chains import BlockingChain, blocking_chain
 from ..continuous.cut import closed_gaps, critical_graph
 from ..continuous.game import solve_continuous
-from ..continuous.point_routes import point_routes, reach, red_outside, terminal_radius
+from ..continuous.point_routes import (point_routes, reach, red_outside, slit_terminals,
+                                       terminal_radius)
 from ..continuous.separation import ROUTE_TOLERANCE, RouteSpace, check_routes
 from ..errors import AmbushPlannerError
 from ..free_space import GridFreeSpace
@@ -74,6 +76,11 @@ MAX_GRID_CELLS = 4_000_000
 
 #: Most routes built between poses (RED's chain is searched up to as many discs).
 MAX_POINT_ROUTES = 32
+
+#: The slits' turn (rad) from directly away from the other terminal, tried both ways (from
+#: Top and from Bottom) while the routes fall short of RED's chain: a slit that cuts across
+#: where the best routes would run costs one of them.
+SLIT_TURN = math.pi / 4
 
 #: RED's candidate lattice for the chain that proves the routes, coarse first (x R; None: the
 #: chain search's own): any chain of as many discs as routes is a proof, and coarse is fast.
@@ -171,9 +178,13 @@ def _point_routes(world: World, settings: SampledGameSettings, rewards: RewardFi
     try:
         inner = shapely.buffer(free, -CLEARANCE * radius, join_style='mitre')
         chain, lines = None, []
-        for mirrored in (False, True):       # from Top; from Bottom when unproven
+        attempts = [(False, 0.0), (True, 0.0)]           # from Top; from Bottom
+        if slit_terminals(inner, start, goal, radius, safe):
+            attempts += [(mirrored, turn) for mirrored in (False, True)
+                         for turn in (SLIT_TURN, -SLIT_TURN)]
+        for mirrored, turn in attempts:      # the next only while unproven
             more = point_routes(inner, start, goal, radius, safe, world.region,
-                                MAX_POINT_ROUTES, mirrored)
+                                MAX_POINT_ROUTES, mirrored, turn)
             if len(more) <= len(lines) or not all(
                     world.space.segments_free(p[:-1], p[1:]).all() for p in more):
                 continue

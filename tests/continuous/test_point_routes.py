@@ -76,6 +76,12 @@ def test_a_terminal_inside_the_free_space_is_slit_to_the_wall_behind_it():
         assert np.allclose(np.linalg.norm(np.asarray(arc.coords) - centre, axis=1), R / 2, atol=1e-5)
     assert not inside.free_space.intersects(LineString([(0.0, 3.0), (2.75, 3.0)]))
     assert not inside.free_space.intersects(LineString([(7.25, 3.0), (10.0, 3.0)]))
+    # Turned a quarter turn counter-clockwise: from the start west becomes south, from the
+    # goal east becomes north.
+    turned = terminal_environment(env.free_space, start, goal, R, 2 * R, np.pi / 2)
+    assert not turned.free_space.intersects(LineString([(3.0, 0.0), (3.0, 2.75)]))
+    assert not turned.free_space.intersects(LineString([(7.0, 3.25), (7.0, 6.0)]))
+    assert turned.free_space.covers(LineString([(0.5, 3.1), (2.5, 3.1)]))
     # A terminal near a wall is not slit: its disc already meets the outer ring.
     ends = [(0.1, 3.0), (9.9, 3.0)]
     near = terminal_environment(env.free_space, *map(np.array, ends), R, 2 * R)

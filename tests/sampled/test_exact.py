@@ -176,3 +176,20 @@ def test_unproven_routes_between_poses_carry_red_s_best_chain_as_their_lower_bou
     assert 4 < n <= 6 and [s.probability for s in result.red] == pytest.approx([1 / n] * n)
     assert result.certificate.lower == pytest.approx(1 / n)
     assert result.certificate.upper == result.value
+
+
+def test_a_slit_turned_off_the_straight_ray_wins_the_route_it_cost(monkeypatch):
+    # One of the exactness study's maps with start and goal 1.5 m inside, R = 0.5: the slits
+    # straight away from the other pose cut where a fifth route would run. Turned by
+    # SLIT_TURN, five routes fit, meeting RED's chain of five discs: proven optimal.
+    env = random_environment(np.random.default_rng([2024, 9]))
+    grid = rasterize(env, 0.05).grid
+    x0, y0, x1, y1 = env.free_space.bounds
+    ends = dict(start=(x0 + 1.5, (y0 + y1) / 2), goal=(x1 - 1.5, (y0 + y1) / 2))
+    settings = SampledGameSettings(ambush_radius=0.5, seed=0)
+    turned = plan(grid, settings, **ends)
+    assert turned.proven_optimal and turned.result is None
+    assert len(turned.routes) == len(turned.red) == 5 and turned.value == pytest.approx(0.2)
+    monkeypatch.setattr(exact_module, 'SLIT_TURN', 0.0)
+    straight = plan(grid, settings, **ends)
+    assert not straight.proven_optimal and straight.value == pytest.approx(0.25)
