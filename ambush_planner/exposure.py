@@ -36,8 +36,8 @@ import scipy.sparse as sp
 import shapely
 from shapely.geometry import Polygon
 
-from .geometry import (lattice, lattice_shape, point_segment_distance, segment_distance,
-                       segments_near_points, split_segments)
+from .geometry import (candidates_near_points, lattice, lattice_shape, point_segment_distance,
+                       segment_distance, segments_near_points, split_segments)
 
 #: Route distributions: ``(probability, polyline (N, 2) in metres)`` per route.
 Routes = list[tuple[float, np.ndarray]]
@@ -58,6 +58,8 @@ MAX_NEAR = 400
 MAX_CELLS = 4_000_000
 #: Cells evaluated together (bounds the memory of the sparse incidence products).
 CHUNK = 200_000
+#: Most candidate (segment piece, cell) pairs evaluated together: a few hundred MB of arrays.
+MAX_PAIRS = 4_000_000
 #: Relative slack of distance comparisons (floating point): the upper bound counts a route
 #: within ``(R + rho)(1 + ROUNDING)``, an attained point one within ``R (1 + ROUNDING)``.
 ROUNDING = 1e-12
@@ -122,10 +124,18 @@ class _Segments:
               ) -> tuple[np.ndarray, np.ndarray]:
         """Probability of the routes within ``outer`` and within ``inner`` of each point."""
         outs, ins = [], []
-        for first in range(0, points.shape[0], CHUNK):
-            o, i = self._loads(points[first:first + CHUNK], outer, inner)
+        # Points in runs of at most CHUNK, and of at most MAX_PAIRS candidate pairs (hundreds
+        # of routes over one point would otherwise take gigabytes).
+        pairs = np.cumsum(candidates_near_points(self.a, self.b, points, outer))
+        first = 0
+        while first < points.shape[0]:
+            done = 0 if first == 0 else pairs[first - 1]
+            last = int(np.searchsorted(pairs, done + MAX_PAIRS, side='right'))
+            last = min(max(last, first + 1), first + CHUNK)
+            o, i = self._loads(points[first:last], outer, inner)
             outs.append(o)
             ins.append(i)
+            first = last
         if not outs:
             return np.zeros(0), np.zeros(0)
         return np.concatenate(outs), np.concatenate(ins)

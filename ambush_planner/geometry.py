@@ -116,6 +116,19 @@ def split_segments(a: np.ndarray, b: np.ndarray, max_length: float
     return a[parent] + ab * (k[:, None] / n), a[parent] + ab * ((k[:, None] + 1) / n), parent
 
 
+def candidates_near_points(a: np.ndarray, b: np.ndarray, points: np.ndarray,
+                           radius: float) -> np.ndarray:
+    """For each point, how many candidate pairs :func:`segments_near_points` weighs for it
+    (pieces of segments whose KD-tree ball reaches it): an upper bound on its pairs, to size
+    the work before it is done."""
+    if a.shape[0] == 0 or points.shape[0] == 0:
+        return np.zeros(points.shape[0], dtype=np.int64)
+    pa, pb, _ = split_segments(a, b, radius)
+    half = 0.5 * float(np.linalg.norm(pb - pa, axis=1).max())
+    return np.asarray(cKDTree(0.5 * (pa + pb)).query_ball_point(
+        points, radius + half + 1e-12, return_length=True), dtype=np.int64)
+
+
 def segments_near_points(a: np.ndarray, b: np.ndarray, points: np.ndarray, radius: float,
                          tree: cKDTree | None = None) -> tuple[np.ndarray, np.ndarray]:
     """All pairs ``(segment i, point j)`` with ``distance(points[j], a[i] b[i]) <= radius``.

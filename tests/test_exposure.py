@@ -9,6 +9,7 @@ from shapely.geometry import Point, box
 from ambush_planner.continuous.cut import ambush_cut
 from ambush_planner.continuous.game import solve_continuous
 from ambush_planner.environments import random_environment
+from ambush_planner import exposure as exposure_module
 from ambush_planner.exposure import exposure, route_exposure
 from ambush_planner.sampled import RewardField, SampledGameSettings, plan
 
@@ -63,6 +64,19 @@ def test_sound_against_dense_random_ambushes():
     assert route_exposure(routes, points, 0.8).max() <= e.value + 1e-12
     assert e.attained <= e.value
     assert e.settled and e.value - e.attained <= 1e-9
+
+
+def test_many_overlapping_routes_are_measured_in_bounded_batches(monkeypatch):
+    # Sixty routes over the same strip: every cell near it weighs every route's segments. In
+    # batches of at most 5,000 candidate pairs (instead of millions) the measure is the same.
+    rng = np.random.default_rng(9)
+    routes = [(1 / 60, np.column_stack([np.linspace(0, 10, 40), rng.uniform(-0.3, 0.3, 40)]))
+              for _ in range(60)]
+    whole = exposure(routes, 0.8, REGION)
+    monkeypatch.setattr(exposure_module, 'MAX_PAIRS', 5_000)
+    batched = exposure(routes, 0.8, REGION)
+    assert (batched.value, batched.attained, batched.worst) == \
+        (whole.value, whole.attained, whole.worst)
 
 
 ENVIRONMENTS = [0, 1, 3, 5]
