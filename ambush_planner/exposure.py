@@ -36,7 +36,7 @@ import scipy.sparse as sp
 import shapely
 from shapely.geometry import Polygon
 
-from .geometry import (candidates_near_points, lattice, lattice_shape, point_segment_distance,
+from .geometry import (SegmentPieces, lattice, lattice_shape, point_segment_distance,
                        segment_distance, segments_near_points, split_segments)
 
 #: Route distributions: ``(probability, polyline (N, 2) in metres)`` per route.
@@ -126,13 +126,15 @@ class _Segments:
         outs, ins = [], []
         # Points in runs of at most CHUNK, and of at most MAX_PAIRS candidate pairs (hundreds
         # of routes over one point would otherwise take gigabytes).
-        pairs = np.cumsum(candidates_near_points(self.a, self.b, points, outer))
+        pieces = SegmentPieces.of(self.a, self.b, outer) if self.a.shape[0] else None
+        pairs = np.cumsum(pieces.candidates(points) if pieces is not None
+                          else np.zeros(points.shape[0], dtype=np.int64))
         first = 0
         while first < points.shape[0]:
             done = 0 if first == 0 else pairs[first - 1]
             last = int(np.searchsorted(pairs, done + MAX_PAIRS, side='right'))
             last = min(max(last, first + 1), first + CHUNK)
-            o, i = self._loads(points[first:last], outer, inner)
+            o, i = self._loads(points[first:last], outer, inner, pieces)
             outs.append(o)
             ins.append(i)
             first = last
@@ -140,9 +142,9 @@ class _Segments:
             return np.zeros(0), np.zeros(0)
         return np.concatenate(outs), np.concatenate(ins)
 
-    def _loads(self, points: np.ndarray, outer: float, inner: float
-               ) -> tuple[np.ndarray, np.ndarray]:
-        seg, pt = segments_near_points(self.a, self.b, points, outer)
+    def _loads(self, points: np.ndarray, outer: float, inner: float,
+               pieces: SegmentPieces | None) -> tuple[np.ndarray, np.ndarray]:
+        seg, pt = segments_near_points(self.a, self.b, points, outer, pieces=pieces)
         close = point_segment_distance(points[pt], self.a[seg], self.b[seg]) <= inner
         out = []
         for keep in (np.ones(seg.size, dtype=bool), close):

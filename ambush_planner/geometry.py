@@ -6,6 +6,7 @@ Points are ``(n, 2)`` float arrays in metres (map frame); segments are pairs of 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.spatial import cKDTree
@@ -116,36 +117,48 @@ def split_segments(a: np.ndarray, b: np.ndarray, max_length: float
     return a[parent] + ab * (k[:, None] / n), a[parent] + ab * ((k[:, None] + 1) / n), parent
 
 
-def candidates_near_points(a: np.ndarray, b: np.ndarray, points: np.ndarray,
-                           radius: float) -> np.ndarray:
-    """For each point, how many candidate pairs :func:`segments_near_points` weighs for it
-    (pieces of segments whose KD-tree ball reaches it): an upper bound on its pairs, to size
-    the work before it is done."""
-    if a.shape[0] == 0 or points.shape[0] == 0:
-        return np.zeros(points.shape[0], dtype=np.int64)
-    pa, pb, _ = split_segments(a, b, radius)
-    half = 0.5 * float(np.linalg.norm(pb - pa, axis=1).max())
-    return np.asarray(cKDTree(0.5 * (pa + pb)).query_ball_point(
-        points, radius + half + 1e-12, return_length=True), dtype=np.int64)
+@dataclass(frozen=True, eq=False)
+class SegmentPieces:
+    """Segments cut into pieces no longer than a radius, with a KD-tree of the pieces'
+    midpoints: every point within the radius of a segment lies within ``reach`` of the
+    midpoint of one of its pieces. ``parent``: the segment each piece comes from."""
+
+    a: np.ndarray
+    b: np.ndarray
+    parent: np.ndarray
+    tree: cKDTree
+    reach: float
+
+    @classmethod
+    def of(cls, a: np.ndarray, b: np.ndarray, radius: float) -> SegmentPieces:
+        """The pieces of the (at least one) segments ``a -> b`` for ``radius``."""
+        pa, pb, parent = split_segments(a, b, radius)
+        half = 0.5 * float(np.linalg.norm(pb - pa, axis=1).max())
+        return cls(pa, pb, parent, cKDTree(0.5 * (pa + pb)), radius + half + 1e-12)
+
+    def candidates(self, points: np.ndarray) -> np.ndarray:
+        """For each point, how many pieces :func:`segments_near_points` weighs for it: an
+        upper bound on its pairs, to size the work before it is done."""
+        return np.asarray(self.tree.query_ball_point(points, self.reach, return_length=True),
+                          dtype=np.int64)
 
 
 def segments_near_points(a: np.ndarray, b: np.ndarray, points: np.ndarray, radius: float,
-                         tree: cKDTree | None = None) -> tuple[np.ndarray, np.ndarray]:
+                         tree: cKDTree | None = None, pieces: SegmentPieces | None = None
+                         ) -> tuple[np.ndarray, np.ndarray]:
     """All pairs ``(segment i, point j)`` with ``distance(points[j], a[i] b[i]) <= radius``.
 
     Without repeats, in no particular order. Long segments are split into pieces of length
-    ``<= radius`` first, so a KD-tree ball of radius ``1.5 * radius`` around each piece's
-    midpoint holds every candidate.
+    ``<= radius`` first (``pieces``: those already made for ``radius``), so a KD-tree ball of
+    radius ``1.5 * radius`` around each piece's midpoint holds every candidate.
     """
     empty = np.zeros(0, dtype=np.int64)
     if a.shape[0] == 0 or points.shape[0] == 0:
         return empty, empty.copy()
     tree = cKDTree(points) if tree is None else tree
-    pa, pb, parent = split_segments(a, b, radius)
-    mid = 0.5 * (pa + pb)
-    half = 0.5 * float(np.linalg.norm(pb - pa, axis=1).max())
-    candidates = cKDTree(mid).sparse_distance_matrix(tree, radius + half + 1e-12,
-                                                     output_type='ndarray')
+    pieces = SegmentPieces.of(a, b, radius) if pieces is None else pieces
+    pa, pb, parent = pieces.a, pieces.b, pieces.parent
+    candidates = pieces.tree.sparse_distance_matrix(tree, pieces.reach, output_type='ndarray')
     i, j = candidates['i'].astype(np.int64), candidates['j'].astype(np.int64)
     keep = point_segment_distance(points[j], pa[i], pb[i]) <= radius
     seg, pt = parent[i[keep]], j[keep]
