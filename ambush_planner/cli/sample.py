@@ -185,6 +185,7 @@ def summary(result: SampledPlan, polygon_map: bool = False) -> dict:
         'site_rounds': result.site_rounds,
         'rounds_seconds': result.rounds_seconds,
         'stopped_after': result.stopped_after,
+        'exact_steps': result.exact_steps,
         'routes': [{'probability': p, 'points': pts} for p, pts in result.routes],
         'red': [{'x': r.x, 'y': r.y, 'probability': r.probability, 'reward': r.reward}
                 for r in result.red],
@@ -282,7 +283,10 @@ def run(args: argparse.Namespace) -> int:
         if result.exact is not None else ''
     print(f'certificate{of}: upper {result.certificate.upper:.9g}, lower '
           f'{result.certificate.lower:.9g}, gap {result.certificate.gap:.2e}')
-    if result.stopped_after is not None and result.exact is not None:
+    if result.stopped_after == 0:
+        print("the time limit ran out while the continuous game's routes were built: they are "
+              'handed out without an LP')
+    elif result.stopped_after is not None and result.exact is not None:
         print(f'the time limit stopped the LP after {result.stopped_after} rounds (the routes '
               "handed out are the continuous game's)")
     elif result.stopped_after is not None:

@@ -472,12 +472,15 @@ class AmbushPlannerNode(LifecycleNode):
                 if isinstance(exc, SolverTimeout) else str(exc)
             raise RequestError(error_code_of(exc), message) from None
         if sampled.stopped_after is not None:
+            stopped = "ran out while the continuous game's routes were built" \
+                if sampled.stopped_after == 0 \
+                else f'stopped the solver after {sampled.stopped_after} rounds'
+            where = 'against an ambush anywhere' if sampled.exact is not None else 'on the sites'
             self.get_logger().warning(
-                f'solver_time_limit = {inputs.time_limit:g} s stopped the solver after '
-                f'{sampled.stopped_after} rounds: handing out the best routes found, guaranteed '
-                f'{sampled.value:.6g} against an ambush anywhere (the optimum lies in '
-                f'[{sampled.certificate.lower:.6g}, {sampled.certificate.upper:.6g}] on the '
-                'sites)')
+                f'solver_time_limit = {inputs.time_limit:g} s {stopped}: handing out the best '
+                f'routes found, guaranteed {sampled.value:.6g} against an ambush anywhere (the '
+                f'optimum lies in [{sampled.certificate.lower:.6g}, '
+                f'{sampled.certificate.upper:.6g}] {where})')
         return await self._recorded(self.store(inputs, sampled))
 
     async def _relax_goal(self, inputs: PlanInputs, tolerance: float) -> PlanInputs:

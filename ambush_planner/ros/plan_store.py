@@ -112,6 +112,9 @@ class StoredPlan:
     #: The fast solver's rounds when the time limit stopped it (``SampledPlan.stopped_after``;
     #: None: solved to optimality), for a replay to stop where it did.
     stopped_after: int | None = None
+    #: The routes between poses' steps when the time limit cut them
+    #: (``SampledPlan.exact_steps``; None: they ran to their end), for a replay to do as many.
+    exact_steps: int | None = None
     #: Done once the plan's run-log record is on disk (its exception: the record failed).
     logged: Future = field(default_factory=lambda: _done())
     #: The routes' dispatched paths, built once per map frame (see :meth:`path_template`).
@@ -127,7 +130,7 @@ class StoredPlan:
                    method=sampled.method,
                    routes=tuple(r._replace(points=p) for r, p in zip(sampled.routes, padded)),
                    solved=weakref.ref(sampled), site_rounds=sampled.site_rounds,
-                   stopped_after=sampled.stopped_after)
+                   stopped_after=sampled.stopped_after, exact_steps=sampled.exact_steps)
 
     def path_template(self, index: int, frame_id: str) -> PathTemplate:
         """Route ``index``'s path in ``frame_id``, built on first use (callers hold the node's

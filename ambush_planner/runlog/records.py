@@ -44,7 +44,8 @@ class PlanInfo:
     ``settings``: the :class:`~ambush_planner.sampled.SampledGameSettings` fields (``seed`` is
     the world's graph seed). ``start``/``goal``: map-frame metres. ``time_limit``: the node's
     ``solver_time_limit`` (s; the solve had ``SOLVE_SHARE`` of it). ``map_topic`` and
-    ``reward_topic`` name the channels of this file that hold the map and the reward map (``''``: no reward layer); ``*_sha256`` are
+    ``reward_topic`` name the channels of this file that hold the map and the reward map
+    (``''``: no reward layer); ``*_sha256`` are
     :func:`~ambush_planner.runlog.messages.map_digest` of the maps the node planned on.
     ``world_version``/``reward_version`` count accepted maps in the session. ``solver``: the
     method that solved it (``GameResult.method``: ``uniform``, ``fast``, ``lp:highs-ds``, ...).
@@ -54,7 +55,9 @@ class PlanInfo:
     (fewer than the settings allow when the time limit stopped them); ``start_heading``: the
     direction (rad) the vehicle faced at the start, on the maneuver lattice (None: free);
     ``stopped_after``: the fast solver's rounds when the time limit stopped it (None: solved to
-    optimality). Logs written before these fields read as None and ``''``.
+    optimality; 0: no LP, the routes between poses used up the time); ``exact_steps``: the
+    steps the routes between poses ran when the time limit cut them (None: all they needed).
+    Logs written before these fields read as None and ``''``.
     """
 
     plan_id: str
@@ -75,6 +78,7 @@ class PlanInfo:
     site_rounds: int | None = None
     start_heading: float | None = None
     stopped_after: int | None = None
+    exact_steps: int | None = None
 
 
 @dataclass(frozen=True)

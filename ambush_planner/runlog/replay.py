@@ -19,7 +19,8 @@ each plan re-solved by the current planner has the same value (relative
 certificate's gap is no wider than the logged one's unless its value is better (a plan no
 better must be proven as far); its guaranteed value is no higher; and every logged dispatch
 was a valid draw of its logged plan (routes and draw order are not compared: another
-decomposition of an optimal flow is as good). ``Report.info['verdict']`` says ``same``, ``better`` or ``worse``.
+decomposition of an optimal flow is as good). ``Report.info['verdict']`` says ``same``,
+``better`` or ``worse``.
 """
 from __future__ import annotations
 
@@ -186,7 +187,8 @@ def inputs_key(entry: PlanEntry) -> str:
     info = entry.info
     return json.dumps([info.map_sha256, info.reward_sha256, info.settings, info.site_rounds,
                        info.start, info.goal, info.start_zones, info.solver,
-                       info.start_heading, info.stopped_after], sort_keys=True,
+                       info.start_heading, info.stopped_after, info.exact_steps],
+                      sort_keys=True,
                       default=str)
 
 
@@ -198,6 +200,7 @@ def resolve(entry: PlanEntry, world: Any, rewards: Any) -> SampledPlan:
                 goal=tuple(info.goal) if info.goal is not None else None,
                 rewards=rewards, method=solve_method(info.solver), time_limit=None,
                 start_heading=info.start_heading, stop_after=info.stopped_after,
+                exact_steps=info.exact_steps,
                 start_zones=None if info.start_zones is None else tuple(
                     SafeZone.along(zone['points'], zone['radius']) for zone in info.start_zones))
 

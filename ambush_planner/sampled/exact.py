@@ -86,6 +86,11 @@ SLIT_TURN = math.pi / 4
 #: chain search's own): any chain of as many discs as routes is a proof, and coarse is fast.
 CHAIN_SPACINGS = (0.5, None)
 
+#: Where no chain of at most one disc more than the routes is found, RED's chain that bounds
+#: them from below is searched with up to this many times as many discs (the search's time
+#: grows with its discs; a bound ``k / n`` for ``n`` beyond that says little).
+BOUND_DISCS = 2
+
 #: Sweeps of smoothing over the routes, alternating in direction, the first from the last.
 SMOOTHING_SWEEPS = 3
 
@@ -124,20 +129,51 @@ class ExactRoutes:
         return self.red_probability * float(np.min(self.red_rewards))
 
 
+@dataclass
+class StepBudget:
+    """The steps the routes between poses may take (each greedy run, each chain search): all
+    they need, those begun before ``deadline`` (a ``time.perf_counter()`` instant; the first
+    always runs), or exactly ``steps`` of them where given (a replay of a construction the
+    deadline cut: the deadline is then ignored). ``taken``: the steps run."""
+
+    deadline: float | None = None
+    steps: int | None = None
+    taken: int = 0
+    cut: bool = False
+
+    def take(self) -> bool:
+        """Whether one more step runs (it is counted); False once the budget is spent."""
+        if self.steps is not None:
+            more = self.taken < self.steps
+        else:
+            more = self.taken == 0 or self.deadline is None or time.perf_counter() < self.deadline
+        if more:
+            self.taken += 1
+        else:
+            self.cut = True
+        return more
+
+    @property
+    def cut_after(self) -> int | None:
+        """The steps run when the budget stopped the construction (None: it ran to its end)."""
+        return self.taken if self.cut else None
+
+
 def exact_routes(world: World, settings: SampledGameSettings, rewards: RewardField,
-                 start: np.ndarray | None = None,
-                 goal: np.ndarray | None = None) -> ExactRoutes | None:
+                 start: np.ndarray | None = None, goal: np.ndarray | None = None,
+                 budget: StepBudget | None = None) -> ExactRoutes | None:
     """The continuous game's routes on ``world`` under ``settings``, or None where they do not
     apply (see the module docstring) or the continuous game's checks fail. ``start`` and
     ``goal`` (m): BLUE's start and goal poses, both None where it enters and leaves at the
-    source and sink segments."""
+    source and sink segments. ``budget``: the steps the routes between poses may take (default:
+    all they need)."""
     if not (settings.exact_routes and not settings.max_length_ratio
             and settings.graph_type != 'lattice'):
         return None
     if start is None and goal is None:
         return _segment_routes(world, settings, rewards)
     if start is not None and goal is not None:
-        return _point_routes(world, settings, rewards, start, goal)
+        return _point_routes(world, settings, rewards, start, goal, budget or StepBudget())
     return None
 
 
@@ -163,11 +199,13 @@ def _segment_routes(world: World, settings: SampledGameSettings,
 
 
 def _point_routes(world: World, settings: SampledGameSettings, rewards: RewardField,
-                  start: np.ndarray, goal: np.ndarray) -> ExactRoutes | None:
+                  start: np.ndarray, goal: np.ndarray, budget: StepBudget) -> ExactRoutes | None:
     """Routes between a start and a goal pose (:mod:`~ambush_planner.continuous.point_routes`)
     on the map as the planner sees it, as many as fit; RED's points are those of a blocking
-    chain of as many discs where one is found, else of the best chain found of any size
-    (the routes' lower bound), else none."""
+    chain of as many discs where one is found, else of the best chain found (the routes' lower
+    bound: one disc more, else up to :data:`BOUND_DISCS` times as many), else none. Each
+    greedy run and each chain search is a step of ``budget``; the greedy runs again (from
+    Bottom, with the slits turned) only while the routes are unproven."""
     radius, safe = settings.ambush_radius, settings.safe_radius_m(at_pose=True)
     space = world.space
     if terminal_radius(radius, safe) <= 0 or not _safe_discs_at(rewards, (start, goal), safe) \
@@ -175,28 +213,34 @@ def _point_routes(world: World, settings: SampledGameSettings, rewards: RewardFi
         return None
     started = time.perf_counter()
     free = free_polygon(world.space)
+    chain = BlockingChain(np.zeros((0, 2)), radius, False)
+    lines: list[np.ndarray] = []
     try:
         inner = shapely.buffer(free, -CLEARANCE * radius, join_style='mitre')
-        chain, lines = None, []
         attempts = [(False, 0.0), (True, 0.0)]           # from Top; from Bottom
         if slit_terminals(inner, start, goal, radius, safe):
             attempts += [(mirrored, turn) for mirrored in (False, True)
                          for turn in (SLIT_TURN, -SLIT_TURN)]
         for mirrored, turn in attempts:      # the next only while unproven
+            if not budget.take():
+                break
             more = point_routes(inner, start, goal, radius, safe, world.region,
                                 MAX_POINT_ROUTES, mirrored, turn)
             if len(more) <= len(lines) or not all(
                     world.space.segments_free(p[:-1], p[1:]).all() for p in more):
                 continue
-            lines, chain = more, _chain(free, start, goal, radius, safe, world, len(more))
-            if chain.separated:
+            lines = more
+            chain = _chain(free, start, goal, radius, safe, world, len(lines), budget)
+            if len(chain.centres) == len(lines):
                 break
+        if lines and not chain.separated and budget.take():    # a bound, if a weak one
+            chain = blocking_chain(free, tuple(start), tuple(goal), radius, safe,
+                                   red_region=world.region, max_discs=BOUND_DISCS * len(lines),
+                                   spacing=CHAIN_SPACINGS[0] * radius)
     except (AmbushPlannerError, GEOSException):
         return None
     if not lines:
         return None
-    if not chain.separated:                  # no proof: RED's best chain found bounds the gap
-        chain = _chain(free, start, goal, radius, safe, world, None)
     if settings.smoothing:
         lines = _smoothed_between_poses(lines, world, radius,
                                         red_outside(world.region, start, goal, safe))
@@ -213,16 +257,22 @@ def _safe_discs_at(rewards: RewardField, poses: Sequence[np.ndarray], radius: fl
 
 
 def _chain(free: shapely.Geometry, start: np.ndarray, goal: np.ndarray, radius: float,
-           safe: float, world: World, discs: int | None) -> BlockingChain:
-    """RED's blocking chain of at most ``discs`` discs (None: any), the coarse lattice first
-    (see :data:`CHAIN_SPACINGS`); unseparated if there is none."""
+           safe: float, world: World, routes: int, budget: StepBudget) -> BlockingChain:
+    """RED's cheapest blocking chain found of at most one disc more than ``routes`` (as many:
+    the routes' proof; one more: a bound), on the coarse lattice first and then, while it has
+    more discs than routes, on the fine one (see :data:`CHAIN_SPACINGS`), each search a step
+    of ``budget``; unseparated if none is found."""
+    best = BlockingChain(np.zeros((0, 2)), radius, False)
     for spacing in CHAIN_SPACINGS:
+        limit = len(best.centres) - 1 if best.separated else routes + 1
+        if limit < routes or not budget.take():
+            break
         chain = blocking_chain(free, tuple(start), tuple(goal), radius, safe,
-                               red_region=world.region, max_discs=discs,
+                               red_region=world.region, max_discs=limit,
                                spacing=None if spacing is None else spacing * radius)
         if chain.separated:
-            break
-    return chain
+            best = chain
+    return best
 
 
 def _smoothed_between_poses(lines: list[np.ndarray], world: World, radius: float,

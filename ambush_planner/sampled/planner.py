@@ -33,7 +33,7 @@ from ..solvers import solve
 from .capture import capture_matrix
 from .gaps import gap_sites, world_gaps
 from .guarantee import Guarantee, continuous_guarantee, route_exposure
-from .exact import ExactRoutes, exact_routes
+from .exact import ExactRoutes, StepBudget, exact_routes
 from .lattice import lattice_game_graph
 from .offsets import offset_points
 from .rounds import add_sites, exposed_points
@@ -50,6 +50,9 @@ RED_TOLERANCE = 1e-9
 #: Site rounds run within this share of ``time_limit`` (from the start of the plan), so that
 #: the last round's plan is finished, not cut off, when the caller stops waiting at the limit.
 ROUNDS_SHARE = 0.5
+#: The routes between poses begin their steps within this share of ``time_limit`` (from the
+#: start of the solve); the LP has what they leave of it.
+EXACT_SHARE = 0.5
 #: :attr:`SampledPlan.method` of a plan of the continuous game's routes solved without an LP.
 EXACT_METHOD = 'continuous'
 
@@ -92,7 +95,9 @@ class SampledPlan:
     ``stopped_after``: set when the time limit stopped the fast solver after that many rounds:
     the routes are then the best flow found (``lp_value`` its worst site, above the optimum;
     the certificate brackets the optimum, not closed) and ``value`` their guarantee, sound as
-    always; None: solved to optimality.
+    always; None: solved to optimality; 0: no LP was solved, the time limit ran out while the
+    routes between poses were built (they are the plan). ``exact_steps``: the steps the routes
+    between poses ran when the time limit cut them short (None: they ran to their end).
     """
 
     settings: SampledGameSettings
@@ -111,6 +116,7 @@ class SampledPlan:
     smoothed: bool = False           # routes smoothed (their guarantee no higher than the graph's)
     stopped_after: int | None = None  # the fast solver's rounds when the time limit stopped it
     exact: ExactRoutes | None = None  # the routes are the continuous game's (see exact_routes)
+    exact_steps: int | None = None   # the routes between poses' steps when the limit cut them
 
     @property
     def graph(self) -> RoadGraph:
@@ -281,9 +287,11 @@ def _game_graph(world: World, settings: SampledGameSettings, rng: np.random.Gene
 def plan(world: Map, settings: SampledGameSettings, *,
          start: tuple[float, float] | None = None, goal: tuple[float, float] | None = None,
          rewards: OccupancyGrid | None = None, method: str = 'auto',
-         time_limit: float | None = DEFAULT_TIME_LIMIT, start_zones: Sequence[SafeZone] | None = None,
+         time_limit: float | None = DEFAULT_TIME_LIMIT,
+         start_zones: Sequence[SafeZone] | None = None,
          progress: ProgressCallback | None = None,
-         start_heading: float | None = None, stop_after: int | None = None) -> SampledPlan:
+         start_heading: float | None = None, stop_after: int | None = None,
+         exact_steps: int | None = None) -> SampledPlan:
     """Solve the sampled ambush game on ``world`` (a polygon environment or occupancy grid).
 
     ``start``/``goal`` are map-frame positions (m); for a polygon environment ``None`` means
@@ -297,7 +305,14 @@ def plan(world: Map, settings: SampledGameSettings, *,
     round, each solved game, each site round). ``start_heading`` (rad, counter-clockwise from
     +x, map frame): the direction the vehicle faces at ``start``; the maneuver lattice leaves
     the start along it (None: any direction); other graphs ignore it. ``stop_after``: the fast
-    solver stops after this many rounds as its time limit would (replay of a stopped plan).
+    solver stops after this many rounds as its time limit would (replay of a stopped plan; 0:
+    no LP where the routes between poses apply); ``exact_steps``: the routes between poses take
+    this many steps (replay of a plan whose time limit cut them).
+
+    The continuous game's routes (:func:`~ambush_planner.sampled.exact.exact_routes`) are
+    built first, their steps begun within :data:`EXACT_SHARE` of ``time_limit``; the LP has
+    the rest of it. Routes proven optimal are the plan, without an LP; so are routes whose
+    construction used up the time limit.
 
     With site rounds (``settings.site_rounds``; on by default for polygon maps) the LP is
     solved again with RED's sites where BLUE's routes were exposed (:func:`refine_sites`);
@@ -316,14 +331,14 @@ def plan(world: Map, settings: SampledGameSettings, *,
     built = build(world, settings, start=start, goal=goal, rewards=rewards,
                   start_zones=start_zones, start_heading=start_heading)
     return plan_built(built, method=method, time_limit=time_limit, progress=progress,
-                      rounds_deadline=deadline, stop_after=stop_after)
+                      rounds_deadline=deadline, stop_after=stop_after, exact_steps=exact_steps)
 
 
 def plan_built(built: SampledGame, *, method: str = 'auto',
                time_limit: float | None = DEFAULT_TIME_LIMIT,
                progress: ProgressCallback | None = None,
                rounds_deadline: float | None = None,
-               stop_after: int | None = None) -> SampledPlan:
+               stop_after: int | None = None, exact_steps: int | None = None) -> SampledPlan:
     """:func:`plan` from the built game on: the solve and the site rounds. The rounds end by
     ``rounds_deadline`` (a ``time.perf_counter()`` instant; default :data:`ROUNDS_SHARE` of
     ``time_limit`` from now)."""
@@ -334,18 +349,25 @@ def plan_built(built: SampledGame, *, method: str = 'auto',
     report = progress or (lambda _: None)
     report(Progress(GRAPH_BUILT, detail=f'{built.game_graph.graph.num_vertices} vertices, '
                     f'{built.game_graph.graph.num_edges} edges, {built.game.num_sites} sites'))
-    exact = exact_routes(built.world, settings, built.rewards, *built.terminals)
+    started = time.perf_counter()
+    budget = StepBudget(None if time_limit is None else started + EXACT_SHARE * time_limit,
+                        exact_steps)
+    exact = exact_routes(built.world, settings, built.rewards, *built.terminals, budget=budget)
     measured = None if exact is None else _measured(built, exact)
-    if exact is not None and exact.proven:
-        proven = exact_plan(built, exact, measured)
-        if proven is not None:
-            report(_solved(proven, 0))
-            return proven
+    remaining = None if time_limit is None else max(
+        time_limit - (time.perf_counter() - started), 0.0)
+    if exact is not None and measured is not None:
+        alone = exact_plan(built, exact, measured, budget.cut_after)
+        if alone.proven_optimal or stop_after == 0 or remaining == 0:
+            if not alone.proven_optimal:
+                alone = dataclasses.replace(alone, stopped_after=0)   # no time for the LP
+            report(_solved(alone, 0))
+            return alone
     # Each round's plan is finished with its smoothed routes; the last one is compared with
     # its graph routes once, at the end.
     try:
-        solved, stopped = solve(built.game, method, time_limit=time_limit, progress=progress,
-                                stop_after=stop_after), None
+        solved, stopped = solve(built.game, method, time_limit=remaining,
+                                progress=progress, stop_after=stop_after), None
     except SolverTimeout as exc:
         if exc.best is None:
             raise
@@ -374,9 +396,10 @@ def plan_built(built: SampledGame, *, method: str = 'auto',
     if rounds:
         result = dataclasses.replace(result, site_rounds=rounds,
                                      rounds_seconds=time.perf_counter() - started)
-    if exact is None:
+    if exact is None or measured is None:
         return result
-    handed = prefer_exact(result, exact, measured)
+    handed = dataclasses.replace(prefer_exact(result, exact, measured),
+                                 exact_steps=budget.cut_after)
     if handed.exact is not None:
         report(_solved(handed, rounds))
     return handed
@@ -397,19 +420,27 @@ def _measured(built: SampledGame, exact: ExactRoutes) -> MeasuredRoutes:
     return MeasuredRoutes(routes, _guarantee(built, routes), time.perf_counter() - started)
 
 
-def exact_plan(built: SampledGame, exact: ExactRoutes,
-               measured: MeasuredRoutes) -> SampledPlan | None:
-    """The plan of the continuous game's routes ``exact``, proven optimal, without an LP: its
-    routes each ``1 / n`` as ``measured``, RED's points (the cut's or the chain's); None if
-    the exposure evaluator measured them above ``k / n`` (beyond its tolerance)."""
-    if measured.guarantee.value > float(exact.value) + EXPOSURE_TOLERANCE:
-        return None
+def exact_plan(built: SampledGame, exact: ExactRoutes, measured: MeasuredRoutes,
+               exact_steps: int | None = None) -> SampledPlan:
+    """The plan of the continuous game's routes ``exact`` alone, without an LP: its routes
+    each ``1 / n`` as ``measured``, RED's points (the cut's or the chain's); proven optimal
+    only if measured at ``k / n`` (see :func:`_as_measured`)."""
+    exact = _as_measured(exact, measured)
     return SampledPlan(settings=built.settings, result=None, game=built.game,
                        game_graph=built.game_graph, routes=measured.routes,
                        red=_red_sites(exact), guarantee=measured.guarantee,
                        frame_id=built.world.frame_id, build_seconds=built.build_seconds,
                        guarantee_seconds=measured.seconds,
-                       shortest_length=built.shortest_length, exact=exact)
+                       shortest_length=built.shortest_length, exact=exact,
+                       exact_steps=exact_steps)
+
+
+def _as_measured(exact: ExactRoutes, measured: MeasuredRoutes) -> ExactRoutes:
+    """``exact``, not proven if the exposure evaluator measured its routes above ``k / n``
+    (beyond its tolerance): RED's bound is then not reached."""
+    if measured.guarantee.value > float(exact.value) + EXPOSURE_TOLERANCE:
+        return dataclasses.replace(exact, proven=False)
+    return exact
 
 
 def _red_sites(exact: ExactRoutes) -> list[AmbushSite]:
@@ -429,8 +460,7 @@ def prefer_exact(finished: SampledPlan, exact: ExactRoutes,
     seconds = finished.guarantee_seconds + measured.seconds
     if measured.guarantee.value > finished.guarantee.value + EXPOSURE_TOLERANCE:
         return dataclasses.replace(finished, guarantee_seconds=seconds)
-    if measured.guarantee.value > float(exact.value) + EXPOSURE_TOLERANCE:
-        exact = dataclasses.replace(exact, proven=False)     # measured above RED's bound
+    exact = _as_measured(exact, measured)
     return dataclasses.replace(finished, routes=measured.routes, guarantee=measured.guarantee,
                                smoothed=False, guarantee_seconds=seconds, exact=exact,
                                red=_red_sites(exact) if len(exact.red_points) else finished.red)

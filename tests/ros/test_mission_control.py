@@ -304,10 +304,13 @@ def test_a_replan_that_finds_no_route_fails_the_mission_and_stops_the_vehicle(mi
 
 def test_a_replan_that_fails_keeps_the_vehicle_on_its_route_while_it_is_free(mission):
     _, client, _, van = mission
-    # Every plan now times out; a reward map (no obstacle) makes the mission replan.
+    # Every plan now times out (the LP alone: the routes between poses would be the plan within
+    # any limit); a reward map (no obstacle) makes the mission replan.
     request = SetParameters.Request(parameters=[
-        Parameter('solver_time_limit', value=0.001).to_parameter_msg()])
-    assert client.call(SetParameters, f'{NODE}/set_parameters', request).results[0].successful
+        Parameter('solver_time_limit', value=0.001).to_parameter_msg(),
+        Parameter('exact_routes', value=False).to_parameter_msg()])
+    assert all(r.successful for r in client.call(
+        SetParameters, f'{NODE}/set_parameters', request).results)
     rewards = corridor_map()
     MapPublisher(client, 'reward_map').publish(occupancy_grid_msg(OccupancyGrid(
         data=np.full(rewards.data.shape, 50, dtype=np.int8), resolution=rewards.resolution,

@@ -21,7 +21,8 @@ from ambush_planner.runlog.layout import (BAG_METADATA, OCCUPANCY_GRID, PATH, PL
                                           POLYGON_MAP, ROUTE_DISTRIBUTION)
 
 from .harness import NodeProcess, RosClient
-from .maps import CORRIDOR_GOAL, CORRIDOR_RADIUS, CORRIDOR_START, corridor_map, end_corridor_map
+from .maps import (CORRIDOR_GOAL, CORRIDOR_RADIUS, CORRIDOR_START, OPTIMUM, corridor_map,
+                   end_corridor_map)
 from .scenario import LOGGED, run_scenario
 from .test_node import NODE, MapPublisher, plan_request, plan_when_map_arrives
 
@@ -200,16 +201,17 @@ def test_an_exact_plan_between_poses_is_logged_and_replays_with_zero_mismatches(
 
 def test_a_plan_the_time_limit_stopped_is_handed_out_logged_and_replayed_exactly(
         start_node, client, tmp_path, capsys):
-    """Sites every R / 5 on a 0.25 m grid: on an idle core the fast solver's first round ends
-    after 0.07 s and its 60th after 3.2 s (then the one-shot LP takes over, 13 s in all). A
-    2 s limit gives the solve 1.5 s, between the two on a busy machine too (load delays both),
-    and the whole plan (build, stopped solve, guarantee: 2.5 s idle, 3.1 s with three busy
-    loops on two cores) fits the 6 s the solver process has. The node hands out the best
-    routes found (the certificate open), the plan record holds the solver's rounds, and replay
-    stops there too: zero mismatches."""
+    """Sites every R / 5 on a 0.25 m grid, the LP alone (no exact routes): on an idle core the
+    fast solver's first round ends after 0.07 s and its 60th after 3.2 s (then the one-shot LP
+    takes over, 13 s in all). A 2 s limit gives the solve 1.5 s, between the two on a busy
+    machine too (load delays both), and the whole plan (build, stopped solve, guarantee) fits
+    the 6 s the solver process has. The node hands out the best routes found (the certificate
+    open), the plan record holds the solver's rounds, and replay stops there too: zero
+    mismatches."""
     node = start_node(parameters={**LOGGED, 'log_dir': str(tmp_path / 'logs'),
                                   'graph_spacing': 0.25, 'ambush_spacing': 0.2,
-                                  'capture': 'nodes', 'solver_time_limit': 2.0})
+                                  'capture': 'nodes', 'solver_time_limit': 2.0,
+                                  'exact_routes': False})
     planned, logged, session = plan_dispatch_and_stop(node, client, corridor_map(),
                                                       plan_request(), tmp_path)
     distribution = planned.distribution
@@ -217,6 +219,26 @@ def test_a_plan_the_time_limit_stopped_is_handed_out_logged_and_replayed_exactly
     assert distribution.game_value == distribution.guaranteed_value
     assert 'stopped the solver after' in node.output()
     assert logged.info.stopped_after >= 1
+    assert_replays_with_its_dispatch(session, capsys)
+
+
+def test_routes_between_poses_the_time_limit_cut_are_handed_out_logged_and_replayed_exactly(
+        start_node, client, tmp_path, capsys):
+    """A 10 ms limit on the three-corridor map: the first greedy run (which always runs) gives
+    the four routes at the optimum, nothing more begins and no time is left for the LP. The
+    node hands them out alone (no chain search: the certificate's lower bound 0), the record
+    holds the one step and the LP's stop, and replay, without a clock, does the same."""
+    node = start_node(parameters={**LOGGED, 'log_dir': str(tmp_path / 'logs'),
+                                  'solver_time_limit': 0.01})
+    planned, logged, session = plan_dispatch_and_stop(node, client, corridor_map(),
+                                                      plan_request(), tmp_path)
+    distribution = planned.distribution
+    assert distribution.guaranteed_value == pytest.approx(OPTIMUM, abs=1e-9)
+    assert distribution.certificate_gap == pytest.approx(OPTIMUM, abs=1e-9)
+    assert len(distribution.routes) == 4
+    assert "ran out while the continuous game's routes were built" in node.output()
+    assert logged.info.solver == 'continuous'
+    assert (logged.info.exact_steps, logged.info.stopped_after) == (1, 0)
     assert_replays_with_its_dispatch(session, capsys)
 
 

@@ -15,8 +15,8 @@ from ambush_planner.environments import corridor, random_environment, rasterize
 from ambush_planner.occupancy import OccupancyGrid
 from ambush_planner.sampled import SafeZone, SampledGameSettings, build, finish_plan, plan
 from ambush_planner.sampled import exact as exact_module
-from ambush_planner.sampled.exact import exact_routes
-from ambush_planner.sampled.planner import MeasuredRoutes, PlannedRoute, prefer_exact
+from ambush_planner.sampled.exact import StepBudget, exact_routes
+from ambush_planner.sampled.planner import MeasuredRoutes, PlannedRoute, plan_built, prefer_exact
 from ambush_planner.solvers import solve
 from ambush_planner.sampled.sites import RewardField
 from ambush_planner.sampled.smoothing import turn_angles
@@ -176,6 +176,46 @@ def test_unproven_routes_between_poses_carry_red_s_best_chain_as_their_lower_bou
     assert 4 < n <= 6 and [s.probability for s in result.red] == pytest.approx([1 / n] * n)
     assert result.certificate.lower == pytest.approx(1 / n)
     assert result.certificate.upper == result.value
+
+
+def test_a_step_budget_runs_its_first_step_then_what_its_deadline_or_count_allows():
+    open_ended, late, counted = StepBudget(), StepBudget(deadline=0.0), StepBudget(steps=2)
+    assert all(open_ended.take() for _ in range(5)) and open_ended.cut_after is None
+    assert [late.take() for _ in range(3)] == [True, False, False] and late.cut_after == 1
+    assert [counted.take() for _ in range(3)] == [True, True, False] and counted.cut_after == 2
+    assert StepBudget(deadline=0.0, steps=3).take() and StepBudget(steps=0).take() is False
+
+
+@pytest.mark.parametrize('steps, least, most', [(1, 0, 0), (2, 5, 6)])
+def test_the_steps_of_routes_between_poses_give_routes_first_then_red_s_bound(
+        steps, least, most):
+    # The three-corridor map from its start (above): the first greedy run gives the four
+    # routes at the optimum; the next step, the coarse chain search, RED's bound 1/n (its
+    # chain crosses the corridors, at most two discs each), the n discs its strategy.
+    settings = SampledGameSettings(ambush_radius=RADIUS, seed=0)
+    built = build(corridor_map(), settings, start=START, goal=GOAL)
+    budget = StepBudget(steps=steps)
+    exact = exact_routes(built.world, settings, built.rewards, *built.terminals, budget=budget)
+    assert exact is not None and exact.num_routes == 4 and budget.cut_after == steps
+    assert least <= len(exact.red_points) <= most
+    assert exact.lower_bound == (0 if least == 0 else pytest.approx(1 / len(exact.red_points)))
+
+
+def test_routes_between_poses_that_use_up_the_time_limit_are_the_plan_and_replay_exactly():
+    # A limit shorter than the first greedy run: no chain search, no time for the LP. The
+    # four routes are the plan alone, at the optimum, with the step count and the LP's stop
+    # that give the same plan without a clock.
+    settings = SampledGameSettings(ambush_radius=RADIUS, seed=0)
+    built = build(corridor_map(), settings, start=START, goal=GOAL)
+    cut = plan_built(built, time_limit=1e-6)
+    assert cut.result is None and cut.method == 'continuous' and not cut.proven_optimal
+    assert (cut.exact_steps, cut.stopped_after) == (1, 0)
+    assert cut.value == pytest.approx(OPTIMUM, abs=1e-9) and len(cut.routes) == 4
+    assert cut.certificate.lower == 0 and cut.red == []
+    again = plan_built(built, time_limit=None, exact_steps=1, stop_after=0)
+    assert again.result is None and (again.exact_steps, again.stopped_after) == (1, 0)
+    assert [r.probability for r in again.routes] == [r.probability for r in cut.routes]
+    assert all(np.array_equal(a.points, b.points) for a, b in zip(again.routes, cut.routes))
 
 
 def test_a_slit_turned_off_the_straight_ray_wins_the_route_it_cost(monkeypatch):

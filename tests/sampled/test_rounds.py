@@ -129,5 +129,8 @@ def test_a_round_that_runs_out_of_time_leaves_the_last_plan(monkeypatch):
     env = corridor_with_hole()
     result = plan(env, SampledGameSettings(ambush_radius=0.8, smoothing=False, exact_routes=False),
                   time_limit=1000.0)
-    assert len(calls) == 2 and calls[0] == 1000.0 and 0 < calls[1] <= ROUNDS_SHARE * 1000.0
+    # The first solve has the limit (less what came before it), the round what is left of
+    # the rounds' share.
+    assert len(calls) == 2 and calls[0] == pytest.approx(1000.0, abs=1.0)
+    assert 0 < calls[1] <= ROUNDS_SHARE * 1000.0
     assert result.site_rounds == 0 and result.lp_value == pytest.approx(0.25)
