@@ -28,10 +28,11 @@ With ``k`` above the discs the routes still give ``k / n``, but nothing proves i
 The sampled LP only approaches these routes (its graph and sites are finite), so where the
 continuous game is solved and its checks pass, :func:`exact_routes` returns its routes for
 the plan. The plan measures them with the exposure evaluator, like every other plan. They
-are *proven* optimal when there are as many routes as RED's discs, ``k`` does not exceed
-them and RED's reward is 1 at every disc's centre (no reward layer or safe zone lowers it
-there): then, measured at ``k / n``, nothing does better and the plan solves no LP;
-otherwise they are handed out when their guarantee is no higher than the LP's routes'.
+are *proven* optimal when the measurement reaches what RED's points guarantee
+(:attr:`ExactRoutes.lower_bound`: ``k / n`` where RED's reward is 1 at every disc's centre,
+weighed by the rewards elsewhere, so a uniform reward layer scales both sides): then
+nothing does better and the plan solves no LP; otherwise they are handed out when their
+guarantee is no higher than the LP's routes'.
 
 They apply with no length budget (the routes are not the shortest) and a road graph (the
 maneuver lattice bounds curvature, these routes do not); at segments, with the vehicle radius
@@ -99,10 +100,11 @@ SMOOTHING_SWEEPS = 3
 class ExactRoutes:
     """The continuous game's BLUE routes (``(N, 2)`` polylines, metres, start -> goal, each
     taken with probability ``1 / num_routes``), their value ``k / num_routes`` and whether it
-    is ``proven`` optimal (as many routes as RED's discs, ``k`` no more, RED's reward 1 at
-    each); RED's points (``(n, 2)``, m: on the cut, ``n = l_R``, or the blocking chain's,
-    none where no chain was found) with their rewards, each ambushed with probability
-    ``min(1, k / n)``; the ``seconds`` they took."""
+    is ``proven`` optimal (as built: as many routes as RED's discs, ``k`` no more, RED's
+    reward 1 at each; the planner then decides by the measurement: proven when the routes'
+    guarantee reaches :attr:`lower_bound`); RED's points (``(n, 2)``, m: on the cut,
+    ``n = l_R``, or the blocking chain's, none where no chain was found) with their rewards,
+    ambushed with :attr:`red_probabilities`; the ``seconds`` they took."""
 
     polylines: tuple[np.ndarray, ...]
     num_routes: int
@@ -113,20 +115,26 @@ class ExactRoutes:
     seconds: float = 0.0             # solving the continuous game and smoothing its routes
 
     @property
-    def red_probability(self) -> float:
-        """RED's probability at each of its ``n`` points: ``k`` of them uniformly, ``k / n``
-        (at most 1; 0 with no points)."""
-        n = len(self.red_points)
-        return 0.0 if n == 0 else min(1.0, float(self.value * self.num_routes) / n)
+    def lower_bound(self) -> float:
+        """What RED's points guarantee against any routes. Every route meets one of the ``n``
+        discs, so RED ambushing point ``i`` with probability ``p_i = c / alpha_i`` takes at
+        least ``c`` from every route, with ``k`` ambushes in all (``sum p_i <= k``) and each
+        ``p_i <= 1``: ``c = min(k / sum(1 / alpha_i), min alpha_i)``; ``k / n`` (at most 1)
+        where every reward is 1; 0 with no points or a point of reward 0."""
+        alpha = self.red_rewards
+        if len(alpha) == 0 or float(np.min(alpha)) <= 0.0:
+            return 0.0
+        k = float(self.value * self.num_routes)
+        return min(k / float(np.sum(1.0 / alpha)), float(np.min(alpha)))
 
     @property
-    def lower_bound(self) -> float:
-        """What RED's points guarantee against any routes: each route meets one of the ``n``
-        discs, so ``min(1, k / n)`` times the least reward among them (0 with no points);
-        ``value`` when proven."""
-        if len(self.red_points) == 0:
-            return 0.0
-        return self.red_probability * float(np.min(self.red_rewards))
+    def red_probabilities(self) -> np.ndarray:
+        """RED's probability at each of its points: ``lower_bound / alpha_i`` (see there;
+        ``k / n`` each where every reward is 1)."""
+        bound = self.lower_bound
+        if bound == 0.0:
+            return np.zeros(len(self.red_points))
+        return bound / self.red_rewards
 
 
 @dataclass

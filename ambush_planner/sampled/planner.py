@@ -177,7 +177,7 @@ class SampledPlan:
     @property
     def proven_optimal(self) -> bool:
         """Whether ``value`` is proven to be the optimum against an ambush anywhere (the
-        continuous game's routes on a cut where RED's reward is 1 everywhere)."""
+        continuous game's routes measured at what RED's cut or chain guarantees)."""
         return self.exact is not None and self.exact.proven
 
     def sample(self, rng: np.random.Generator | None = None) -> PlannedRoute:
@@ -424,7 +424,7 @@ def exact_plan(built: SampledGame, exact: ExactRoutes, measured: MeasuredRoutes,
                exact_steps: int | None = None) -> SampledPlan:
     """The plan of the continuous game's routes ``exact`` alone, without an LP: its routes
     each ``1 / n`` as ``measured``, RED's points (the cut's or the chain's); proven optimal
-    only if measured at ``k / n`` (see :func:`_as_measured`)."""
+    only if measured at RED's bound (see :func:`_as_measured`)."""
     exact = _as_measured(exact, measured)
     return SampledPlan(settings=built.settings, result=None, game=built.game,
                        game_graph=built.game_graph, routes=measured.routes,
@@ -436,27 +436,28 @@ def exact_plan(built: SampledGame, exact: ExactRoutes, measured: MeasuredRoutes,
 
 
 def _as_measured(exact: ExactRoutes, measured: MeasuredRoutes) -> ExactRoutes:
-    """``exact``, not proven if the exposure evaluator measured its routes above ``k / n``
-    (beyond its tolerance): RED's bound is then not reached."""
-    if measured.guarantee.value > float(exact.value) + EXPOSURE_TOLERANCE:
-        return dataclasses.replace(exact, proven=False)
-    return exact
+    """``exact``, proven optimal exactly when the exposure evaluator measured its routes at
+    RED's lower bound (within the evaluator's tolerance): the certificate closes, whatever
+    the rewards (above it, RED's bound is not reached)."""
+    proven = measured.guarantee.value <= exact.lower_bound + EXPOSURE_TOLERANCE
+    return exact if proven == exact.proven else dataclasses.replace(exact, proven=proven)
 
 
 def _red_sites(exact: ExactRoutes) -> list[AmbushSite]:
-    """RED's points (the cut's or the blocking chain's), each ambushed with probability
-    ``k / n``."""
-    return [AmbushSite(float(x), float(y), exact.red_probability, float(alpha))
-            for (x, y), alpha in zip(exact.red_points, exact.red_rewards)]
+    """RED's points (the cut's or the blocking chain's), each ambushed with its probability
+    (``k / n`` where every reward is 1; see :attr:`ExactRoutes.lower_bound`)."""
+    return [AmbushSite(float(x), float(y), float(p), float(alpha))
+            for (x, y), p, alpha in zip(exact.red_points, exact.red_probabilities,
+                                         exact.red_rewards)]
 
 
 def prefer_exact(finished: SampledPlan, exact: ExactRoutes,
                  measured: MeasuredRoutes) -> SampledPlan:
     """``finished`` with the continuous game's routes ``exact`` (each ``1 / n``, as
-    ``measured``) and RED's points (each ``k / n'`` on a chain of ``n'`` discs: what holds
-    against these routes) if the routes' guarantee is no higher than ``finished``'s (within
-    the exposure evaluator's tolerance; RED's points where a chain was found; proven only when
-    measured at ``k / n``), else ``finished`` as it is."""
+    ``measured``) and RED's points (each ``k / n'`` on a chain of ``n'`` discs where every
+    reward is 1: what holds against these routes) if the routes' guarantee is no higher than
+    ``finished``'s (within the exposure evaluator's tolerance; RED's points where a chain was
+    found; proven only when measured at RED's bound), else ``finished`` as it is."""
     seconds = finished.guarantee_seconds + measured.seconds
     if measured.guarantee.value > finished.guarantee.value + EXPOSURE_TOLERANCE:
         return dataclasses.replace(finished, guarantee_seconds=seconds)

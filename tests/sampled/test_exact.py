@@ -4,6 +4,7 @@ on grids (1/n, with RED's blocking chain of n discs as the proof)."""
 from __future__ import annotations
 
 import dataclasses
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -74,20 +75,37 @@ def test_a_grid_of_more_than_max_grid_cells_is_planned_by_the_lp(monkeypatch):
     assert plan(grid, settings, **ends).exact is None
 
 
-def test_a_reward_below_one_on_the_cut_leaves_them_unproven_and_the_lower_guarantee_wins():
+def test_a_uniform_reward_below_one_scales_the_proof_and_no_lp_is_solved():
     env = corridor(10.0, 6.0)
     half = OccupancyGrid(np.full((24, 40), 50, dtype=np.int8), 0.25)      # alpha 0.5 all over
     settings = SampledGameSettings(ambush_radius=0.8, site_rounds=0)
     result = plan(env, settings, rewards=half)
     lp = plan(env, SampledGameSettings(ambush_radius=0.8, site_rounds=0, exact_routes=False),
               rewards=half)
-    assert not result.proven_optimal
     assert result.value <= lp.value + 1e-9
     assert result.value == pytest.approx(0.5 / 4, abs=1e-9)     # half of 1/l_R, by the routes
-    # RED's cut, each point at reward 0.5, still takes 1/4 x 0.5 from any routes: the
-    # certificate closes at 1/8, though the routes are not counted as proven.
+    # RED's cut, each point at reward 0.5 and ambushed with probability 1/4, takes 1/4 x 0.5
+    # from any routes: the certificate closes at 1/8, so the routes are proven optimal.
     assert len(result.red) == 4 and all(s.reward == pytest.approx(0.5) for s in result.red)
+    assert [s.probability for s in result.red] == pytest.approx([0.25] * 4)
     assert result.certificate.lower == pytest.approx(0.5 / 4) and result.certificate.closes()
+    assert result.proven_optimal and result.result is None
+
+
+def test_red_s_bound_with_unequal_rewards_weighs_each_point_by_its_reward():
+    # Every route meets one of the points: RED ambushing point i with probability c / alpha_i
+    # takes c from every route, c = k / sum(1 / alpha_i) while each probability stays <= 1.
+    def routes(k, rewards):
+        return exact_module.ExactRoutes(polylines=(), num_routes=3, value=Fraction(k, 3),
+                                        proven=False, red_points=np.zeros((len(rewards), 2)),
+                                        red_rewards=np.array(rewards, dtype=float))
+    two = routes(1, [0.5, 1.0, 1.0])
+    assert two.lower_bound == pytest.approx(1 / (2 + 1 + 1))
+    assert two.red_probabilities == pytest.approx([0.5, 0.25, 0.25])
+    assert routes(1, [1.0, 1.0, 1.0]).lower_bound == 1 / 3
+    # k = 3: each point ambushed for sure, the least reward caps it.
+    assert routes(3, [0.5, 1.0, 1.0]).lower_bound == 0.5
+    assert routes(1, [0.0, 1.0, 1.0]).lower_bound == 0.0 and routes(1, []).lower_bound == 0.0
 
 
 @pytest.mark.parametrize('seed', [3, 4])

@@ -2,9 +2,9 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 17056477527
+    nanoseconds: 16679351606
   starting_time:
-    nanoseconds_since_epoch: 1798189314680325101
+    nanoseconds_since_epoch: 1798200345696761846
   message_count: 25
   topics_with_message_count:
   - topic_metadata:
@@ -143,149 +143,149 @@ rosbag2_bagfile_information:
   compression_mode: ''
   relative_file_paths:
   - 000000_session.mcap
-  - 000001_plan_0001-fca00994.mcap
+  - 000001_plan_0001-57b20e48.mcap
   - 000002_plan_route_000001.mcap
   - 000003_dispatch_000001.mcap
   - 000004_dispatch_000002.mcap
-  - 000005_plan_0002-5e285dfe.mcap
+  - 000005_plan_0002-ba47733e.mcap
   - 000006_plan_route_000002.mcap
   - 000007_dispatch_000003.mcap
   - 000008_dispatch_000004.mcap
   - 000009_mission_mission-0001_000001.mcap
-  - 000010_plan_0003-df97a1b2.mcap
+  - 000010_plan_0003-096d7441.mcap
   - 000011_dispatch_000005.mcap
   - 000012_mission_mission-0001_000002.mcap
-  - 000013_plan_0004-e17d2f2c.mcap
+  - 000013_plan_0004-31322be9.mcap
   - 000014_dispatch_000006.mcap
   - 000015_mission_mission-0001_000003.mcap
   - 000016_mission_mission-0001_000004.mcap
-  - 000017_plan_0005-fe9b8a16.mcap
+  - 000017_plan_0005-c0737fab.mcap
   - 000018_plan_route_000003.mcap
   - 000019_dispatch_000007.mcap
   files:
   - path: 000000_session.mcap
     starting_time:
-      nanoseconds_since_epoch: 1798189312148976922
+      nanoseconds_since_epoch: 1798200345532453498
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000001_plan_0001-fca00994.mcap
+  - path: 000001_plan_0001-57b20e48.mcap
     starting_time:
-      nanoseconds_since_epoch: 1798189314680325101
+      nanoseconds_since_epoch: 1798200345696761846
     duration:
-      nanoseconds: 2281561516
+      nanoseconds: 2423908821
     message_count: 2
   - path: 000002_plan_route_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1798189315605000670
+      nanoseconds_since_epoch: 1798200346699295598
     duration:
-      nanoseconds: 1379759102
+      nanoseconds: 1429790344
     message_count: 2
   - path: 000003_dispatch_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1798189318001040754
+      nanoseconds_since_epoch: 1798200349140012822
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000004_dispatch_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1798189318012612219
+      nanoseconds_since_epoch: 1798200349150435791
     duration:
       nanoseconds: 0
     message_count: 1
-  - path: 000005_plan_0002-5e285dfe.mcap
+  - path: 000005_plan_0002-ba47733e.mcap
     starting_time:
-      nanoseconds_since_epoch: 1798189314680325101
+      nanoseconds_since_epoch: 1798200345696761846
     duration:
-      nanoseconds: 4529671394
+      nanoseconds: 4837754326
     message_count: 2
   - path: 000006_plan_route_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1798189318019948685
+      nanoseconds_since_epoch: 1798200349157055961
     duration:
-      nanoseconds: 1197087575
+      nanoseconds: 1384507182
     message_count: 2
   - path: 000007_dispatch_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1798189319226247776
+      nanoseconds_since_epoch: 1798200350548538937
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000008_dispatch_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1798189320238196239
+      nanoseconds_since_epoch: 1798200351557445952
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000009_mission_mission-0001_000001.mcap
     starting_time:
-      nanoseconds_since_epoch: 1798189320676216710
+      nanoseconds_since_epoch: 1798200352572577794
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000010_plan_0003-df97a1b2.mcap
+  - path: 000010_plan_0003-096d7441.mcap
     starting_time:
-      nanoseconds_since_epoch: 1798189314680325101
+      nanoseconds_since_epoch: 1798200345696761846
     duration:
-      nanoseconds: 7063585856
+      nanoseconds: 8161072001
     message_count: 2
   - path: 000011_dispatch_000005.mcap
     starting_time:
-      nanoseconds_since_epoch: 1798189321747942080
+      nanoseconds_since_epoch: 1798200353861302605
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000012_mission_mission-0001_000002.mcap
     starting_time:
-      nanoseconds_since_epoch: 1798189321755168470
+      nanoseconds_since_epoch: 1798200353868446011
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000013_plan_0004-e17d2f2c.mcap
+  - path: 000013_plan_0004-31322be9.mcap
     starting_time:
-      nanoseconds_since_epoch: 1798189314680325101
+      nanoseconds_since_epoch: 1798200345696761846
     duration:
-      nanoseconds: 11123482529
+      nanoseconds: 11089349898
     message_count: 3
   - path: 000014_dispatch_000006.mcap
     starting_time:
-      nanoseconds_since_epoch: 1798189325805234693
+      nanoseconds_since_epoch: 1798200356787829333
     duration:
       nanoseconds: 0
     message_count: 1
   - path: 000015_mission_mission-0001_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1798189325812320417
+      nanoseconds_since_epoch: 1798200356798303986
     duration:
       nanoseconds: 0
     message_count: 0
   - path: 000016_mission_mission-0001_000004.mcap
     starting_time:
-      nanoseconds_since_epoch: 1798189326817344156
+      nanoseconds_since_epoch: 1798200357801160647
     duration:
       nanoseconds: 0
     message_count: 0
-  - path: 000017_plan_0005-fe9b8a16.mcap
+  - path: 000017_plan_0005-c0737fab.mcap
     starting_time:
-      nanoseconds_since_epoch: 1798189325754974876
+      nanoseconds_since_epoch: 1798200356741350554
     duration:
-      nanoseconds: 5961535472
+      nanoseconds: 5616065623
     message_count: 3
   - path: 000018_plan_route_000003.mcap
     starting_time:
-      nanoseconds_since_epoch: 1798189326891770340
+      nanoseconds_since_epoch: 1798200357815789592
     duration:
-      nanoseconds: 4832231757
+      nanoseconds: 4550253068
     message_count: 2
   - path: 000019_dispatch_000007.mcap
     starting_time:
-      nanoseconds_since_epoch: 1798189331736802628
+      nanoseconds_since_epoch: 1798200362376113452
     duration:
       nanoseconds: 0
     message_count: 1
   custom_data:
     ambush_planner.node: /ambush_planner
     ambush_planner.closed: clean
-    ambush_planner.started_ns: '1798189312148976922'
-    ambush_planner.ended_ns: '1798189331814904060'
+    ambush_planner.started_ns: '1798200345532453498'
+    ambush_planner.ended_ns: '1798200362463697758'
   ros_distro: ''
