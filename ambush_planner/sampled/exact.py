@@ -238,8 +238,12 @@ def _point_routes(world: World, settings: SampledGameSettings, rewards: RewardFi
                     world.space.segments_free(p[:-1], p[1:]).all() for p in more):
                 continue
             lines = more
-            chain = _chain(free, start, goal, radius, safe, world, len(lines), budget)
-            if len(chain.centres) == len(lines):
+            if not (chain.separated and len(chain.centres) <= len(lines)):
+                found = _chain(free, start, goal, radius, safe, world, len(lines), budget)
+                if found.separated and (not chain.separated
+                                        or len(found.centres) < len(chain.centres)):
+                    chain = found
+            if chain.separated and len(chain.centres) == len(lines):
                 break
         if lines and not chain.separated and budget.take():    # a bound, if a weak one
             chain = blocking_chain(free, tuple(start), tuple(goal), radius, safe,
