@@ -295,25 +295,40 @@ def _witnesses(data: _Segments, centres: np.ndarray, radius: float, rho: float
                ) -> np.ndarray:
     """Ambush points to try near unsettled cells: for every two routes passing within
     ``R + rho`` of a cell's centre, the midpoint of their closest approach near it (where the
-    maximum sits when it is attained on a set of measure zero, e.g. routes exactly 2R apart)."""
-    points = []
+    maximum sits when it is attained on a set of measure zero, e.g. routes exactly 2R apart),
+    each point once, in the order first found. Routes that share their pieces near a cell
+    (hundreds of a stopped solve's routes share the graph's arcs) give the same points: each
+    pair of distinct piece sets is measured once."""
+    points: dict[tuple[float, float], None] = {}
     for y in centres:
         disc = shapely.Point(y).buffer(radius + 2 * rho)
         seg, _ = segments_near_points(data.a, data.b, y[None], radius + rho)
         routes = np.unique(data.uses[:, seg].nonzero()[0])
-        parts = []
+        kinds: dict[tuple[int, ...], int] = {}
+        parts, kind = [], []
         for r in routes:
             mine = seg[data.uses[r, seg].toarray().ravel() > 0]
-            lines = shapely.multilinestrings([[data.a[i], data.b[i]] for i in mine])
-            parts.append(shapely.intersection(lines, disc))
-        for i in range(len(parts)):
-            for j in range(i + 1, len(parts)):
-                if parts[i].is_empty or parts[j].is_empty:
+            key = tuple(mine.tolist())
+            if key not in kinds:
+                kinds[key] = len(parts)
+                lines = shapely.multilinestrings([[data.a[i], data.b[i]] for i in mine])
+                parts.append(shapely.intersection(lines, disc))
+            kind.append(kinds[key])
+        done: set[tuple[int, int]] = set()
+        for i in range(len(kind)):
+            for j in range(i + 1, len(kind)):
+                pair = (kind[i], kind[j])
+                if pair in done:
                     continue
-                line = shapely.shortest_line(parts[i], parts[j])
+                done.add(pair)
+                first, second = parts[pair[0]], parts[pair[1]]
+                if first.is_empty or second.is_empty:
+                    continue
+                line = shapely.shortest_line(first, second)
                 if line is not None and shapely.length(line) <= 2 * radius * (1 + ROUNDING):
-                    points.append(shapely.get_coordinates(line).mean(axis=0))
-    return np.array(points, dtype=float).reshape(-1, 2)
+                    x, y_ = shapely.get_coordinates(line).mean(axis=0)
+                    points.setdefault((float(x), float(y_)), None)
+    return np.array(list(points), dtype=float).reshape(-1, 2)
 
 
 def route_exposure(routes: Routes, points: np.ndarray, radius: float) -> np.ndarray:

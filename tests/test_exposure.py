@@ -79,6 +79,25 @@ def test_many_overlapping_routes_are_measured_in_bounded_batches(monkeypatch):
         (whole.value, whole.attained, whole.worst)
 
 
+def test_routes_that_share_their_pieces_are_measured_as_one():
+    # Two routes exactly 2R apart (the maximum 1 on the line between them only), each driven
+    # by thirty routes of 1/60: the same measure as the two at 1/2. Near a cell, the sixty
+    # routes have two kinds of pieces, so their witness points are those of the two kinds'
+    # three pairs (the pair's midpoint between them, and a point on each), each tried once.
+    pair = [(0.5, line((0, 0), (10, 0))), (0.5, line((0, 2), (10, 2)))]
+    copies = [(1 / 60, points) for _, points in pair for _ in range(30)]
+    alone, shared = exposure(pair, 1.0, REGION), exposure(copies, 1.0, REGION)
+    assert alone.value == pytest.approx(1.0) and alone.attained == pytest.approx(1.0)
+    assert shared.value == pytest.approx(alone.value) and shared.worst == alone.worst
+    assert shared.attained == pytest.approx(alone.attained)
+    centres = np.array([[5.0, 1.0], [2.0, 1.0]])
+    between, all_ = (exposure_module._witnesses(exposure_module._segments(routes, 0.25),
+                                                centres, 1.0, 0.1) for routes in (pair, copies))
+    assert len(between) == 2 and all(np.isclose(between[:, 1], 1.0))
+    assert len(all_) <= 6 and len(np.unique(all_, axis=0)) == len(all_)
+    assert all((all_ == point).all(axis=1).any() for point in between)
+
+
 ENVIRONMENTS = [0, 1, 3, 5]
 
 
