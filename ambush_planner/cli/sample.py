@@ -284,8 +284,8 @@ def run(args: argparse.Namespace) -> int:
     print(f'certificate{of}: upper {result.certificate.upper:.9g}, lower '
           f'{result.certificate.lower:.9g}, gap {result.certificate.gap:.2e}')
     if result.stopped_after == 0:
-        print("the time limit ran out while the continuous game's routes were built: they are "
-              'handed out without an LP')
+        print("the time limit left no time to solve the LP and finish its routes: the "
+              "continuous game's routes are handed out")
     elif result.stopped_after is not None and result.exact is not None:
         print(f'the time limit stopped the LP after {result.stopped_after} rounds (the routes '
               "handed out are the continuous game's)")

@@ -472,7 +472,7 @@ class AmbushPlannerNode(LifecycleNode):
                 if isinstance(exc, SolverTimeout) else str(exc)
             raise RequestError(error_code_of(exc), message) from None
         if sampled.stopped_after is not None:
-            stopped = "ran out while the continuous game's routes were built" \
+            stopped = "left no time to solve the LP and finish its routes" \
                 if sampled.stopped_after == 0 \
                 else f'stopped the solver after {sampled.stopped_after} rounds'
             where = 'against an ambush anywhere' if sampled.exact is not None else 'on the sites'

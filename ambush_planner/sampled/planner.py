@@ -95,9 +95,10 @@ class SampledPlan:
     ``stopped_after``: set when the time limit stopped the fast solver after that many rounds:
     the routes are then the best flow found (``lp_value`` its worst site, above the optimum;
     the certificate brackets the optimum, not closed) and ``value`` their guarantee, sound as
-    always; None: solved to optimality; 0: no LP was solved, the time limit ran out while the
-    routes between poses were built (they are the plan). ``exact_steps``: the steps the routes
-    between poses ran when the time limit cut them short (None: they ran to their end).
+    always; None: solved to optimality; 0: the routes are the continuous game's, unproven, and
+    the LP's were not used: the time limit ran out before they were solved and finished.
+    ``exact_steps``: the steps the routes between poses ran when the time limit cut them short
+    (None: they ran to their end).
     """
 
     settings: SampledGameSettings
@@ -311,8 +312,9 @@ def plan(world: Map, settings: SampledGameSettings, *,
 
     The continuous game's routes (:func:`~ambush_planner.sampled.exact.exact_routes`) are
     built first, their steps begun within :data:`EXACT_SHARE` of ``time_limit``; the LP has
-    the rest of it. Routes proven optimal are the plan, without an LP; so are routes whose
-    construction used up the time limit.
+    the rest of it. Routes proven optimal are the plan, without an LP; so are they when the
+    time limit runs out before the LP's routes are solved and finished (smoothing and
+    measuring hundreds of routes takes seconds): ``stopped_after = 0``.
 
     With site rounds (``settings.site_rounds``; on by default for polygon maps) the LP is
     solved again with RED's sites where BLUE's routes were exposed (:func:`refine_sites`);
@@ -356,22 +358,24 @@ def plan_built(built: SampledGame, *, method: str = 'auto',
     measured = None if exact is None else _measured(built, exact)
     remaining = None if time_limit is None else max(
         time_limit - (time.perf_counter() - started), 0.0)
-    if exact is not None and measured is not None:
-        alone = exact_plan(built, exact, measured, budget.cut_after)
-        if alone.proven_optimal or stop_after == 0 or remaining == 0:
-            if not alone.proven_optimal:
-                alone = dataclasses.replace(alone, stopped_after=0)   # no time for the LP
-            report(_solved(alone, 0))
-            return alone
+    alone = None if exact is None or measured is None \
+        else exact_plan(built, exact, measured, budget.cut_after)
+    if alone is not None and (alone.proven_optimal or stop_after == 0 or remaining == 0):
+        return _handed_alone(alone, report)
     # Each round's plan is finished with its smoothed routes; the last one is compared with
     # its graph routes once, at the end.
     try:
         solved, stopped = solve(built.game, method, time_limit=remaining,
                                 progress=progress, stop_after=stop_after), None
     except SolverTimeout as exc:
+        if exc.best is None and alone is not None:
+            return _handed_alone(alone, report)
         if exc.best is None:
             raise
         solved, stopped = exc.best, int(exc.best.stats['stopped_after'])
+    if alone is not None and time_limit is not None \
+            and time.perf_counter() - started >= time_limit:
+        return _handed_alone(alone, report)      # no time left to finish the LP's routes
     # A plan the time limit stopped keeps its graph routes: smoothing many routes takes time.
     result = dataclasses.replace(finish_plan(built, solved, compare=False,
                                              smooth=stopped is None), stopped_after=stopped)
@@ -403,6 +407,15 @@ def plan_built(built: SampledGame, *, method: str = 'auto',
     if handed.exact is not None:
         report(_solved(handed, rounds))
     return handed
+
+
+def _handed_alone(alone: SampledPlan, report: ProgressCallback) -> SampledPlan:
+    """The continuous game's routes as the plan: proven optimal, or (``stopped_after = 0``)
+    because the time limit left no time to solve the LP and finish its routes."""
+    if not alone.proven_optimal:
+        alone = dataclasses.replace(alone, stopped_after=0)
+    report(_solved(alone, 0))
+    return alone
 
 
 class MeasuredRoutes(NamedTuple):

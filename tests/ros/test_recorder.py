@@ -236,7 +236,7 @@ def test_routes_between_poses_the_time_limit_cut_are_handed_out_logged_and_repla
     assert distribution.guaranteed_value == pytest.approx(OPTIMUM, abs=1e-9)
     assert distribution.certificate_gap == pytest.approx(OPTIMUM, abs=1e-9)
     assert len(distribution.routes) == 4
-    assert "ran out while the continuous game's routes were built" in node.output()
+    assert 'left no time to solve the LP and finish its routes' in node.output()
     assert logged.info.solver == 'continuous'
     assert (logged.info.exact_steps, logged.info.stopped_after) == (1, 0)
     assert_replays_with_its_dispatch(session, capsys)
