@@ -55,8 +55,9 @@ class PlanInfo:
     (fewer than the settings allow when the time limit stopped them); ``start_heading``: the
     direction (rad) the vehicle faced at the start, on the maneuver lattice (None: free);
     ``stopped_after``: the fast solver's rounds when the time limit stopped it (None: solved to
-    optimality; 0: no LP, the routes between poses used up the time); ``exact_steps``: the
-    steps the routes between poses ran when the time limit cut them (None: all they needed).
+    optimality; 0: the continuous game's routes, the LP's not used: the time limit ran out
+    before they were finished); ``exact_steps``: the steps the routes between poses ran when
+    the time limit cut them (None: all they needed).
     Logs written before these fields read as None and ``''``.
     """
 

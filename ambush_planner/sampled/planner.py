@@ -351,13 +351,13 @@ def plan_built(built: SampledGame, *, method: str = 'auto',
     report = progress or (lambda _: None)
     report(Progress(GRAPH_BUILT, detail=f'{built.game_graph.graph.num_vertices} vertices, '
                     f'{built.game_graph.graph.num_edges} edges, {built.game.num_sites} sites'))
-    started = time.perf_counter()
-    budget = StepBudget(None if time_limit is None else started + EXACT_SHARE * time_limit,
+    began = time.perf_counter()
+    budget = StepBudget(None if time_limit is None else began + EXACT_SHARE * time_limit,
                         exact_steps)
     exact = exact_routes(built.world, settings, built.rewards, *built.terminals, budget=budget)
     measured = None if exact is None else _measured(built, exact)
     remaining = None if time_limit is None else max(
-        time_limit - (time.perf_counter() - started), 0.0)
+        time_limit - (time.perf_counter() - began), 0.0)
     alone = None if exact is None or measured is None \
         else exact_plan(built, exact, measured, budget.cut_after)
     if alone is not None and (alone.proven_optimal or stop_after == 0 or remaining == 0):
@@ -374,7 +374,7 @@ def plan_built(built: SampledGame, *, method: str = 'auto',
             raise
         solved, stopped = exc.best, int(exc.best.stats['stopped_after'])
     if alone is not None and time_limit is not None \
-            and time.perf_counter() - started >= time_limit:
+            and time.perf_counter() - began >= time_limit:
         return _handed_alone(alone, report)      # no time left to finish the LP's routes
     # A plan the time limit stopped keeps its graph routes: smoothing many routes takes time.
     result = dataclasses.replace(finish_plan(built, solved, compare=False,

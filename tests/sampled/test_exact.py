@@ -4,6 +4,8 @@ on grids (1/n, with RED's blocking chain of n discs as the proof)."""
 from __future__ import annotations
 
 import dataclasses
+import sys
+import time
 from fractions import Fraction
 
 import numpy as np
@@ -18,6 +20,7 @@ from ambush_planner.sampled import SafeZone, SampledGameSettings, build, finish_
 from ambush_planner.sampled import exact as exact_module
 from ambush_planner.sampled.exact import StepBudget, exact_routes
 from ambush_planner.sampled.planner import MeasuredRoutes, PlannedRoute, plan_built, prefer_exact
+from ambush_planner.errors import SolverTimeout
 from ambush_planner.solvers import solve
 from ambush_planner.sampled.sites import RewardField
 from ambush_planner.sampled.smoothing import turn_angles
@@ -234,6 +237,29 @@ def test_routes_between_poses_that_use_up_the_time_limit_are_the_plan_and_replay
     assert again.result is None and (again.exact_steps, again.stopped_after) == (1, 0)
     assert [r.probability for r in again.routes] == [r.probability for r in cut.routes]
     assert all(np.array_equal(a.points, b.points) for a, b in zip(again.routes, cut.routes))
+
+
+@pytest.mark.parametrize('lp', ['no round', 'past the limit'])
+def test_an_lp_that_cannot_finish_in_time_leaves_the_routes_between_poses(monkeypatch, lp):
+    # The three-corridor map: the LP either ends with no round (no plan of its own) or
+    # solves but only once the limit has passed, before its routes are smoothed and measured.
+    # The continuous game's routes are the plan, recorded as the LP's stop before its first
+    # round (replay skips the LP).
+    module = sys.modules['ambush_planner.sampled.planner']
+    real = module.solve
+
+    def solve(game, method='auto', *, time_limit=None, progress=None, stop_after=None):
+        if lp == 'no round':
+            raise SolverTimeout('no round')
+        result = real(game, 'lp')
+        time.sleep(time_limit)                       # the limit passes during the solve
+        return result
+
+    monkeypatch.setattr(module, 'solve', solve)
+    settings = SampledGameSettings(ambush_radius=RADIUS, seed=0)
+    result = plan(corridor_map(), settings, start=START, goal=GOAL, time_limit=3.0)
+    assert result.result is None and result.stopped_after == 0 and len(result.routes) == 4
+    assert result.value == pytest.approx(OPTIMUM, abs=1e-9)
 
 
 def test_a_slit_turned_off_the_straight_ray_wins_the_route_it_cost(monkeypatch):
