@@ -66,6 +66,12 @@ ROUNDING = 1e-12
 #: Unsettled cells (the highest bounds) of each level whose routes' closest approaches are
 #: tried as ambush points.
 WITNESS_CELLS = 8
+#: Of the routes near such a cell, those of at most this many distinct piece sets (the most
+#: probable) are paired for witnesses: as many as the continuous game hands out between poses
+#: at most, whose maximum may sit on a set of measure zero; hundreds of distinct (smoothed)
+#: routes of an LP would give a hundred thousand pairs per cell, where their maximum is
+#: reached on open sets the cells find.
+MAX_WITNESS_KINDS = 32
 
 
 class Rewards(Protocol):
@@ -298,7 +304,8 @@ def _witnesses(data: _Segments, centres: np.ndarray, radius: float, rho: float
     maximum sits when it is attained on a set of measure zero, e.g. routes exactly 2R apart),
     each point once, in the order first found. Routes that share their pieces near a cell
     (hundreds of a stopped solve's routes share the graph's arcs) give the same points: each
-    pair of distinct piece sets is measured once."""
+    pair of distinct piece sets is measured once, of the :data:`MAX_WITNESS_KINDS` most
+    probable sets. Witnesses only raise the attained value: any subset is sound."""
     points: dict[tuple[float, float], None] = {}
     for y in centres:
         disc = shapely.Point(y).buffer(radius + 2 * rho)
@@ -314,6 +321,7 @@ def _witnesses(data: _Segments, centres: np.ndarray, radius: float, rho: float
                 lines = shapely.multilinestrings([[data.a[i], data.b[i]] for i in mine])
                 parts.append(shapely.intersection(lines, disc))
             kind.append(kinds[key])
+        kind = _most_probable(kind, data.probs[routes], MAX_WITNESS_KINDS)
         done: set[tuple[int, int]] = set()
         for i in range(len(kind)):
             for j in range(i + 1, len(kind)):
@@ -329,6 +337,16 @@ def _witnesses(data: _Segments, centres: np.ndarray, radius: float, rho: float
                     x, y_ = shapely.get_coordinates(line).mean(axis=0)
                     points.setdefault((float(x), float(y_)), None)
     return np.array(list(points), dtype=float).reshape(-1, 2)
+
+
+def _most_probable(kind: list[int], probs: np.ndarray, most: int) -> list[int]:
+    """``kind`` (each route's piece set, in route order) restricted to the routes of the
+    ``most`` piece sets of highest total probability (ties: the first found), order kept."""
+    if len(set(kind)) <= most:
+        return kind
+    total = np.bincount(kind, weights=probs)
+    kept = set(np.argsort(-total, kind='stable')[:most].tolist())
+    return [k for k in kind if k in kept]
 
 
 def route_exposure(routes: Routes, points: np.ndarray, radius: float) -> np.ndarray:

@@ -98,6 +98,22 @@ def test_routes_that_share_their_pieces_are_measured_as_one():
     assert all((all_ == point).all(axis=1).any() for point in between)
 
 
+def test_witnesses_pair_only_the_most_probable_routes_when_there_are_many():
+    # Forty distinct parallel routes 0.02 apart, the first the most probable: near a cell,
+    # only the MAX_WITNESS_KINDS most probable are paired. Within 0.78 of each other, one
+    # ambush between them catches all (exposure 1), found all the same.
+    weights = np.arange(40, 0, -1, dtype=float)
+    routes = [(float(w / weights.sum()), line((0, 0.02 * i), (10, 0.02 * i)))
+              for i, w in enumerate(weights)]
+    kept = exposure_module.MAX_WITNESS_KINDS
+    points = exposure_module._witnesses(exposure_module._segments(routes, 0.25),
+                                        np.array([[5.0, 0.4]]), 1.0, 0.1)
+    assert 0 < len(points) <= kept * (kept - 1) // 2
+    assert points[:, 1].max() <= 0.02 * (kept - 1) + 1e-9
+    e = exposure(routes, 1.0, REGION)
+    assert e.settled and e.value == pytest.approx(1.0) and e.attained == pytest.approx(1.0)
+
+
 ENVIRONMENTS = [0, 1, 3, 5]
 
 
