@@ -215,12 +215,16 @@ def test_a_large_seed_is_presolved_on_its_first_solve_only(monkeypatch, k):
 
 
 def test_a_time_limit_hands_back_the_best_flow_found_and_stop_after_repeats_it():
-    # Sites every R / 13: a cold solve needs more than 60 rounds of ~0.02 s. Stopped by its
-    # time limit, it hands back the best flow its finished rounds found, certified as a bracket.
+    # Sites every R / 13: a cold solve converges after about 2 s of rounds on an idle core
+    # (more than 60: by default it would fall back to the one-shot LP there, which an idle
+    # core reaches within 0.5 s). With no cap on the rounds, a 0.5 s limit stops it in its
+    # rounds on any machine; it hands back the best flow its finished rounds found, certified
+    # as a bracket.
+    uncapped = FastOptions(max_rounds=1_000_000)
     game = grid_game(30, 100)
     optimum = solve_lp(game).value
     with pytest.raises(SolverTimeout, match='time limit of 0.5 s') as stopped:
-        solve_fast(game, time_limit=0.5)
+        solve_fast(game, time_limit=0.5, options=uncapped)
     best = stopped.value.best
     rounds = best.stats['stopped_after']
     assert rounds >= 1 and not best.certificate.closes()
@@ -231,13 +235,13 @@ def test_a_time_limit_hands_back_the_best_flow_found_and_stop_after_repeats_it()
     assert best.routes.probabilities.sum() == pytest.approx(1.0, abs=1e-9)
     # The same number of rounds, without a clock, gives the same answer.
     with pytest.raises(SolverTimeout, match=f'after {rounds} rounds') as again:
-        solve_fast(game, options=FastOptions(stop_after=rounds))
+        solve_fast(game, options=dataclasses.replace(uncapped, stop_after=rounds))
     repeat = again.value.best
     assert np.array_equal(repeat.flow, best.flow) and np.array_equal(repeat.red, best.red)
     assert repeat.value == best.value
     # Before any round ends there is nothing to hand back.
     with pytest.raises(SolverTimeout) as nothing:
-        solve_fast(game, time_limit=1e-9)
+        solve_fast(game, time_limit=1e-9, options=uncapped)
     assert nothing.value.best is None
     with pytest.raises(InvalidGameError, match='stop_after'):
         FastOptions(stop_after=0)
