@@ -97,13 +97,14 @@ def test_a_full_disk_refuses_every_route_and_the_node_recovers_by_itself(start_n
 
 # --- abandoned solves ------------------------------------------------------------------------------
 def test_solves_whose_callers_were_answered_stop_and_free_the_queue(start_node, client):
-    # Every plan on this fine graph runs into the 3 s limit; twelve distinct ones queue up. Their
+    # Every plan on this fine graph runs into the 3 s limit (the LP alone: the routes between
+    # poses would be a plan within it, some of the time); twelve distinct ones queue up. Their
     # callers are answered TIMEOUT at most limit + slack (8 s) after they asked; the solves still
     # queued or running then are stopped. Had they gone on, ten more would run to their limit
     # (over 30 s, with a fresh solver process after each): a light request right after, with a
     # 10 s limit (15 s with the slack), would time out behind them. Here it is served.
     start_node(parameters=dict(PARAMETERS, graph_spacing=0.05, ambush_spacing=0.05,
-                               solver_time_limit=3.0))
+                               solver_time_limit=3.0, exact_routes=False))
     MapPublisher(client).publish(occupancy_grid_msg(corridor_map(scale=4)))
     assert plan_when_map_arrives(client, plan_request(start=(1.0, 4.5))).error_code == E.TIMEOUT
     service = client.client(PlanRoute, f'{NODE}/plan_route')
@@ -111,7 +112,7 @@ def test_solves_whose_callers_were_answered_stop_and_free_the_queue(start_node, 
     assert client.spin_until(lambda: all(f.done() for f in pending), timeout=120)
     assert {f.result().error_code for f in pending} == {E.TIMEOUT}
     for name, value in (('graph_spacing', 0.5), ('ambush_spacing', 0.5),
-                        ('solver_time_limit', 10.0)):
+                        ('solver_time_limit', 10.0), ('exact_routes', True)):
         set_parameter(client, name, value)
     light = client.call(PlanRoute, f'{NODE}/plan_route', plan_request())
     assert light.error_code == E.NONE, light.error_msg
