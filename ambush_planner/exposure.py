@@ -322,21 +322,27 @@ def _witnesses(data: _Segments, centres: np.ndarray, radius: float, rho: float
                 parts.append(shapely.intersection(lines, disc))
             kind.append(kinds[key])
         kind = _most_probable(kind, data.probs[routes], MAX_WITNESS_KINDS)
-        done: set[tuple[int, int]] = set()
-        for i in range(len(kind)):
-            for j in range(i + 1, len(kind)):
-                pair = (kind[i], kind[j])
-                if pair in done:
-                    continue
-                done.add(pair)
-                first, second = parts[pair[0]], parts[pair[1]]
-                if first.is_empty or second.is_empty:
-                    continue
-                line = shapely.shortest_line(first, second)
-                if line is not None and shapely.length(line) <= 2 * radius * (1 + ROUNDING):
-                    x, y_ = shapely.get_coordinates(line).mean(axis=0)
-                    points.setdefault((float(x), float(y_)), None)
+        for a, b in _kind_pairs(kind):
+            first, second = parts[a], parts[b]
+            if first.is_empty or second.is_empty:
+                continue
+            line = shapely.shortest_line(first, second)
+            if line is not None and shapely.length(line) <= 2 * radius * (1 + ROUNDING):
+                x, y_ = shapely.get_coordinates(line).mean(axis=0)
+                points.setdefault((float(x), float(y_)), None)
     return np.array(list(points), dtype=float).reshape(-1, 2)
+
+
+def _kind_pairs(kind: list[int]) -> list[tuple[int, int]]:
+    """The distinct ``(kind[i], kind[j])``, ``i < j``, in the order of their first ``(i, j)``:
+    a kind's pairs all appear first at its first route, so only those routes are scanned."""
+    firsts: dict[int, int] = {}
+    for position, a in enumerate(kind):
+        firsts.setdefault(a, position)
+    pairs = []
+    for a, position in firsts.items():
+        pairs += [(a, b) for b in dict.fromkeys(kind[position + 1:])]
+    return pairs
 
 
 def _most_probable(kind: list[int], probs: np.ndarray, most: int) -> list[int]:

@@ -114,6 +114,18 @@ def test_witnesses_pair_only_the_most_probable_routes_when_there_are_many():
     assert e.settled and e.value == pytest.approx(1.0) and e.attained == pytest.approx(1.0)
 
 
+def test_witness_pairs_are_every_distinct_pair_of_kinds_in_the_order_first_found():
+    # The pairs of piece sets the witnesses are tried for: those of two routes i < j, each
+    # once, in the order of the first (i, j) that gives it, as a loop over all route pairs
+    # finds them.
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        kind = rng.integers(0, 6, size=int(rng.integers(0, 25))).tolist()
+        naive = list(dict.fromkeys((kind[i], kind[j]) for i in range(len(kind))
+                                   for j in range(i + 1, len(kind))))
+        assert exposure_module._kind_pairs(kind) == naive
+
+
 ENVIRONMENTS = [0, 1, 3, 5]
 
 

@@ -99,20 +99,20 @@ SMOOTHING_SWEEPS = 3
 @dataclass(frozen=True, eq=False)
 class ExactRoutes:
     """The continuous game's BLUE routes (``(N, 2)`` polylines, metres, start -> goal, each
-    taken with probability ``1 / num_routes``), their value ``k / num_routes`` and whether it
-    is ``proven`` optimal (as built: as many routes as RED's discs, ``k`` no more, RED's
-    reward 1 at each; the planner then decides by the measurement: proven when the routes'
-    guarantee reaches :attr:`lower_bound`); RED's points (``(n, 2)``, m: on the cut,
-    ``n = l_R``, or the blocking chain's, none where no chain was found) with their rewards,
-    ambushed with :attr:`red_probabilities`; the ``seconds`` they took."""
+    taken with probability ``1 / num_routes``) and their value ``k / num_routes``; RED's
+    points (``(n, 2)``, m: on the cut, ``n = l_R``, or the blocking chain's, none where no
+    chain was found) with their rewards, ambushed with :attr:`red_probabilities`; the
+    ``seconds`` they took; ``proven``: the exposure evaluator measured the routes at
+    :attr:`lower_bound`, so nothing does better (set by the planner once it has measured them,
+    False as built)."""
 
     polylines: tuple[np.ndarray, ...]
     num_routes: int
     value: Fraction
-    proven: bool
     red_points: np.ndarray
     red_rewards: np.ndarray
     seconds: float = 0.0             # solving the continuous game and smoothing its routes
+    proven: bool = False
 
     @property
     def lower_bound(self) -> float:
@@ -203,7 +203,7 @@ def _segment_routes(world: World, settings: SampledGameSettings,
     if settings.smoothing:
         polylines = _smoothed(polylines, world, solved.radius, closed_gaps(graph))
     cut = np.array(solved.ambush_points, dtype=float).reshape(-1, 2)
-    return _exact(polylines, cut, solved.l_R, settings, rewards, started)
+    return _exact(polylines, cut, settings, rewards, started)
 
 
 def _point_routes(world: World, settings: SampledGameSettings, rewards: RewardField,
@@ -239,16 +239,16 @@ def _point_routes(world: World, settings: SampledGameSettings, rewards: RewardFi
                 continue
             lines = more
             if not (chain.separated and len(chain.centres) <= len(lines)):
-                found = _chain(free, start, goal, radius, safe, world, len(lines), budget)
+                found = _chain(free, start, goal, radius, safe, world, budget,
+                               most=len(lines) + 1, least=len(lines))
                 if found.separated and (not chain.separated
                                         or len(found.centres) < len(chain.centres)):
                     chain = found
             if chain.separated and len(chain.centres) == len(lines):
                 break
-        if lines and not chain.separated and budget.take():    # a bound, if a weak one
-            chain = blocking_chain(free, tuple(start), tuple(goal), radius, safe,
-                                   red_region=world.region, max_discs=BOUND_DISCS * len(lines),
-                                   spacing=CHAIN_SPACINGS[0] * radius)
+        if lines and not chain.separated:                     # a bound, if a weak one
+            chain = _chain(free, start, goal, radius, safe, world, budget,
+                           most=BOUND_DISCS * len(lines), spacings=CHAIN_SPACINGS[:1])
     except (AmbushPlannerError, GEOSException):
         return None
     if not lines:
@@ -257,7 +257,7 @@ def _point_routes(world: World, settings: SampledGameSettings, rewards: RewardFi
         lines = _smoothed_between_poses(lines, world, radius,
                                         red_outside(world.region, start, goal, safe))
     red = chain.centres if chain.separated else np.zeros((0, 2))
-    return _exact(tuple(lines), red, len(red), settings, rewards, started)
+    return _exact(tuple(lines), red, settings, rewards, started)
 
 
 def _safe_discs_at(rewards: RewardField, poses: Sequence[np.ndarray], radius: float) -> bool:
@@ -269,15 +269,17 @@ def _safe_discs_at(rewards: RewardField, poses: Sequence[np.ndarray], radius: fl
 
 
 def _chain(free: shapely.Geometry, start: np.ndarray, goal: np.ndarray, radius: float,
-           safe: float, world: World, routes: int, budget: StepBudget) -> BlockingChain:
-    """RED's cheapest blocking chain found of at most one disc more than ``routes`` (as many:
-    the routes' proof; one more: a bound), on the coarse lattice first and then, while it has
-    more discs than routes, on the fine one (see :data:`CHAIN_SPACINGS`), each search a step
-    of ``budget``; unseparated if none is found."""
+           safe: float, world: World, budget: StepBudget, most: int, least: int = 1,
+           spacings: Sequence[float | None] = CHAIN_SPACINGS) -> BlockingChain:
+    """RED's cheapest blocking chain found of at most ``most`` discs, searched on each lattice
+    of ``spacings`` (x R; see :data:`CHAIN_SPACINGS`) in turn for one disc fewer than the best
+    so far while that is at least ``least``, each search a step of ``budget``; unseparated if
+    none is found. For the routes' proof, ``most`` is one disc more than the routes (as many:
+    the proof; one more: a bound) and ``least`` as many."""
     best = BlockingChain(np.zeros((0, 2)), radius, False)
-    for spacing in CHAIN_SPACINGS:
-        limit = len(best.centres) - 1 if best.separated else routes + 1
-        if limit < routes or not budget.take():
+    for spacing in spacings:
+        limit = len(best.centres) - 1 if best.separated else most
+        if limit < least or not budget.take():
             break
         chain = blocking_chain(free, tuple(start), tuple(goal), radius, safe,
                                red_region=world.region, max_discs=limit,
@@ -305,18 +307,14 @@ def _smoothed_between_poses(lines: list[np.ndarray], world: World, radius: float
     return tuple(lines)
 
 
-def _exact(polylines: tuple[np.ndarray, ...], red: np.ndarray, discs: int,
+def _exact(polylines: tuple[np.ndarray, ...], red: np.ndarray,
            settings: SampledGameSettings, rewards: RewardField, started: float) -> ExactRoutes:
-    """The routes, each ``1 / len(polylines)``, against RED's ``discs`` points ``red`` that
-    meet every route: proven optimal when there are as many routes as discs, ``k`` does not
-    exceed them and RED's reward is 1 at each."""
-    alpha = rewards.at(red)
+    """The routes, each ``1 / len(polylines)``, against RED's points ``red`` that meet every
+    route, with RED's rewards there."""
     count = len(polylines)
     return ExactRoutes(polylines=polylines, num_routes=count,
-                       value=Fraction(settings.num_ambushes, count),
-                       proven=(count == discs and settings.num_ambushes <= discs
-                               and bool(np.all(alpha >= 1.0))),
-                       red_points=red, red_rewards=alpha, seconds=time.perf_counter() - started)
+                       value=Fraction(settings.num_ambushes, count), red_points=red,
+                       red_rewards=rewards.at(red), seconds=time.perf_counter() - started)
 
 
 def _smoothed(polylines: tuple[np.ndarray, ...], world: World, radius: float,

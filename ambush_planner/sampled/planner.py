@@ -368,14 +368,13 @@ def plan_built(built: SampledGame, *, method: str = 'auto',
         solved, stopped = solve(built.game, method, time_limit=remaining,
                                 progress=progress, stop_after=stop_after), None
     except SolverTimeout as exc:
-        if exc.best is None and alone is not None:
-            return _handed_alone(alone, report)
-        if exc.best is None:
+        if exc.best is None and alone is None:
             raise
-        solved, stopped = exc.best, int(exc.best.stats['stopped_after'])
-    if alone is not None and time_limit is not None \
-            and time.perf_counter() - began >= time_limit:
-        return _handed_alone(alone, report)      # no time left to finish the LP's routes
+        solved = exc.best
+        stopped = None if solved is None else int(solved.stats['stopped_after'])
+    past_limit = time_limit is not None and time.perf_counter() - began >= time_limit
+    if alone is not None and (solved is None or past_limit):
+        return _handed_alone(alone, report)      # no LP round, or no time to finish its routes
     # A plan the time limit stopped keeps its graph routes: smoothing many routes takes time.
     result = dataclasses.replace(finish_plan(built, solved, compare=False,
                                              smooth=stopped is None), stopped_after=stopped)

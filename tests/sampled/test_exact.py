@@ -100,7 +100,7 @@ def test_red_s_bound_with_unequal_rewards_weighs_each_point_by_its_reward():
     # takes c from every route, c = k / sum(1 / alpha_i) while each probability stays <= 1.
     def routes(k, rewards):
         return exact_module.ExactRoutes(polylines=(), num_routes=3, value=Fraction(k, 3),
-                                        proven=False, red_points=np.zeros((len(rewards), 2)),
+                                        red_points=np.zeros((len(rewards), 2)),
                                         red_rewards=np.array(rewards, dtype=float))
     two = routes(1, [0.5, 1.0, 1.0])
     assert two.lower_bound == pytest.approx(1 / (2 + 1 + 1))
@@ -159,7 +159,8 @@ def test_routes_measured_above_red_s_bound_may_be_handed_out_but_are_not_proven(
     settings = SampledGameSettings(ambush_radius=0.8, site_rounds=0)
     built = build(env, settings)
     exact = exact_routes(built.world, settings, built.rewards)
-    assert exact is not None and exact.proven
+    assert exact is not None and exact.num_routes == len(exact.red_points) == 4
+    assert exact.lower_bound == 0.25 and not exact.proven      # not measured yet
     lp = finish_plan(built, solve(built.game, 'lp'))
     # Pretend the evaluator measured the routes at 0.3, between RED's 1/4 and an LP plan's 0.4.
     measured = MeasuredRoutes([PlannedRoute(0.25, p) for p in exact.polylines],
