@@ -186,6 +186,7 @@ def summary(result: SampledPlan, polygon_map: bool = False) -> dict:
         'rounds_seconds': result.rounds_seconds,
         'stopped_after': result.stopped_after,
         'exact_steps': result.exact_steps,
+        'smoothed_routes': result.smoothed_routes,
         'routes': [{'probability': p, 'points': pts} for p, pts in result.routes],
         'red': [{'x': r.x, 'y': r.y, 'probability': r.probability, 'reward': r.reward}
                 for r in result.red],

@@ -115,6 +115,9 @@ class StoredPlan:
     #: The routes between poses' steps when the time limit cut them
     #: (``SampledPlan.exact_steps``; None: they ran to their end), for a replay to do as many.
     exact_steps: int | None = None
+    #: The LP's routes smoothed when the time limit cut smoothing
+    #: (``SampledPlan.smoothed_routes``; None: all that were), for a replay to smooth as many.
+    smoothed_routes: int | None = None
     #: Done once the plan's run-log record is on disk (its exception: the record failed).
     logged: Future = field(default_factory=lambda: _done())
     #: The routes' dispatched paths, built once per map frame (see :meth:`path_template`).
@@ -130,7 +133,8 @@ class StoredPlan:
                    method=sampled.method,
                    routes=tuple(r._replace(points=p) for r, p in zip(sampled.routes, padded)),
                    solved=weakref.ref(sampled), site_rounds=sampled.site_rounds,
-                   stopped_after=sampled.stopped_after, exact_steps=sampled.exact_steps)
+                   stopped_after=sampled.stopped_after, exact_steps=sampled.exact_steps,
+                   smoothed_routes=sampled.smoothed_routes)
 
     def path_template(self, index: int, frame_id: str) -> PathTemplate:
         """Route ``index``'s path in ``frame_id``, built on first use (callers hold the node's

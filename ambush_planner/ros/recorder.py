@@ -323,7 +323,7 @@ class Recorder(NullRecorder):
             time_limit=float(inputs.time_limit), settings=dataclasses.asdict(inputs.settings),
             solver=stored.method, site_rounds=stored.site_rounds, mission_id=inputs.mission_id,
             start_heading=inputs.start_heading, stopped_after=stored.stopped_after,
-            exact_steps=stored.exact_steps,
+            exact_steps=stored.exact_steps, smoothed_routes=stored.smoothed_routes,
             start_zones=None if inputs.start_zones is None else [
                 {'points': [list(p) for p in zone.points], 'radius': zone.radius}
                 for zone in inputs.start_zones])

@@ -57,7 +57,8 @@ class PlanInfo:
     ``stopped_after``: the fast solver's rounds when the time limit stopped it (None: solved to
     optimality; 0: the continuous game's routes, the LP's not used: the time limit ran out
     before they were finished); ``exact_steps``: the steps the routes between poses ran when
-    the time limit cut them (None: all they needed).
+    the time limit cut them (None: all they needed); ``smoothed_routes``: the LP's routes
+    smoothed (the most probable) when the time limit cut smoothing (None: all that were).
     Logs written before these fields read as None and ``''``.
     """
 
@@ -80,6 +81,7 @@ class PlanInfo:
     start_heading: float | None = None
     stopped_after: int | None = None
     exact_steps: int | None = None
+    smoothed_routes: int | None = None
 
 
 @dataclass(frozen=True)

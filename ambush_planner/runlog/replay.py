@@ -187,7 +187,8 @@ def inputs_key(entry: PlanEntry) -> str:
     info = entry.info
     return json.dumps([info.map_sha256, info.reward_sha256, info.settings, info.site_rounds,
                        info.start, info.goal, info.start_zones, info.solver,
-                       info.start_heading, info.stopped_after, info.exact_steps],
+                       info.start_heading, info.stopped_after, info.exact_steps,
+                       info.smoothed_routes],
                       sort_keys=True,
                       default=str)
 
@@ -200,7 +201,7 @@ def resolve(entry: PlanEntry, world: Any, rewards: Any) -> SampledPlan:
                 goal=tuple(info.goal) if info.goal is not None else None,
                 rewards=rewards, method=solve_method(info.solver), time_limit=None,
                 start_heading=info.start_heading, stop_after=info.stopped_after,
-                exact_steps=info.exact_steps,
+                exact_steps=info.exact_steps, smoothed_routes=info.smoothed_routes,
                 start_zones=None if info.start_zones is None else tuple(
                     SafeZone.along(zone['points'], zone['radius']) for zone in info.start_zones))
 

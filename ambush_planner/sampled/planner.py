@@ -98,7 +98,9 @@ class SampledPlan:
     always; None: solved to optimality; 0: the routes are the continuous game's, unproven, and
     the LP's were not used: the time limit ran out before they were solved and finished.
     ``exact_steps``: the steps the routes between poses ran when the time limit cut them short
-    (None: they ran to their end).
+    (None: they ran to their end). ``smoothed_routes``: how many of the LP's routes, the most
+    probable, were smoothed when the time limit cut smoothing short (the others are driven as
+    the graph gives them; None: smoothing, where on, ran to its end).
     """
 
     settings: SampledGameSettings
@@ -118,6 +120,7 @@ class SampledPlan:
     stopped_after: int | None = None  # the fast solver's rounds when the time limit stopped it
     exact: ExactRoutes | None = None  # the routes are the continuous game's (see exact_routes)
     exact_steps: int | None = None   # the routes between poses' steps when the limit cut them
+    smoothed_routes: int | None = None  # the LP's routes smoothed when the limit cut smoothing
 
     @property
     def graph(self) -> RoadGraph:
@@ -292,7 +295,7 @@ def plan(world: Map, settings: SampledGameSettings, *,
          start_zones: Sequence[SafeZone] | None = None,
          progress: ProgressCallback | None = None,
          start_heading: float | None = None, stop_after: int | None = None,
-         exact_steps: int | None = None) -> SampledPlan:
+         exact_steps: int | None = None, smoothed_routes: int | None = None) -> SampledPlan:
     """Solve the sampled ambush game on ``world`` (a polygon environment or occupancy grid).
 
     ``start``/``goal`` are map-frame positions (m); for a polygon environment ``None`` means
@@ -308,7 +311,9 @@ def plan(world: Map, settings: SampledGameSettings, *,
     the start along it (None: any direction); other graphs ignore it. ``stop_after``: the fast
     solver stops after this many rounds as its time limit would (replay of a stopped plan; 0:
     no LP where the routes between poses apply); ``exact_steps``: the routes between poses take
-    this many steps (replay of a plan whose time limit cut them).
+    this many steps (replay of a plan whose time limit cut them); ``smoothed_routes``: only
+    this many of the LP's routes are smoothed (replay of a plan whose time limit cut
+    smoothing: no route's smoothing begins past ``time_limit``).
 
     The continuous game's routes (:func:`~ambush_planner.sampled.exact.exact_routes`) are
     built first, their steps begun within :data:`EXACT_SHARE` of ``time_limit``; the LP has
@@ -324,6 +329,8 @@ def plan(world: Map, settings: SampledGameSettings, *,
 
     When ``time_limit`` stops the first solve after the fast solver finished a round, the plan
     of the best flow found is returned (``stopped_after`` set; no site rounds, no smoothing).
+    The LP's routes are smoothed most probable first, none begun past ``time_limit``: the
+    others keep their graph routes (``smoothed_routes`` says how many were smoothed).
 
     Raises StartOutsideMapError, GoalOutsideMapError, StartOccupiedError, GoalOccupiedError,
     NoPathError (start and goal not connected), InvalidMapError, InvalidSettingsError and
@@ -333,14 +340,16 @@ def plan(world: Map, settings: SampledGameSettings, *,
     built = build(world, settings, start=start, goal=goal, rewards=rewards,
                   start_zones=start_zones, start_heading=start_heading)
     return plan_built(built, method=method, time_limit=time_limit, progress=progress,
-                      rounds_deadline=deadline, stop_after=stop_after, exact_steps=exact_steps)
+                      rounds_deadline=deadline, stop_after=stop_after, exact_steps=exact_steps,
+                      smoothed_routes=smoothed_routes)
 
 
 def plan_built(built: SampledGame, *, method: str = 'auto',
                time_limit: float | None = DEFAULT_TIME_LIMIT,
                progress: ProgressCallback | None = None,
                rounds_deadline: float | None = None,
-               stop_after: int | None = None, exact_steps: int | None = None) -> SampledPlan:
+               stop_after: int | None = None, exact_steps: int | None = None,
+               smoothed_routes: int | None = None) -> SampledPlan:
     """:func:`plan` from the built game on: the solve and the site rounds. The rounds end by
     ``rounds_deadline`` (a ``time.perf_counter()`` instant; default :data:`ROUNDS_SHARE` of
     ``time_limit`` from now)."""
@@ -354,6 +363,7 @@ def plan_built(built: SampledGame, *, method: str = 'auto',
     began = time.perf_counter()
     budget = StepBudget(None if time_limit is None else began + EXACT_SHARE * time_limit,
                         exact_steps)
+    ends = None if time_limit is None else began + time_limit
     exact = exact_routes(built.world, settings, built.rewards, *built.terminals, budget=budget)
     measured = None if exact is None else _measured(built, exact)
     remaining = None if time_limit is None else max(
@@ -372,11 +382,11 @@ def plan_built(built: SampledGame, *, method: str = 'auto',
             raise
         solved = exc.best
         stopped = None if solved is None else int(solved.stats['stopped_after'])
-    past_limit = time_limit is not None and time.perf_counter() - began >= time_limit
+    past_limit = ends is not None and time.perf_counter() >= ends
     if alone is not None and (solved is None or past_limit):
         return _handed_alone(alone, report)      # no LP round, or no time to finish its routes
     # A plan the time limit stopped keeps its graph routes: smoothing many routes takes time.
-    result = dataclasses.replace(finish_plan(built, solved, compare=False,
+    result = dataclasses.replace(finish_plan(built, solved, compare=False, deadline=ends,
                                              smooth=stopped is None), stopped_after=stopped)
     report(_solved(result, 0))
     started, rounds = time.perf_counter(), 0
@@ -392,9 +402,14 @@ def plan_built(built: SampledGame, *, method: str = 'auto',
             solved = solve(more.game, method, time_limit=remaining, progress=progress)
         except SolverTimeout:
             break                    # the last round's plan stands: it is solved and valid
-        built, result = more, finish_plan(more, solved, compare=False)
+        built, result = more, finish_plan(more, solved, compare=False, deadline=ends)
         rounds += 1
         report(_solved(result, rounds))
+    if smoothed_routes is not None and result.result is not None and stopped is None:
+        # The limit cut the last finish's smoothing (no round begins after it): as far.
+        result = dataclasses.replace(finish_plan(built, result.result, compare=False,
+                                                 smoothed_routes=smoothed_routes),
+                                     stopped_after=result.stopped_after)
     result = prefer_lower_guarantee(built, result)
     if rounds:
         result = dataclasses.replace(result, site_rounds=rounds,
@@ -511,27 +526,41 @@ def refine_sites(built: SampledGame, result: SampledPlan,
 
 
 def finish_plan(built: SampledGame, result: GameResult, *, compare: bool = True,
-                smooth: bool = True) -> SampledPlan:
+                smooth: bool = True, deadline: float | None = None,
+                smoothed_routes: int | None = None) -> SampledPlan:
     """A :class:`SampledPlan` from a built game and its solution: polylines (smoothed if the
     settings say so and ``smooth``), RED's sites and the continuous guarantee. ``compare``:
     hand out the smoothed routes only if their guarantee is no higher than the graph routes'
-    (False: the smoothed ones, compared later by :func:`prefer_lower_guarantee`)."""
+    (False: the smoothed ones, compared later by :func:`prefer_lower_guarantee`).
+    Routes are smoothed most probable first; none is begun at or past ``deadline`` (a
+    ``time.perf_counter()`` instant), or only the first ``smoothed_routes`` are (a replay of
+    a plan whose limit cut smoothing); the plan's ``smoothed_routes`` says how many were when
+    either cut it short."""
     game, gg, settings = built.game, built.game_graph, built.settings
     routes = _graph_routes(built, result)
     order = np.argsort(-result.red, kind='stable')
     red = [AmbushSite(float(game.site_xy[j, 0]), float(game.site_xy[j, 1]), float(result.red[j]),
                       float(game.site_rewards[j])) for j in order if result.red[j] > RED_TOLERANCE]
     started = time.perf_counter()
-    smoothed = bool(smooth and settings.smoothing_on and routes)
-    if smoothed:
+    smoothing = bool(smooth and settings.smoothing_on and routes)
+    done: int | None = None
+    if smoothing:
         zones = ZoneCheck(game.site_xy, settings.reach_m, settings.capture)
-        routes = [PlannedRoute(r.probability, smooth_route(r.points, built.world.space, zones))
-                  for r in routes]
+        for i, route in enumerate(routes):
+            if (smoothed_routes is not None and i >= smoothed_routes) or (
+                    smoothed_routes is None and deadline is not None
+                    and time.perf_counter() >= deadline):
+                done = i
+                break
+            routes[i] = PlannedRoute(route.probability,
+                                     smooth_route(route.points, built.world.space, zones))
+    smoothed = smoothing and done != 0
     finished = SampledPlan(settings=settings, result=result, game=game, game_graph=gg,
                            routes=routes, red=red, guarantee=_guarantee(built, routes),
                            frame_id=built.world.frame_id, build_seconds=built.build_seconds,
                            guarantee_seconds=time.perf_counter() - started,
-                           shortest_length=built.shortest_length, smoothed=smoothed)
+                           shortest_length=built.shortest_length, smoothed=smoothed,
+                           smoothed_routes=done)
     return prefer_lower_guarantee(built, finished) if compare else finished
 
 

@@ -119,6 +119,22 @@ def test_a_plan_replays_with_the_site_rounds_it_ran():
     assert inputs_key(cut) != inputs_key(polygon)                 # not one cached re-solve
 
 
+def test_a_plan_replays_with_the_routes_its_time_limit_let_it_smooth():
+    """The node's time limit may cut the smoothing of the LP's routes: the log records how
+    many were smoothed, and replay smooths as many."""
+    from ambush_planner.runlog.replay import inputs_key, resolve, world_of
+    from ambush_planner.runlog import messages
+
+    grid = next(p for p in read_log(SHIPPED).plans
+                if p.info.solver == 'fast' and p.info.start_zones is None)
+    assert grid.info.smoothed_routes is None              # the shipped plans smoothed all
+    cut = dataclasses.replace(grid, info=dataclasses.replace(grid.info, smoothed_routes=1))
+    rewards = None if cut.rewards is None else messages.occupancy_grid(cut.rewards.value)
+    replayed = resolve(cut, world_of(cut), rewards)
+    assert replayed.smoothed_routes == 1
+    assert inputs_key(cut) != inputs_key(grid)                    # not one cached re-solve
+
+
 def test_a_lattice_plan_is_replayed_on_the_lattice_with_its_turning_radius_and_heading():
     """A plan logged with ``graph_type: lattice`` is solved again on the maneuver lattice
     with the logged turning radius and start heading, not on today's default graph."""

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import time
 from importlib.resources import files
 
 import numpy as np
@@ -16,6 +17,8 @@ from ambush_planner.errors import (GoalOccupiedError, GoalOutsideMapError, Inval
                                    StartOutsideMapError)
 from ambush_planner.occupancy import OccupancyGrid
 from ambush_planner.sampled import SampledGameSettings, plan
+from ambush_planner.sampled.planner import build, finish_plan, prefer_lower_guarantee
+from ambush_planner.solvers import solve
 
 from ..ros.maps import GOAL, START, corridor_map
 
@@ -304,3 +307,29 @@ def test_a_200_by_200_cell_map_with_r_10_cells_plans_end_to_end(exact):
         dense = points[:-1, None, :] + t[None, :, None] * (points[1:] - points[:-1])[:, None, :]
         rows, cols = grid.world_to_cell(dense[..., 0].ravel(), dense[..., 1].ravel())
         assert free[rows, cols].all()
+
+
+def test_smoothing_stops_at_the_time_limit_and_a_replay_smooths_as_many_routes():
+    # The LP's routes are smoothed most probable first, none begun past the time limit; the
+    # plan says how many were, and a replay (no clock) smooths exactly as many.
+    grid = corridor_map()
+    settings = SampledGameSettings(ambush_radius=1.0, seed=0, exact_routes=False)
+    built = build(grid, settings, start=START, goal=GOAL)
+    solved = solve(built.game)                   # as plan() solves it
+    assert len(solved.routes) >= 2
+    full = finish_plan(built, solved, compare=False)
+    graph = finish_plan(built, solved, compare=False, smooth=False)
+    assert full.smoothed and full.smoothed_routes is None
+    assert not np.array_equal(full.routes[0].points, graph.routes[0].points)
+    late = finish_plan(built, solved, compare=False, deadline=time.perf_counter())
+    assert late.smoothed_routes == 0 and not late.smoothed
+    assert all(np.array_equal(a.points, b.points) for a, b in zip(late.routes, graph.routes))
+    one = finish_plan(built, solved, compare=False, smoothed_routes=1)
+    assert one.smoothed and one.smoothed_routes == 1
+    assert np.array_equal(one.routes[0].points, full.routes[0].points)
+    assert all(np.array_equal(a.points, b.points) for a, b in zip(one.routes[1:], graph.routes[1:]))
+    # plan() replays a plan cut after one route the same way, and says so.
+    again = plan(grid, settings, start=START, goal=GOAL, time_limit=None, smoothed_routes=1)
+    expected = prefer_lower_guarantee(built, one)
+    assert again.smoothed_routes == 1 and again.value == expected.value
+    assert all(np.array_equal(a.points, b.points) for a, b in zip(again.routes, expected.routes))
