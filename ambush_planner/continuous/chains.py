@@ -50,7 +50,7 @@ from scipy.spatial import cKDTree
 from shapely.geometry import LineString, MultiPolygon, Point, Polygon
 
 from ..errors import NoPathError
-from .cut import ambush_count, check_radius
+from .cut import ambush_counts, check_radius
 from .separation import components, discs_separate_points
 
 XY = tuple[float, float]
@@ -227,41 +227,62 @@ class _ChainGraph:
         """Section III's straight chains between obstacles, along the shortest segment from
         each edge of one obstacle's ring to another obstacle (so every local gap is offered,
         such as both sides of a hole): of those whose points are all ``allowed`` (and, given
-        ``max_discs``, no more than that many), the cheapest of each parity per pair."""
-        best: dict[tuple[int, int, bool], tuple[int, float, np.ndarray]] = {}
+        ``max_discs``, no more than that many), the cheapest of each parity per pair (fewest
+        discs, then shortest; ties: the first found, obstacle ``i``'s segments towards ``j``
+        in sorted order, pairs ``(i, j)`` in order). All pairs' segments are measured at once."""
         shapes = np.array([o.exterior if k == 0 else o for k, o in enumerate(self.obstacles)],
                           dtype=object)
-        near: np.ndarray | None = None
-        if max_discs is not None:
+        if max_discs is None:
+            near = ~np.eye(self.m, dtype=bool)
+        else:
             near = np.zeros((self.m, self.m), dtype=bool)
             i, j = shapely.STRtree(shapes).query(shapes, predicate='dwithin',
                                                  distance=2 * self.radius * max_discs)
-            near[i, j] = True
-        for i, obstacle in enumerate(self.obstacles):
-            ring = np.asarray(obstacle.exterior.coords)
-            edges = shapely.linestrings(np.stack([ring[:-1], ring[1:]], axis=1))
-            for j, other in enumerate(self.obstacles):
-                if j == i or (near is not None and not near[i, j]):
-                    continue
-                target = other.exterior if j == 0 else other
-                ends = shapely.get_coordinates(shapely.shortest_line(edges, target))
-                ends = np.unique(ends.reshape(-1, 4), axis=0).reshape(-1, 2, 2)
-                odd = self._odd(ends[:, 0], ends[:, 1])
-                for (p, q), flip in zip(ends, odd):
-                    length = float(np.linalg.norm(q - p))
-                    # distinct obstacles of F leave a passage however narrow: one disc at least
-                    count = max(1, ambush_count(length, self.radius))
-                    if max_discs is not None and count > max_discs:
-                        continue
-                    key = (min(i, j), max(i, j), bool(flip))
-                    if key in best and (best[key][0], best[key][1]) <= (count, length):
-                        continue
-                    centres = p + (np.arange(count)[:, None] + 0.5) / count * (q - p)
-                    if not allowed(centres).all():
-                        continue
-                    best[key] = (count, length, centres)
-        for (i, j, flip), (count, _, centres) in best.items():
-            self.chains[(i, j, flip)] = self.chains[(j, i, flip)] = centres
+            near[i, j] = i != j
+        rings = [np.asarray(o.exterior.coords) for o in self.obstacles]
+        edges = shapely.linestrings(np.concatenate(
+            [np.stack([r[:-1], r[1:]], axis=1) for r in rings]))
+        first = np.cumsum([0] + [len(r) - 1 for r in rings])
+        tails, heads = np.nonzero(near)                  # the pairs (i, j), in order
+        sizes = first[tails + 1] - first[tails]
+        pair = np.repeat(np.arange(tails.size), sizes)
+        edge = first[tails][pair] + np.arange(pair.size) - np.repeat(np.cumsum(sizes) - sizes,
+                                                                     sizes)
+        ends = shapely.get_coordinates(shapely.shortest_line(edges[edge], shapes[heads[pair]]))
+        ends = ends.reshape(-1, 4)
+        # Each pair's distinct segments, sorted as np.unique(axis=0) sorts them.
+        order = np.lexsort((ends[:, 3], ends[:, 2], ends[:, 1], ends[:, 0], pair))
+        ends, pair = ends[order], pair[order]
+        distinct = np.ones(pair.size, dtype=bool)
+        distinct[1:] = (pair[1:] != pair[:-1]) | np.any(ends[1:] != ends[:-1], axis=1)
+        ends, pair = ends[distinct].reshape(-1, 2, 2), pair[distinct]
+        p, q = ends[:, 0], ends[:, 1]
+        lengths = np.linalg.norm(q - p, axis=1)
+        # distinct obstacles of F leave a passage however narrow: one disc at least
+        discs = np.maximum(1, ambush_counts(lengths, self.radius))
+        found = np.arange(pair.size) if max_discs is None else np.flatnonzero(discs <= max_discs)
+        if found.size:
+            n = discs[found]
+            owner = np.repeat(found, n)
+            offsets = np.cumsum(n) - n
+            step = np.arange(owner.size) - np.repeat(offsets, n)
+            centres = p[owner] + ((step + 0.5) / discs[owner])[:, None] * (q[owner] - p[owner])
+            found = found[np.logical_and.reduceat(allowed(centres), offsets)]
+        if found.size == 0:
+            return
+        odd = self._odd(p[found], q[found])
+        a, b = np.minimum(tails[pair[found]], heads[pair[found]]), \
+            np.maximum(tails[pair[found]], heads[pair[found]])
+        key = (a * self.m + b) * 2 + odd
+        # The cheapest of each key; the keys in the order their first chain was found.
+        cheapest = np.lexsort((found, lengths[found], discs[found], key))
+        heads_of_keys = cheapest[np.r_[True, key[cheapest][1:] != key[cheapest][:-1]]]
+        _, earliest = np.unique(key, return_index=True)      # heads_of_keys: by key too
+        for c in heads_of_keys[np.argsort(earliest, kind='stable')]:
+            i, j, flip, count = int(a[c]), int(b[c]), bool(odd[c]), int(discs[found[c]])
+            start, stop = p[found[c]], q[found[c]]
+            self.chains[(i, j, flip)] = self.chains[(j, i, flip)] = \
+                start + (np.arange(count)[:, None] + 0.5) / count * (stop - start)
             self._add(np.array([i]), np.array([j]), np.array([float(count)]), np.array([flip]))
 
     def _odd(self, a: np.ndarray, b: np.ndarray, maybe: np.ndarray | None = None

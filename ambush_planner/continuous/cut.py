@@ -28,6 +28,7 @@ from fractions import Fraction
 from typing import Hashable
 
 import networkx as nx
+import numpy as np
 import shapely
 from shapely.geometry import LineString
 
@@ -63,13 +64,17 @@ def ambush_count(length: float, radius: float) -> int:
     radius = check_radius(radius)
     if not math.isfinite(length) or length < 0:
         raise InvalidGameError(f'a segment length must be finite and >= 0, got {length!r}')
-    if length <= TOUCH_TOLERANCE:
-        return 0
-    ratio = length / (2.0 * radius)
-    nearest = round(ratio)
-    if nearest >= 1 and abs(ratio - nearest) <= MULTIPLE_TOLERANCE * ratio:
-        return int(nearest)
-    return max(1, math.ceil(ratio))
+    return int(ambush_counts(np.array([float(length)]), radius)[0])
+
+
+def ambush_counts(lengths: np.ndarray, radius: float) -> np.ndarray:
+    """:func:`ambush_count` of each of ``lengths`` (m, finite and >= 0), as integers."""
+    lengths = np.asarray(lengths, dtype=float)
+    ratio = lengths / (2.0 * check_radius(radius))
+    nearest = np.rint(ratio)
+    multiple = (nearest >= 1) & (np.abs(ratio - nearest) <= MULTIPLE_TOLERANCE * ratio)
+    counts = np.where(multiple, nearest, np.maximum(1.0, np.ceil(ratio)))
+    return np.where(lengths <= TOUCH_TOLERANCE, 0.0, counts).astype(np.int64)
 
 
 def critical_graph(env: PolygonEnvironment) -> nx.Graph:

@@ -4,11 +4,14 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
-from shapely.geometry import box
+import shapely
+from shapely.geometry import LineString, Polygon, box
 
-from ambush_planner.continuous.chains import BlockingChain, blocking_chain, free_path, ring_floor
+from ambush_planner.continuous.chains import (BlockingChain, _ChainGraph, blocking_chain,
+                                              free_path, ring_floor)
 from ambush_planner.continuous.separation import discs_separate_points
-from ambush_planner.environments import corridor, corridor_with_hole, rasterize
+from ambush_planner.environments import (corridor, corridor_with_hole, random_environment,
+                                         rasterize)
 from ambush_planner.errors import NoPathError
 from ambush_planner.free_space import GridFreeSpace
 from ambush_planner.sampled.chain_bound import free_polygon
@@ -87,3 +90,63 @@ def test_without_a_safe_zone_one_disc_on_the_start_catches_every_route():
     chain = blocking_chain(corridor(10, 6).free_space, (1.0, 3.0), (9.0, 3.0), R, 0.0)
     assert chain.length == 1 and chain.lower_bound == 1
     assert np.linalg.norm(chain.centres[0] - (1.0, 3.0)) <= R
+
+
+def _straight_chains_one_pair_at_a_time(graph, allowed, max_discs):
+    """The straight chains as a loop over obstacle pairs and their segments finds them: the
+    cheapest allowed chain of each parity per pair (fewest discs, then shortest, ties to the
+    first found), keyed in the order a chain of each was first found."""
+    from ambush_planner.continuous.cut import ambush_count
+    best = {}
+    for i, obstacle in enumerate(graph.obstacles):
+        ring = np.asarray(obstacle.exterior.coords)
+        edges = shapely.linestrings(np.stack([ring[:-1], ring[1:]], axis=1))
+        for j, other in enumerate(graph.obstacles):
+            target = other.exterior if j == 0 else other
+            if j == i or (max_discs is not None and shapely.distance(
+                    obstacle.exterior if i == 0 else obstacle, target)
+                    > 2 * graph.radius * max_discs):
+                continue
+            ends = shapely.get_coordinates(shapely.shortest_line(edges, target))
+            ends = np.unique(ends.reshape(-1, 4), axis=0).reshape(-1, 2, 2)
+            for (p, q), flip in zip(ends, graph._odd(ends[:, 0], ends[:, 1])):
+                length = float(np.linalg.norm(q - p))
+                count = max(1, ambush_count(length, graph.radius))
+                key = (min(i, j), max(i, j), bool(flip))
+                if (max_discs is not None and count > max_discs) or (
+                        key in best and best[key][:2] <= (count, length)):
+                    continue
+                centres = p + (np.arange(count)[:, None] + 0.5) / count * (q - p)
+                if allowed(centres).all():
+                    best[key] = (count, length, centres)
+    return best
+
+
+@pytest.mark.parametrize('max_discs', [None, 2, 4])
+@pytest.mark.parametrize('seed', [3, 11])
+def test_straight_chains_are_those_a_loop_over_obstacle_pairs_finds(seed, max_discs):
+    # All pairs' segments are measured at once; the chains, their costs and the order they
+    # enter the graph in (which settles ties in the cheapest walk) are the loop's.
+    env = random_environment(np.random.default_rng(seed), num_holes=8)
+    free, region = _grid_free(env)
+    part = free if isinstance(free, Polygon) else max(free.geoms, key=lambda g: g.area)
+    obstacles = [Polygon(part.exterior)] + [Polygon(r) for r in part.interiors]
+    s, t = np.array([0.3, 3.0]), np.array([9.7, 3.0])
+    points = np.array([[5.0, 3.0]])
+
+    def allowed(xy):
+        return shapely.intersects_xy(region, xy[:, 0], xy[:, 1]) & (xy[:, 0] > 1.5)
+
+    graph = _ChainGraph(obstacles, points, R, LineString([s, t]))
+    before = len(graph.tails)
+    graph.add_straight_chains(allowed, max_discs)
+    expected = _straight_chains_one_pair_at_a_time(graph, allowed, max_discs)
+    added = list(zip(np.concatenate(graph.tails[before:]).tolist(),
+                     np.concatenate(graph.heads[before:]).tolist(),
+                     np.concatenate(graph.costs[before:]).tolist(),
+                     np.concatenate(graph.odd[before:]).tolist())) if expected else []
+    assert added == [(i, j, float(c), flip) for (i, j, flip), (c, _, _) in expected.items()]
+    for (i, j, flip), (_, _, centres) in expected.items():
+        assert np.array_equal(graph.chains[(i, j, flip)], centres)
+        assert np.array_equal(graph.chains[(j, i, flip)], centres)
+    assert len(graph.chains) == 2 * len(expected) and len(expected) > 3
