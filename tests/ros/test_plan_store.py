@@ -1,4 +1,5 @@
 """The node's plan store: slim plans, the oldest forgotten first by count and by route points."""
+import dataclasses
 import gc
 from collections import OrderedDict
 from types import SimpleNamespace
@@ -54,6 +55,19 @@ def test_a_stored_plan_keeps_the_routes_but_not_the_graph_and_lp():
     assert ([r.probability for r in stored.routes], stored.value, stored.method) == expected
     assert [stored.sample_index(np.random.default_rng(s)) for s in range(20)] == draws
     assert stored.num_points == sum(len(r.points) for r in stored.routes) > 0
+
+
+def test_a_stored_plan_keeps_what_its_replay_needs():
+    # How far the time limit let each stage go: the run log records it from the stored plan.
+    data = np.zeros((40, 40), dtype=np.int8)
+    sampled = plan(OccupancyGrid(data=data, resolution=0.25),
+                   SampledGameSettings(ambush_radius=1.5, graph_spacing=0.5, seed=0),
+                   start=(1.0, 5.0), goal=(9.0, 5.0))
+    cut = dataclasses.replace(sampled, site_rounds=2, stopped_after=5, exact_steps=3,
+                              smoothed_routes=1)
+    stored = StoredPlan.of('0001', SimpleNamespace(), SimpleNamespace(plan_id='0001'), cut)
+    assert (stored.site_rounds, stored.stopped_after, stored.exact_steps,
+            stored.smoothed_routes) == (2, 5, 3, 1)
 
 
 def test_a_dispatched_path_and_its_record_are_one_message_whatever_the_stamp():
