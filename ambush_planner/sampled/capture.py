@@ -27,6 +27,9 @@ from .terminals import GameGraph
 TIE_TOLERANCE = 1e-9
 #: Points within this many lattice steps of a lattice point are on it (rounding).
 LATTICE_TOLERANCE = 1e-9
+#: Relative slack of the node rule's ring: sites a little nearer the head than ``R - l`` are
+#: tested too (floating point), never fewer.
+RING_SLACK = 1e-9
 
 
 def capture_matrix(gg: GameGraph, sites: np.ndarray, rewards: np.ndarray, radius: float,
@@ -60,25 +63,57 @@ def _entering_pairs(gg: GameGraph, arcs: np.ndarray, sites: np.ndarray, radius: 
     if arcs.size == 0 or num_sites == 0:
         return empty, empty.copy()
     tree = cKDTree(sites)
+    if rule == 'nodes':
+        return _node_rule_pairs(gg, arcs, sites, radius, tree)
     # The zones of the points these arcs end at (the others' rows stay empty); one extra
     # all-zero row stands for the "outside every zone" tail of virtual arcs.
     ends = np.unique(np.concatenate([gg.seg_a[arcs], gg.seg_b[arcs]]))
     p, s = points_within(gg.points[ends], sites, radius, tree)
     zones = sp.csr_matrix((np.ones(p.size), (ends[p], s)), shape=(num_points + 1, num_sites))
     tail_rows = np.where(gg.tail_virtual[arcs], num_points, gg.seg_a[arcs])
-    if rule == 'nodes':
-        reached = zones[np.where(gg.heads[arcs] >= gg.graph.num_vertices, num_points,
-                                 gg.seg_b[arcs])]
-    else:
-        ends = np.sort(np.column_stack([gg.seg_a[arcs], gg.seg_b[arcs]]), axis=1)
-        unique, inverse = np.unique(ends, axis=0, return_inverse=True)
-        seg, site = segments_near_points(gg.points[unique[:, 0]], gg.points[unique[:, 1]],
-                                         sites, radius, tree)
-        near = sp.csr_matrix((np.ones(seg.size), (seg, site)), shape=(unique.shape[0], num_sites))
-        reached = near[inverse.ravel()]
+    ends = np.sort(np.column_stack([gg.seg_a[arcs], gg.seg_b[arcs]]), axis=1)
+    unique, inverse = np.unique(ends, axis=0, return_inverse=True)
+    seg, site = segments_near_points(gg.points[unique[:, 0]], gg.points[unique[:, 1]],
+                                     sites, radius, tree)
+    near = sp.csr_matrix((np.ones(seg.size), (seg, site)), shape=(unique.shape[0], num_sites))
+    reached = near[inverse.ravel()]
     entering = (reached - reached.multiply(zones[tail_rows])).tocoo()
     keep = entering.data != 0
     return arcs[entering.row[keep]], entering.col[keep].astype(np.int64)
+
+
+def _node_rule_pairs(gg: GameGraph, arcs: np.ndarray, sites: np.ndarray, radius: float,
+                     tree: cKDTree) -> tuple[np.ndarray, np.ndarray]:
+    """The node rule's (arc, site) pairs: the head within ``radius`` of the site, the tail not
+    (a virtual tail is outside every zone; a virtual head enters none). A site the head is
+    within ``radius - l`` of, ``l`` the arc's length, has the tail within ``radius`` too, so
+    only the sites in the ring beyond that are tested against the tail: a few per arc where
+    every zone holds hundreds of vertices."""
+    real = arcs[gg.heads[arcs] < gg.graph.num_vertices]
+    heads, tails = gg.seg_b[real], gg.seg_a[real]
+    lengths = np.where(gg.tail_virtual[real], np.inf,
+                       np.linalg.norm(gg.points[heads] - gg.points[tails], axis=1))
+    points, head_of = np.unique(heads, return_inverse=True)
+    # The longest arc into each head point bounds its ring from inside.
+    longest = np.full(points.size, -np.inf)
+    np.maximum.at(longest, head_of, lengths)
+    pairs = cKDTree(gg.points[points]).sparse_distance_matrix(tree, radius,
+                                                              output_type='ndarray')
+    ring = pairs['v'] >= radius - longest[pairs['i']] - RING_SLACK * radius
+    i, j = pairs['i'][ring].astype(np.int64), pairs['j'][ring].astype(np.int64)
+    order = np.argsort(i, kind='stable')
+    i, j = i[order], j[order]
+    start = np.searchsorted(i, np.arange(points.size))
+    count = np.searchsorted(i, np.arange(points.size), side='right') - start
+    per_arc = count[head_of]
+    arc = np.repeat(np.arange(real.size), per_arc)
+    site = j[np.repeat(start[head_of], per_arc) + np.arange(arc.size)
+             - np.repeat(np.cumsum(per_arc) - per_arc, per_arc)]
+    # The tail outside the zone, as the KD-tree decides it (squared distance <= radius^2).
+    d = sites[site] - gg.points[tails[arc]]
+    outside = gg.tail_virtual[real[arc]] | (d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]
+                                            > radius * radius)
+    return real[arc[outside]], site[outside]
 
 
 def _stencil_pairs(gg: GameGraph, sites: np.ndarray, radius: float

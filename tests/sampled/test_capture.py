@@ -55,16 +55,19 @@ def brute_force(gg: GameGraph, sites: np.ndarray, alpha: np.ndarray, radius: flo
     return d
 
 
+@pytest.mark.parametrize('spec', [GraphSpec('prm', num_samples=40),
+                                  GraphSpec('grid', spacing=0.25)])   # arcs much shorter than R
 @pytest.mark.parametrize('rule', ['segment', 'nodes'])
-def test_matches_brute_force_on_a_random_graph(rule):
+def test_matches_brute_force_on_a_random_graph(rule, spec):
     env = corridor(6.0, 4.0)
     settings = SampledGameSettings(ambush_radius=0.7)
     world = make_world(env, settings)
     rng = np.random.default_rng(3)
-    graph = build_graph(world.space, GraphSpec('prm', num_samples=40), rng)
+    graph = build_graph(world.space, spec, rng)
     gg = attach_terminals(world, graph, None, None)
-    sites = rng.uniform([-0.5, -0.5], [6.5, 4.5], size=(60, 2))
-    alpha = rng.uniform(0.1, 1.0, 60)
+    count = 60 if spec.kind == 'prm' else 25
+    sites = rng.uniform([-0.5, -0.5], [6.5, 4.5], size=(count, 2))
+    alpha = rng.uniform(0.1, 1.0, count)
     d = capture_matrix(gg, sites, alpha, 0.7, rule)
     assert np.allclose(d.toarray(), brute_force(gg, sites, alpha, 0.7, rule))
 
