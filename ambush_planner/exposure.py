@@ -36,8 +36,9 @@ import scipy.sparse as sp
 import shapely
 from shapely.geometry import Polygon
 
-from .geometry import (SegmentPieces, lattice, lattice_shape, point_segment_distance,
-                       segment_distance, segments_near_points, split_segments)
+from .geometry import (SegmentPieces, group_positions, lattice, lattice_shape,
+                       point_segment_distance, segment_distance, segments_near_points,
+                       split_segments)
 
 #: Route distributions: ``(probability, polyline (N, 2) in metres)`` per route.
 Routes = list[tuple[float, np.ndarray]]
@@ -177,7 +178,7 @@ class _Segments:
         by_piece = self.uses.tocsc()
         count = np.diff(by_piece.indptr)[seg]
         first = np.repeat(by_piece.indptr[seg], count)
-        within = np.arange(first.size) - np.repeat(np.cumsum(count) - count, count)
+        within = group_positions(count)
         route = by_piece.indices[first + within]
         piece, cell = np.repeat(seg, count), np.repeat(pt, count)
         size = np.bincount(cell, minlength=points.shape[0])
@@ -191,7 +192,7 @@ class _Segments:
         start = np.cumsum(kept) - kept
         n = size[cell]
         i = np.repeat(np.arange(cell.size), n)
-        j = start[cell[i]] + (np.arange(i.size) - np.repeat(np.cumsum(n) - n, n))
+        j = start[cell[i]] + group_positions(n)
         keep = route[i] < route[j]
         i, j = i[keep], j[keep]
         # Routes share pieces: measure each pair of distinct pieces once.

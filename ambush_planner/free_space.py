@@ -23,7 +23,7 @@ import shapely
 from shapely.geometry import MultiPolygon, Polygon
 from shapely.strtree import STRtree
 
-from .geometry import Bounds
+from .geometry import Bounds, group_positions
 from .polygon import PolygonEnvironment
 
 #: Largest number of grid-line crossings examined at once (bounds memory on long segments).
@@ -193,8 +193,7 @@ class GridFreeSpace:
         samples = np.ceil(np.maximum(np.abs(u1 - u0), np.abs(v1 - v0)) / SAMPLE_STEP)
         count = np.clip(samples, 1, MAX_SAMPLES).astype(np.int64)
         owner = np.repeat(np.arange(n), count)
-        t = (np.arange(owner.size) - np.repeat(np.cumsum(count) - count, count) + 0.5) \
-            / count[owner]
+        t = (group_positions(count) + 0.5) / count[owner]
         u, v = u0[owner] + t * (u1 - u0)[owner], v0[owner] + t * (v1 - v0)[owner]
         col, row = np.floor(u), np.floor(v)
         clear = (np.minimum(u - col, col + 1 - u) > LINE_CLEARANCE) \
@@ -220,8 +219,7 @@ class GridFreeSpace:
             first = np.floor(low) + 1                 # grid lines strictly after the start ...
             count = np.maximum(np.ceil(high) - first, 0).astype(np.int64)   # ... before the end
             owner = np.repeat(np.arange(n), count)
-            line = first[owner] + (np.arange(owner.size)
-                                   - np.repeat(np.cumsum(count) - count, count))
+            line = first[owner] + group_positions(count)
             q = q0[owner] + (line - p0[owner]) / dp[owner] * dq[owner]
             line_cell = line.astype(np.int64)
             owners += [owner, owner]

@@ -101,6 +101,13 @@ def segment_distance(a1: np.ndarray, b1: np.ndarray, a2: np.ndarray, b2: np.ndar
     return np.where(crossing, 0.0, ends)
 
 
+def group_positions(counts: np.ndarray) -> np.ndarray:
+    """Each element's position within its group, for consecutive groups of ``counts``
+    elements (``[0, 1, 0, 1, 2]`` for ``[2, 3]``)."""
+    counts = np.asarray(counts, dtype=np.int64)
+    return np.arange(int(counts.sum())) - np.repeat(np.cumsum(counts) - counts, counts)
+
+
 def split_segments(a: np.ndarray, b: np.ndarray, max_length: float
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Cut every segment into equal pieces no longer than ``max_length``.
@@ -110,8 +117,7 @@ def split_segments(a: np.ndarray, b: np.ndarray, max_length: float
     length = np.linalg.norm(b - a, axis=1)
     pieces = np.maximum(np.ceil(length / max_length - 1e-12), 1).astype(np.int64)
     parent = np.repeat(np.arange(a.shape[0]), pieces)
-    first = np.cumsum(pieces) - pieces
-    k = np.arange(parent.size) - first[parent]
+    k = group_positions(pieces)
     n = pieces[parent][:, None]
     ab = (b - a)[parent]
     return a[parent] + ab * (k[:, None] / n), a[parent] + ab * ((k[:, None] + 1) / n), parent

@@ -50,6 +50,7 @@ from scipy.spatial import cKDTree
 from shapely.geometry import LineString, MultiPolygon, Point, Polygon
 
 from ..errors import NoPathError
+from ..geometry import group_positions
 from .cut import ambush_counts, check_radius
 from .separation import components, discs_separate_points
 
@@ -246,8 +247,7 @@ class _ChainGraph:
         tails, heads = np.nonzero(near)                  # the pairs (i, j), in order
         sizes = first[tails + 1] - first[tails]
         pair = np.repeat(np.arange(tails.size), sizes)
-        edge = first[tails][pair] + np.arange(pair.size) - np.repeat(np.cumsum(sizes) - sizes,
-                                                                     sizes)
+        edge = first[tails][pair] + group_positions(sizes)
         ends = shapely.get_coordinates(shapely.shortest_line(edges[edge], shapes[heads[pair]]))
         ends = ends.reshape(-1, 4)
         # Each pair's distinct segments, sorted as np.unique(axis=0) sorts them.
@@ -261,13 +261,15 @@ class _ChainGraph:
         # distinct obstacles of F leave a passage however narrow: one disc at least
         discs = np.maximum(1, ambush_counts(lengths, self.radius))
         found = np.arange(pair.size) if max_discs is None else np.flatnonzero(discs <= max_discs)
-        if found.size:
-            n = discs[found]
-            owner = np.repeat(found, n)
-            offsets = np.cumsum(n) - n
-            step = np.arange(owner.size) - np.repeat(offsets, n)
-            centres = p[owner] + ((step + 0.5) / discs[owner])[:, None] * (q[owner] - p[owner])
-            found = found[np.logical_and.reduceat(allowed(centres), offsets)]
+        if found.size == 0:
+            return
+        n = discs[found]
+        owner = np.repeat(found, n)
+        offsets = np.cumsum(n) - n
+        centres = p[owner] + ((group_positions(n) + 0.5) / discs[owner])[:, None] \
+            * (q[owner] - p[owner])
+        ok = np.logical_and.reduceat(allowed(centres), offsets)
+        found, offsets = found[ok], offsets[ok]
         if found.size == 0:
             return
         odd = self._odd(p[found], q[found])
@@ -280,9 +282,8 @@ class _ChainGraph:
         _, earliest = np.unique(key, return_index=True)      # heads_of_keys: by key too
         for c in heads_of_keys[np.argsort(earliest, kind='stable')]:
             i, j, flip, count = int(a[c]), int(b[c]), bool(odd[c]), int(discs[found[c]])
-            start, stop = p[found[c]], q[found[c]]
             self.chains[(i, j, flip)] = self.chains[(j, i, flip)] = \
-                start + (np.arange(count)[:, None] + 0.5) / count * (stop - start)
+                centres[offsets[c]:offsets[c] + count]
             self._add(np.array([i]), np.array([j]), np.array([float(count)]), np.array([flip]))
 
     def _odd(self, a: np.ndarray, b: np.ndarray, maybe: np.ndarray | None = None

@@ -20,7 +20,8 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.spatial import cKDTree
 
-from ..geometry import point_segment_distance, points_within, segments_near_points
+from ..geometry import (group_positions, point_segment_distance, points_within,
+                        segments_near_points)
 from .terminals import GameGraph
 
 #: Relative tolerance on R within which a point counts as inside a reach zone.
@@ -107,8 +108,7 @@ def _node_rule_pairs(gg: GameGraph, arcs: np.ndarray, sites: np.ndarray, radius:
     count = np.searchsorted(i, np.arange(points.size), side='right') - start
     per_arc = count[head_of]
     arc = np.repeat(np.arange(real.size), per_arc)
-    site = j[np.repeat(start[head_of], per_arc) + np.arange(arc.size)
-             - np.repeat(np.cumsum(per_arc) - per_arc, per_arc)]
+    site = j[np.repeat(start[head_of], per_arc) + group_positions(per_arc)]
     # The tail outside the zone, as the KD-tree decides it (squared distance <= radius^2).
     d = sites[site] - gg.points[tails[arc]]
     outside = gg.tail_virtual[real[arc]] | (d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]

@@ -34,9 +34,10 @@ import networkx as nx
 import numpy as np
 from scipy import ndimage
 
-from ..continuous.cut import (TOUCH_TOLERANCE, ambush_count, critical_graph,
+from ..continuous.cut import (TOUCH_TOLERANCE, ambush_count, ambush_counts, critical_graph,
                               shortest_cut_path)
 from ..free_space import GridFreeSpace
+from ..geometry import group_positions
 from ..polygon import PolygonEnvironment
 from .world import World
 
@@ -138,10 +139,10 @@ def gap_sites(gaps: Gaps, radius: float) -> np.ndarray:
     multiples of ``2R`` count as the multiple); gaps needing more than :data:`MAX_GAP_COUNT`
     sites are left out. ``(m, 2)`` metres."""
     a, b = gaps.a, gaps.b
-    counts = np.array([ambush_count(float(s), radius) if s < 2 * radius * MAX_GAP_COUNT else 0
-                       for s in gaps.lengths], dtype=np.int64)
+    lengths = np.asarray(gaps.lengths, dtype=float)
+    counts = np.where(lengths < 2 * radius * MAX_GAP_COUNT, ambush_counts(lengths, radius), 0)
     owner = np.repeat(np.arange(a.shape[0]), counts)
-    k = np.arange(owner.size) - np.repeat(np.cumsum(counts) - counts, counts)
+    k = group_positions(counts)
     t = (2 * k + 1) / (2 * counts[owner])
     return a[owner] + t[:, None] * (b - a)[owner]
 

@@ -385,12 +385,19 @@ def plan_built(built: SampledGame, *, method: str = 'auto',
     past_limit = ends is not None and time.perf_counter() >= ends
     if alone is not None and (solved is None or past_limit):
         return _handed_alone(alone, report)      # no LP round, or no time to finish its routes
+    planned = 0 if stopped else settings.site_rounds_for(built.world.source is not None)
+
+    def cut(round_: int) -> int | None:
+        # A replay's logged smoothing count is the last finish's (no round begins after a cut,
+        # and a replay runs the rounds the plan ran).
+        return smoothed_routes if round_ == planned else None
     # A plan the time limit stopped keeps its graph routes: smoothing many routes takes time.
     result = dataclasses.replace(finish_plan(built, solved, compare=False, deadline=ends,
-                                             smooth=stopped is None), stopped_after=stopped)
+                                             smooth=stopped is None, smoothed_routes=cut(0)),
+                                 stopped_after=stopped)
     report(_solved(result, 0))
     started, rounds = time.perf_counter(), 0
-    for _ in range(0 if stopped else settings.site_rounds_for(built.world.source is not None)):
+    for _ in range(planned):
         if deadline is not None and time.perf_counter() >= deadline:
             break
         more = refine_sites(built, result, deadline)
@@ -402,14 +409,10 @@ def plan_built(built: SampledGame, *, method: str = 'auto',
             solved = solve(more.game, method, time_limit=remaining, progress=progress)
         except SolverTimeout:
             break                    # the last round's plan stands: it is solved and valid
-        built, result = more, finish_plan(more, solved, compare=False, deadline=ends)
+        built, result = more, finish_plan(more, solved, compare=False, deadline=ends,
+                                          smoothed_routes=cut(rounds + 1))
         rounds += 1
         report(_solved(result, rounds))
-    if smoothed_routes is not None and result.result is not None and stopped is None:
-        # The limit cut the last finish's smoothing (no round begins after it): as far.
-        result = dataclasses.replace(finish_plan(built, result.result, compare=False,
-                                                 smoothed_routes=smoothed_routes),
-                                     stopped_after=result.stopped_after)
     result = prefer_lower_guarantee(built, result)
     if rounds:
         result = dataclasses.replace(result, site_rounds=rounds,
